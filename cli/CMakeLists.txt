@@ -1,0 +1,7 @@
+# The `vantage` command-line program: one executable, one subcommand per job.
+add_executable(vantage_cli
+  main.cpp
+  cmd_info.cpp)
+set_target_properties(vantage_cli PROPERTIES OUTPUT_NAME vantage)
+target_link_libraries(vantage_cli PRIVATE vantage::vantage CLI11::CLI11 nlohmann_json::nlohmann_json)
+vantage_set_warnings(vantage_cli)

@@ -1,0 +1,61 @@
+// The `vantage` program: parses the command line (CLI11) and dispatches to a subcommand.
+// Bad usage or bad input prints one line naming the problem and exits with status 2.
+#include <exception>
+#include <iostream>
+#include <vector>
+
+#include "commands.hpp"
+#include "vantage/vantage.hpp"
+
+namespace {
+
+int fail(const std::string& message, int status) {
+  std::cerr << "vantage: error: " << message << '\n';
+  return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace vantage::cli;
+  CLI::App app{"Vantage: information-gain Next-Best-View planning for active 3-D mapping", "vantage"};
+  app.set_version_flag("--version", std::string("vantage ") + VANTAGE_VERSION_STRING);
+  app.require_subcommand(1);
+  app.fallthrough(false);
+
+  std::vector<Command> commands;
+  commands.push_back(addInfoCommand(app));
+
+  // CLI11 reports an unknown subcommand or a leading unknown flag as "A subcommand is required";
+  // name the offending word instead.
+  if (argc > 1) {
+    const std::string first = argv[1];
+    const bool is_flag = !first.empty() && first[0] == '-';
+    const bool known_flag = first == "--help" || first == "-h" || first == "--help-all" || first == "--version";
+    bool known_command = false;
+    for (const auto& c : commands) known_command = known_command || c.app->get_name() == first;
+    if (is_flag && !known_flag) return fail("unknown option '" + first + "' (see 'vantage --help')", kUsageError);
+    if (!is_flag && !known_command) return fail("unknown subcommand '" + first + "' (see 'vantage --help')", kUsageError);
+  }
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --help-all, --version
+    std::string what = e.what();
+    if (argc <= 1) what = "a subcommand is required (see 'vantage --help')";
+    return fail(what, kUsageError);
+  }
+
+  try {
+    for (const auto& c : commands)
+      if (c.app->parsed()) return c.run();
+  } catch (const vantage::InputError& e) {
+    return fail(e.what(), kUsageError);
+  } catch (const vantage::FileError& e) {
+    return fail(e.what(), kUsageError);
+  } catch (const std::exception& e) {
+    return fail(e.what(), 1);
+  }
+  return fail("no subcommand given (see 'vantage --help')", kUsageError);
+}

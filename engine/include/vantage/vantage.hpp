@@ -1,0 +1,11 @@
+// Vantage's public API: include this one header to embed the engine.
+#pragma once
+
+#include "vantage/version.hpp"
+#include "vantage/kernels/error.hpp"
+#include "vantage/kernels/geometry.hpp"
+#include "vantage/kernels/entropy.hpp"
+#include "vantage/kernels/ray_pattern.hpp"
+#include "vantage/planners/costs.hpp"
+#include "vantage/engine/build_info.hpp"
+#include "vantage/engine/parallel.hpp"

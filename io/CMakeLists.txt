@@ -1,0 +1,7 @@
+# io: reads and writes files (meshes, point clouds, scene files, maps, CSV/JSON reports).
+# Sits on kernels only.
+vantage_add_layer(io
+  SOURCES
+    src/candidates_csv.cpp
+  PUBLIC_DEPS
+    vantage::kernels)

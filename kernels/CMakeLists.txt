@@ -1,0 +1,12 @@
+# kernels: the ground floor. Math and hot loops (entropy, closed-form segment gains, ray patterns,
+# voxel walks); no knowledge of files, planners or the mission.
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/vantage/version.hpp @ONLY)
+
+vantage_add_layer(kernels
+  SOURCES
+    src/geometry.cpp
+    src/ray_pattern.cpp
+  PUBLIC_DEPS
+    Eigen3::Eigen
+    octomap
+    TBB::tbb)

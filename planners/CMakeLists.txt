@@ -1,0 +1,10 @@
+# planners: elevation map, traversability, OMPL candidate sampling (RRT) and paths (RRT*), costs and
+# utility. Knows scoring only through an interface it is handed. Sits on kernels only.
+vantage_add_layer(planners
+  SOURCES
+    src/costs.cpp
+  PUBLIC_DEPS
+    vantage::kernels
+  PRIVATE_DEPS
+    ${OMPL_LIBRARIES})
+target_include_directories(vantage_planners SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})

@@ -1,0 +1,41 @@
+# Catch2 v2 test suite. Every TEST_CASE carries exactly one category tag — [unit], [property],
+# [determinism] or [integration] — and, when it takes more than a few seconds, also [slow].
+# CTest labels follow the tags; the default run (scripts/test.sh) excludes the `slow` label.
+include(Catch)
+
+add_executable(vantage_tests
+  main.cpp
+  kernels/test_entropy.cpp
+  kernels/test_ray_pattern.cpp
+  io/test_candidates_csv.cpp
+  planners/test_costs.cpp
+  engine/test_parallel.cpp
+  cli/test_cli.cpp)
+target_link_libraries(vantage_tests PRIVATE vantage::vantage Catch2::Catch2)
+target_include_directories(vantage_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(vantage_tests PRIVATE
+  VANTAGE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  VANTAGE_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output"
+  $<$<TARGET_EXISTS:vantage_cli>:VANTAGE_CLI_PATH="$<TARGET_FILE:vantage_cli>">)
+if(TARGET vantage_cli)
+  add_dependencies(vantage_tests vantage_cli)
+endif()
+vantage_set_warnings(vantage_tests)
+
+foreach(_category unit property determinism integration)
+  catch_discover_tests(vantage_tests
+    TEST_SPEC "[${_category}]~[slow]"
+    PROPERTIES LABELS ${_category})
+endforeach()
+catch_discover_tests(vantage_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow)
+
+# Embedding check: install Vantage into a prefix inside the build tree, then configure, build and
+# run the consumer project in tests/consumer against the installed package only.
+add_test(NAME consumer_project_against_installed_package
+  COMMAND ${CMAKE_COMMAND}
+    -D VANTAGE_BINARY_DIR=${PROJECT_BINARY_DIR}
+    -D CONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -D WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+    -D BUILD_TYPE=$<CONFIG>
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(consumer_project_against_installed_package PROPERTIES LABELS integration TIMEOUT 900)
