@@ -25,6 +25,14 @@ int main(int argc, char** argv) {
 
   std::vector<Command> commands;
   commands.push_back(addInfoCommand(app));
+  // scoring
+
+  // world (scene, scan)
+
+  // mapping (map, coverage)
+
+  // mission (simulate, experiments)
+
 
   // CLI11 reports an unknown subcommand or a leading unknown flag as "A subcommand is required";
   // name the offending word instead.

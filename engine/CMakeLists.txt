@@ -3,6 +3,7 @@
 vantage_add_layer(engine
   SOURCES
     src/build_info.cpp
+    src/occupancy_map.cpp
     src/parallel.cpp
   PUBLIC_DEPS
     vantage::kernels
@@ -12,5 +13,21 @@ vantage_add_layer(engine
     embree
     ${OMPL_LIBRARIES})
 target_include_directories(vantage_engine SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+
+# --- information-gain scoring (Embree over octree leaves) ---
+# target_sources(vantage_engine PRIVATE ...)
+
+
+
+# --- simulated world: scenes, LiDAR ---
+
+
+
+# --- map building, sweep processing, coverage ---
+
+
+
+# --- mission loop ---
+
 set_source_files_properties(src/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
   "VANTAGE_OCTOMAP_VERSION=\"${octomap_VERSION}\";VANTAGE_OMPL_VERSION=\"${OMPL_VERSION}\"")

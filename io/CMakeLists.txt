@@ -5,3 +5,5 @@ vantage_add_layer(io
     src/candidates_csv.cpp
   PUBLIC_DEPS
     vantage::kernels)
+
+# Further sources are added per area with target_sources(vantage_io PRIVATE ...) below.

@@ -10,3 +10,5 @@ vantage_add_layer(kernels
     Eigen3::Eigen
     octomap
     TBB::tbb)
+
+# Further sources are added per area with target_sources(vantage_kernels PRIVATE ...) below.

@@ -8,3 +8,5 @@ vantage_add_layer(planners
   PRIVATE_DEPS
     ${OMPL_LIBRARIES})
 target_include_directories(vantage_planners SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+
+# Further sources are added per area with target_sources(vantage_planners PRIVATE ...) below.

@@ -9,8 +9,30 @@ add_executable(vantage_tests
   kernels/test_ray_pattern.cpp
   io/test_candidates_csv.cpp
   planners/test_costs.cpp
+  engine/test_occupancy_map.cpp
   engine/test_parallel.cpp
   cli/test_cli.cpp)
+
+# --- information-gain scoring ---
+
+
+
+# --- simulated world: meshes, scenes, LiDAR ---
+
+
+
+# --- map building, sweep processing, coverage, point clouds ---
+
+
+
+# --- planners: elevation, traversability, RRT/RRT*, costs ---
+
+
+
+# --- mission ---
+
+
+
 target_link_libraries(vantage_tests PRIVATE vantage::vantage Catch2::Catch2)
 target_include_directories(vantage_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(vantage_tests PRIVATE

@@ -8,4 +8,5 @@
 #include "vantage/kernels/ray_pattern.hpp"
 #include "vantage/planners/costs.hpp"
 #include "vantage/engine/build_info.hpp"
+#include "vantage/engine/occupancy_map.hpp"
 #include "vantage/engine/parallel.hpp"

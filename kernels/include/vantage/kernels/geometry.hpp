@@ -45,4 +45,16 @@ struct TriangleMesh {
   void append(const TriangleMesh& other);
 };
 
+/// A point cloud in metres, map frame (float, as OctoMap's Pointcloud).
+using PointCloud = std::vector<Eigen::Vector3f>;
+
+/// One scan action's data in the map frame (SPEC §1 step 1): the returns of every revolution of the
+/// roll, all from one sensor origin at the standing pose, and the directions of the void rays
+/// (no return within range).
+struct Sweep {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  PointCloud points;                          ///< returns
+  std::vector<Eigen::Vector3f> void_directions;  ///< unit directions of rays with no return
+};
+
 }  // namespace vantage
