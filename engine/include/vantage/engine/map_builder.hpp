@@ -1,0 +1,26 @@
+// Map building (SPEC §1 step 3): inserting a processed sweep into the occupancy map with exactly
+// the semantics of OctoMap's OcTree::insertPointCloud (free cells along each ray, the end cell
+// occupied, a cell that is both in one update counts as occupied, ROI as the bounding-box limit),
+// but with the free and occupied key sets computed in parallel and applied to the tree once.
+#pragma once
+
+#include "vantage/engine/occupancy_map.hpp"
+#include "vantage/kernels/geometry.hpp"
+
+namespace vantage {
+
+struct InsertOptions {
+  double max_range = -1.0;        ///< OctoMap's maxrange: < 0 means unlimited (OctoMap default)
+  bool clear_void_rays = false;   ///< `map.clear_void_rays` (SPEC default false: void rays do not update the map)
+  double void_ray_range = 10.0;   ///< `map.void_ray_range`, m: free space cleared along void rays when enabled
+  bool lazy_eval = false;         ///< OctoMap's lazy_eval: skip inner-node updates (then call updateInnerOccupancy)
+  int threads = 0;                ///< <= 0: all hardware threads; the resulting tree does not depend on it
+};
+
+/// Inserts sweep.points from sweep.origin into map; bit-identical to
+/// map.tree().insertPointCloud(cloud, origin, max_range, lazy_eval, discretize=false) for the
+/// returns, plus the optional clearing of void rays. Throws vantage::InputError for a non-finite origin.
+/// \note Threading guarantees: modifies map; no other access to map may overlap the call.
+void insertSweep(OccupancyMap& map, const Sweep& sweep, const InsertOptions& options = {});
+
+}  // namespace vantage
