@@ -3,7 +3,13 @@
 vantage_add_layer(io
   SOURCES
     src/candidates_csv.cpp
+    src/config_tree.cpp
+    src/svg.cpp
   PUBLIC_DEPS
-    vantage::kernels)
+    vantage::kernels
+  PRIVATE_DEPS
+    yaml-cpp)
+find_path(STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED)
+target_include_directories(vantage_io SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 
 # Further sources are added per area with target_sources(vantage_io PRIVATE ...) below.

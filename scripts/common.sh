@@ -12,7 +12,7 @@ VANTAGE_PACKAGES=(
   libeigen3-dev liboctomap-dev libembree-dev libtbb-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libassimp-dev libnanoflann-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libbz2-dev
-  catch2 libbenchmark-dev
+  libstb-dev catch2 libbenchmark-dev
 )
 
 say() { printf '==> %s\n' "$*"; }
