@@ -28,6 +28,9 @@ target_include_directories(vantage_engine SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 
 
 # --- mission loop ---
+target_sources(vantage_engine PRIVATE
+  src/mission_report.cpp)
+target_link_libraries(vantage_engine PRIVATE nlohmann_json::nlohmann_json)
 
 set_source_files_properties(src/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
   "VANTAGE_OCTOMAP_VERSION=\"${octomap_VERSION}\";VANTAGE_OMPL_VERSION=\"${OMPL_VERSION}\"")

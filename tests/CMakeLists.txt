@@ -32,10 +32,12 @@ add_executable(vantage_tests
 
 
 # --- mission ---
+target_sources(vantage_tests PRIVATE
+  engine/test_mission_report.cpp)
 
 
 
-target_link_libraries(vantage_tests PRIVATE vantage::vantage Catch2::Catch2)
+target_link_libraries(vantage_tests PRIVATE vantage::vantage Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_include_directories(vantage_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(vantage_tests PRIVATE
   VANTAGE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -1,0 +1,81 @@
+// What a mission produced, scan by scan, and the files that show it: metrics.json, scans.csv,
+// path.csv/path.ply, coverage.svg (paper Fig. 5), topdown.svg (paper Fig. 4) and report.html.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "vantage/kernels/geometry.hpp"
+
+namespace vantage {
+
+/// One scan action and the decision that followed it.
+struct ScanRecord {
+  int index = 0;                 ///< 1-based scan number
+  Pose2 pose;                    ///< standing pose of the scan
+  double coverage = 0.0;         ///< c_p after inserting this scan (0–1); NaN when not evaluated
+  std::size_t returns = 0;       ///< returns of the raw sweep
+  std::size_t processed = 0;     ///< points inserted after processing
+  // Decision after this scan (absent for the last one when the mission ended).
+  bool decided = false;
+  std::size_t candidates = 0;
+  double u_best = 0.0;           ///< utility of the chosen NBV (Eq. 1)
+  double gain = 0.0;             ///< G_c of the chosen NBV (Eq. 2)
+  double position_cost = 0.0;    ///< P_c of the chosen NBV (Eq. 8)
+  double traversal_cost = 0.0;   ///< T_c of the chosen NBV (Eq. 9)
+  Pose2 next;                    ///< the chosen NBV
+  double path_length = 0.0;      ///< length of the RRT* path walked to it, m
+  double t_nbv_s = 0.0;          ///< rays, gains, costs and choice (SPEC §4)
+  double t_planning_s = 0.0;     ///< the whole planning step: elevation, traversability, RRT, scoring, RRT*
+};
+
+/// A scan candidate of one decision, for the pictures.
+struct CandidateRecord {
+  Pose2 pose;
+  double utility = 0.0;
+  double gain = 0.0;
+};
+
+/// A 2.5-D grid layer for the top-down picture: heights (NaN = unknown) and traversability
+/// (0 unknown, 1 safe, 2 unsafe), row-major with row 0 at y0.
+struct TerrainLayer {
+  double x0 = 0.0, y0 = 0.0, cell = 0.1;
+  int nx = 0, ny = 0;
+  std::vector<float> height;
+  std::vector<std::uint8_t> state;
+};
+
+struct MissionResult {
+  std::string scene;
+  std::string gain;              ///< "oa", "rse", ...
+  std::string planner;           ///< "nbv", "random", "circle"
+  std::uint64_t seed = 0;
+  int threads = 0;
+  std::vector<ScanRecord> scans;
+  std::vector<Pose2> path;       ///< every state walked, in order
+  double distance_m = 0.0;       ///< d_t
+  double coverage = 0.0;         ///< final c_p (0–1)
+  std::string terminated_by;     ///< "utility_threshold", "scan_budget", "no_candidates", "no_path"
+  double t_all_s = 0.0;          ///< walking + scan actions + measured computation (SPEC §4)
+  double t_compute_s = 0.0;      ///< measured computation only
+  double t_nbv_s = 0.0;          ///< mean per decision
+  double t_planning_s = 0.0;     ///< mean per decision, whole planning step
+  std::size_t rays_per_candidate = 0;
+  std::size_t candidates = 0;    ///< candidates per decision (configured N)
+  std::vector<CandidateRecord> last_candidates;  ///< of the last decision
+  TerrainLayer terrain;          ///< final elevation/traversability
+  Aabb roi;
+  TriangleMesh object;           ///< ground truth object, for its outline
+};
+
+/// Writes metrics.json, scans.csv, path.csv, path.ply, coverage.svg, topdown.svg and report.html into
+/// dir (created). Measured times are the only values that differ between runs of one seed; they
+/// are the keys ending in "_s" of metrics.json and the t_* columns of scans.csv.
+/// Throws vantage::FileError on failure.
+void writeMissionReport(const MissionResult& result, const std::string& dir);
+
+/// The metrics.json document (SPEC §4 metrics and the run's identity).
+[[nodiscard]] std::string missionMetricsJson(const MissionResult& result);
+
+}  // namespace vantage

@@ -1,0 +1,225 @@
+// Mission report files: metrics, per-scan table, walked path, pictures, one HTML page.
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "vantage/engine/mission_result.hpp"
+#include "vantage/io/candidates_csv.hpp"
+#include "vantage/io/svg.hpp"
+#include "vantage/kernels/error.hpp"
+
+namespace vantage {
+namespace {
+
+namespace fs = std::filesystem;
+using io::formatRoundTrip;
+
+void writeText(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) throw FileError("cannot write '" + path.string() + "'");
+}
+
+std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::string clock(double seconds) {
+  const long s = std::lround(seconds);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%02ld:%02ld", s / 60, s % 60);
+  return buf;
+}
+
+std::string scansCsv(const MissionResult& r) {
+  std::ostringstream o;
+  o << "scan,x,y,yaw,coverage,returns,processed,candidates,u_best,gain,position_cost,traversal_cost,next_x,next_y,"
+       "next_yaw,path_length,t_nbv,t_planning\n";
+  for (const auto& s : r.scans) {
+    o << s.index << ',' << formatRoundTrip(s.pose.x) << ',' << formatRoundTrip(s.pose.y) << ','
+      << formatRoundTrip(s.pose.yaw) << ',' << formatRoundTrip(s.coverage) << ',' << s.returns << ',' << s.processed
+      << ',';
+    if (s.decided) {
+      o << s.candidates << ',' << formatRoundTrip(s.u_best) << ',' << formatRoundTrip(s.gain) << ','
+        << formatRoundTrip(s.position_cost) << ',' << formatRoundTrip(s.traversal_cost) << ','
+        << formatRoundTrip(s.next.x) << ',' << formatRoundTrip(s.next.y) << ',' << formatRoundTrip(s.next.yaw) << ','
+        << formatRoundTrip(s.path_length) << ',' << formatRoundTrip(s.t_nbv_s) << ','
+        << formatRoundTrip(s.t_planning_s) << '\n';
+    } else {
+      o << ",,,,,,,,,,\n";
+    }
+  }
+  return o.str();
+}
+
+std::string pathCsv(const MissionResult& r) {
+  std::ostringstream o;
+  o << "index,x,y,yaw\n";
+  for (std::size_t i = 0; i < r.path.size(); ++i)
+    o << i << ',' << formatRoundTrip(r.path[i].x) << ',' << formatRoundTrip(r.path[i].y) << ','
+      << formatRoundTrip(r.path[i].yaw) << '\n';
+  return o.str();
+}
+
+// ASCII PLY polyline: one vertex per path state and one edge per step, so viewers draw the walked
+// path. The path is planar (SE(2) states), so z is 0.
+std::string pathPly(const MissionResult& r) {
+  std::ostringstream o;
+  o << "ply\nformat ascii 1.0\ncomment Vantage walked path (map frame, metres)\nelement vertex " << r.path.size()
+    << "\nproperty double x\nproperty double y\nproperty double z\nelement edge "
+    << (r.path.empty() ? 0 : r.path.size() - 1) << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+  for (const auto& p : r.path) o << formatRoundTrip(p.x) << ' ' << formatRoundTrip(p.y) << " 0\n";
+  for (std::size_t i = 1; i < r.path.size(); ++i) o << i - 1 << ' ' << i << '\n';
+  return o.str();
+}
+
+Aabb pictureBounds(const MissionResult& r) {
+  Aabb b = r.roi;
+  auto grow = [&](double x, double y) {
+    b.min.x() = std::min(b.min.x(), x);
+    b.min.y() = std::min(b.min.y(), y);
+    b.max.x() = std::max(b.max.x(), x);
+    b.max.y() = std::max(b.max.y(), y);
+  };
+  for (const auto& p : r.path) grow(p.x, p.y);
+  for (const auto& c : r.last_candidates) grow(c.pose.x, c.pose.y);
+  return b.inflated(1.5);
+}
+
+std::string topDownSvg(const MissionResult& r) {
+  const Aabb view = pictureBounds(r);
+  io::SvgDocument doc(view, 900);
+  const TerrainLayer& t = r.terrain;
+  if (t.nx > 0 && t.ny > 0 && t.height.size() == static_cast<std::size_t>(t.nx) * static_cast<std::size_t>(t.ny)) {
+    float lo = INFINITY, hi = -INFINITY;
+    for (float h : t.height)
+      if (std::isfinite(h)) lo = std::min(lo, h), hi = std::max(hi, h);
+    io::RgbImage img(t.nx, t.ny, 235);
+    for (int j = 0; j < t.ny; ++j)
+      for (int i = 0; i < t.nx; ++i) {
+        const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(t.nx) + static_cast<std::size_t>(i);
+        const int row = t.ny - 1 - j;  // image row 0 is the top (largest y)
+        if (!std::isfinite(t.height[k])) continue;
+        std::uint8_t cr, cg, cb;
+        io::viridisRgb(hi > lo ? (t.height[k] - lo) / (hi - lo) : 0.5, cr, cg, cb);
+        if (!t.state.empty() && t.state[k] == 2) {  // unsafe: tint red
+          cr = static_cast<std::uint8_t>(std::min(255, cr / 2 + 128));
+          cg = static_cast<std::uint8_t>(cg / 3);
+          cb = static_cast<std::uint8_t>(cb / 3);
+        }
+        img.set(i, row, cr, cg, cb);
+      }
+    doc.image(t.x0, t.y0, t.x0 + t.nx * t.cell, t.y0 + t.ny * t.cell, img, 0.9);
+  }
+  // Object outline: its triangles projected on the ground.
+  for (const auto& tri : r.object.triangles) {
+    std::vector<std::pair<double, double>> pts;
+    for (int c = 0; c < 3; ++c) {
+      const auto& v = r.object.vertices[static_cast<std::size_t>(tri[c])];
+      pts.emplace_back(v.x(), v.y());
+    }
+    doc.polyline(pts, "none", 0.0, true, "#555555");
+  }
+  doc.rect(r.roi.min.x(), r.roi.min.y(), r.roi.max.x(), r.roi.max.y(), "none", "#d62728", 0.05);
+  double u_max = 0.0;
+  for (const auto& c : r.last_candidates) u_max = std::max(u_max, c.utility);
+  for (const auto& c : r.last_candidates) doc.circle(c.pose.x, c.pose.y, 0.12, io::viridis(u_max > 0 ? c.utility / u_max : 0));
+  std::vector<std::pair<double, double>> walked;
+  for (const auto& p : r.path) walked.emplace_back(p.x, p.y);
+  doc.polyline(walked, "#ff7f0e", 0.08);
+  for (const auto& s : r.scans) {
+    doc.circle(s.pose.x, s.pose.y, 0.3, "#ffffff", "#000000", 0.06);
+    doc.text(s.pose.x + 0.35, s.pose.y + 0.35, std::to_string(s.index), 0.6);
+  }
+  doc.caption(10, 22, r.scene + " / " + r.gain + " / " + r.planner + ": elevation (viridis, red = unsafe), object "
+              "(grey), ROI (red box), last candidates (by utility), scans (numbered), path (orange)", 13);
+  return doc.str();
+}
+
+std::string coverageSvg(const MissionResult& r) {
+  io::ChartSeries s{r.gain + " (" + r.planner + ")", "#1f77b4", {}};
+  for (const auto& scan : r.scans)
+    if (std::isfinite(scan.coverage)) s.points.emplace_back(scan.index, 100.0 * scan.coverage);
+  return io::lineChartSvg("Coverage of " + r.scene + " against scans", "scan", "coverage c_p (%)", {s}, 0.0, 100.0);
+}
+
+std::string reportHtml(const MissionResult& r) {
+  std::ostringstream o;
+  o << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Vantage mission: " << io::xmlEscape(r.scene)
+    << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1000px}table{border-collapse:collapse}"
+       "td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}th{background:#f4f4f4}</style></head><body>\n"
+    << "<h1>Active mapping mission: " << io::xmlEscape(r.scene) << "</h1>\n"
+    << "<p>Information gain <b>" << io::xmlEscape(r.gain) << "</b>, planner <b>" << io::xmlEscape(r.planner)
+    << "</b>, seed " << r.seed << ", " << r.threads << " threads; ended by <b>" << io::xmlEscape(r.terminated_by)
+    << "</b>.</p>\n<table><tr><th>c<sub>p</sub> %</th><th>d<sub>t</sub> m</th><th>n<sub>s</sub></th>"
+       "<th>t<sub>all</sub></th><th>t<sub>nbv</sub> s</th><th>rays/candidate</th><th>candidates</th></tr>\n<tr><td>"
+    << fixed(100.0 * r.coverage, 2) << "</td><td>" << fixed(r.distance_m, 2) << "</td><td>" << r.scans.size()
+    << "</td><td>" << clock(r.t_all_s) << "</td><td>" << fixed(r.t_nbv_s, 3) << "</td><td>" << r.rays_per_candidate
+    << "</td><td>" << r.candidates << "</td></tr></table>\n"
+    << "<h2>Coverage against scans</h2>\n<img src=\"coverage.svg\" alt=\"coverage against scan number\">\n"
+    << "<h2>Top-down view</h2>\n<img src=\"topdown.svg\" alt=\"top-down view\" style=\"max-width:100%\">\n"
+    << "<h2>Scans</h2>\n<table><tr><th>scan</th><th>x</th><th>y</th><th>yaw</th><th>c<sub>p</sub> %</th>"
+       "<th>U<sub>best</sub></th><th>G</th><th>P</th><th>T</th><th>path m</th><th>t<sub>nbv</sub> s</th></tr>\n";
+  for (const auto& s : r.scans) {
+    o << "<tr><td>" << s.index << "</td><td>" << fixed(s.pose.x, 2) << "</td><td>" << fixed(s.pose.y, 2) << "</td><td>"
+      << fixed(s.pose.yaw, 2) << "</td><td>" << fixed(100.0 * s.coverage, 2) << "</td>";
+    if (s.decided)
+      o << "<td>" << fixed(s.u_best, 1) << "</td><td>" << fixed(s.gain, 1) << "</td><td>" << fixed(s.position_cost, 2)
+        << "</td><td>" << fixed(s.traversal_cost, 2) << "</td><td>" << fixed(s.path_length, 2) << "</td><td>"
+        << fixed(s.t_nbv_s, 3) << "</td>";
+    else
+      o << "<td colspan=\"6\">—</td>";
+    o << "</tr>\n";
+  }
+  o << "</table>\n<p>Files: <a href=\"metrics.json\">metrics.json</a>, <a href=\"scans.csv\">scans.csv</a>, "
+       "<a href=\"path.csv\">path.csv</a>, <a href=\"path.ply\">path.ply</a>, map.ot, map.bt, cloud.ply.</p>\n"
+       "</body></html>\n";
+  return o.str();
+}
+
+}  // namespace
+
+std::string missionMetricsJson(const MissionResult& r) {
+  nlohmann::ordered_json j;
+  j["scene"] = r.scene;
+  j["gain"] = r.gain;
+  j["planner"] = r.planner;
+  j["seed"] = r.seed;
+  j["threads"] = r.threads;
+  j["coverage"] = r.coverage;
+  j["distance_m"] = r.distance_m;
+  j["scans"] = r.scans.size();
+  j["terminated_by"] = r.terminated_by;
+  j["rays_per_candidate"] = r.rays_per_candidate;
+  j["candidates"] = r.candidates;
+  j["t_all_s"] = r.t_all_s;
+  j["t_compute_s"] = r.t_compute_s;
+  j["t_nbv_s"] = r.t_nbv_s;
+  j["t_planning_s"] = r.t_planning_s;
+  nlohmann::ordered_json curve = nlohmann::ordered_json::array();
+  for (const auto& s : r.scans) curve.push_back(s.coverage);
+  j["coverage_per_scan"] = curve;
+  return j.dump(2) + "\n";
+}
+
+void writeMissionReport(const MissionResult& r, const std::string& dir_name) {
+  const fs::path dir(dir_name);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw FileError("cannot create output directory '" + dir_name + "': " + ec.message());
+  writeText(dir / "metrics.json", missionMetricsJson(r));
+  writeText(dir / "scans.csv", scansCsv(r));
+  writeText(dir / "path.csv", pathCsv(r));
+  writeText(dir / "path.ply", pathPly(r));
+  writeText(dir / "coverage.svg", coverageSvg(r));
+  writeText(dir / "topdown.svg", topDownSvg(r));
+  writeText(dir / "report.html", reportHtml(r));
+}
+
+}  // namespace vantage
