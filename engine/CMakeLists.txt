@@ -24,6 +24,8 @@ target_include_directories(vantage_engine SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 
 
 # --- map building, sweep processing, coverage ---
+target_sources(vantage_engine PRIVATE
+  src/map_builder.cpp)
 
 
 

@@ -22,6 +22,8 @@ add_executable(vantage_tests
 
 
 # --- map building, sweep processing, coverage, point clouds ---
+target_sources(vantage_tests PRIVATE
+  engine/test_map_builder.cpp)
 
 
 

@@ -1,0 +1,222 @@
+// Fast sweep insertion against OctoMap's own insertPointCloud: same keys, same log-odds bit for
+// bit, same tree structure and the same .ot bytes, on synthetic sweeps (box room, plane, spheres)
+// with and without an ROI, on successive sweeps into one map, and with lazy evaluation.
+#include <catch2/catch.hpp>
+
+#include <octomap/OcTree.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <sstream>
+
+#include "support/synthetic_sweep.hpp"
+#include "test_util.hpp"
+#include "vantage/engine/map_builder.hpp"
+#include "vantage/kernels/error.hpp"
+
+using vantage::InsertOptions;
+using vantage::OccupancyMap;
+using vantage::Sweep;
+using vantage::test::SyntheticWorld;
+
+namespace {
+
+octomap::Pointcloud toOctomap(const vantage::PointCloud& pts) {
+  octomap::Pointcloud pc;
+  for (const auto& p : pts) pc.push_back(p.x(), p.y(), p.z());
+  return pc;
+}
+
+octomap::point3d toPoint(const Eigen::Vector3d& p) {
+  return {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
+}
+
+std::string otBytes(const OccupancyMap& m) {
+  std::stringstream s;
+  m.tree().write(s);
+  return s.str();
+}
+
+/// Every node (inner and leaf) in the same depth-first order with the same key, depth and log-odds
+/// bits, the same node count, and the same .ot file.
+void requireSameTree(const OccupancyMap& a, const OccupancyMap& b) {
+  REQUIRE(a.tree().size() == b.tree().size());
+  auto ia = a.tree().begin_tree(), ib = b.tree().begin_tree();
+  const auto ea = a.tree().end_tree(), eb = b.tree().end_tree();
+  std::size_t nodes = 0, mismatches = 0;
+  for (; ia != ea && ib != eb; ++ia, ++ib, ++nodes) {
+    const float la = ia->getLogOdds(), lb = ib->getLogOdds();
+    if (!(ia.getKey() == ib.getKey()) || ia.getDepth() != ib.getDepth() || std::memcmp(&la, &lb, sizeof la) != 0 ||
+        ia.isLeaf() != ib.isLeaf())
+      ++mismatches;
+  }
+  CHECK(ia == ea);
+  CHECK(ib == eb);
+  CHECK(mismatches == 0);
+  CHECK(nodes == a.tree().size());
+  CHECK(otBytes(a) == otBytes(b));
+}
+
+struct Counts {
+  std::size_t free = 0, occupied = 0;
+};
+Counts leafCounts(const OccupancyMap& m) {
+  Counts c;
+  for (auto it = m.tree().begin_leafs(); it != m.tree().end_leafs(); ++it)
+    (m.tree().isNodeOccupied(*it) ? c.occupied : c.free)++;
+  return c;
+}
+
+void insertBoth(OccupancyMap& fast, OccupancyMap& ref, const Sweep& s, InsertOptions o) {
+  vantage::insertSweep(fast, s, o);
+  ref.tree().insertPointCloud(toOctomap(s.points), toPoint(s.origin), o.max_range, o.lazy_eval, false);
+}
+
+SyntheticWorld roomWithSpheres() {
+  SyntheticWorld w;
+  w.spheres = {{{2.0, 1.5, 1.0}, 0.8}, {{-2.5, -1.0, 0.6}, 0.5}, {{4.0, -2.0, 2.2}, 0.4}};
+  return w;
+}
+
+}  // namespace
+
+TEST_CASE("fast insertion equals OctoMap's insertPointCloud in a box room, any thread count", "[property]") {
+  const Sweep s = vantage::test::syntheticSweep(roomWithSpheres(), {0.31, 0.17, 0.7}, 360, 5, 40.0, 0.03, 7);
+  REQUIRE(s.points.size() > 20000);
+  for (const int threads : {1, 2}) {
+    OccupancyMap fast(0.05), ref(0.05);
+    InsertOptions o;
+    o.threads = threads;
+    insertBoth(fast, ref, s, o);
+    const Counts c = leafCounts(fast);
+    CHECK(c.occupied > 1000);
+    CHECK(c.free > 10000);
+    requireSameTree(fast, ref);
+  }
+}
+
+TEST_CASE("fast insertion equals OctoMap's with an ROI bounding box and a max range", "[property]") {
+  const Sweep s = vantage::test::syntheticSweep(roomWithSpheres(), {0.02, -0.4, 0.7}, 360, 3, 40.0, 0.02, 3);
+  struct Case {
+    bool roi;
+    double max_range;
+  };
+  for (const Case k : {Case{true, -1.0}, Case{false, 4.0}, Case{true, 5.0}}) {
+    OccupancyMap fast(0.05), ref(0.05);
+    if (k.roi) {
+      // a box around the first sphere plus part of the floor; the sensor is outside it
+      const vantage::Aabb roi{{0.5, 0.0, -0.2}, {4.5, 3.5, 2.5}};
+      fast.setRoi(roi);
+      ref.setRoi(roi);
+    }
+    InsertOptions o;
+    o.max_range = k.max_range;
+    o.threads = 2;
+    insertBoth(fast, ref, s, o);
+    CHECK(leafCounts(fast).occupied > 100);
+    requireSameTree(fast, ref);
+  }
+}
+
+TEST_CASE("successive sweeps into one map expand and prune exactly as OctoMap does", "[property]") {
+  SyntheticWorld w = roomWithSpheres();
+  w.has_room = false;
+  w.has_ground = true;  // an open plane: long free rays, much pruning at a coarse resolution
+  w.max_range = 12.0;
+  for (const double res : {0.05, 0.2}) {
+    OccupancyMap fast(res), ref(res);
+    const Eigen::Vector3d origins[] = {{0.0, 0.0, 0.7}, {1.3, -0.8, 0.7}, {-0.7, 2.1, 0.9}, {0.0, 0.0, 0.7}};
+    unsigned seed = 11;
+    for (const auto& o : origins) {
+      const Sweep s = vantage::test::syntheticSweep(w, o, 240, 3, 30.0, 0.03, seed++);
+      insertBoth(fast, ref, s, {});
+    }
+    requireSameTree(fast, ref);
+  }
+}
+
+TEST_CASE("lazy evaluation matches OctoMap's lazy insertPointCloud, before and after updateInnerOccupancy",
+          "[property]") {
+  const Sweep a = vantage::test::syntheticSweep(roomWithSpheres(), {0.3, 0.2, 0.7}, 180, 2, 20.0, 0.03, 5);
+  const Sweep b = vantage::test::syntheticSweep(roomWithSpheres(), {-1.1, 0.9, 0.7}, 180, 2, 20.0, 0.03, 6);
+  OccupancyMap fast(0.1), ref(0.1);
+  InsertOptions o;
+  o.lazy_eval = true;
+  insertBoth(fast, ref, a, o);
+  insertBoth(fast, ref, b, o);
+  requireSameTree(fast, ref);
+  fast.tree().updateInnerOccupancy();
+  ref.tree().updateInnerOccupancy();
+  requireSameTree(fast, ref);
+}
+
+TEST_CASE("void rays leave the map alone by default and clear free space when enabled", "[unit]") {
+  SyntheticWorld w;
+  w.has_room = false;
+  w.has_ground = true;
+  w.max_range = 30.0;
+  const Sweep s = vantage::test::syntheticSweep(w, {0.0, 0.0, 0.7}, 180, 1, 0.0, 0.0, 1);
+  REQUIRE(!s.void_directions.empty());
+
+  OccupancyMap plain(0.1), ref(0.1);
+  insertBoth(plain, ref, s, {});
+  requireSameTree(plain, ref);
+
+  // Reference for clearing: OctoMap's own sets (occupied wins), void rays as free-only rays of the
+  // configured length, applied key by key with updateNode.
+  for (const bool roi : {false, true}) {
+    OccupancyMap fast(0.1), brute(0.1);
+    const vantage::Aabb box{{-3.0, -3.0, -0.5}, {3.0, 3.0, 2.5}};
+    if (roi) {
+      fast.setRoi(box);
+      brute.setRoi(box);
+    }
+    InsertOptions o;
+    o.clear_void_rays = true;
+    o.void_ray_range = 4.0;
+    vantage::insertSweep(fast, s, o);
+
+    octomap::OcTree& t = brute.tree();
+    octomap::KeySet free_cells, occupied_cells;
+    t.computeUpdate(toOctomap(s.points), toPoint(s.origin), free_cells, occupied_cells, -1.0);
+    octomap::KeyRay ray;
+    for (const auto& d : s.void_directions) {
+      const octomap::point3d end = toPoint(s.origin) + octomap::point3d(d.x(), d.y(), d.z()) * 4.0f;
+      REQUIRE(t.computeRayKeys(toPoint(s.origin), end, ray));
+      for (const auto& k : ray)
+        if (!roi || t.inBBX(k)) free_cells.insert(k);
+    }
+    for (const auto& k : occupied_cells) free_cells.erase(k);
+    for (const auto& k : free_cells) t.updateNode(k, false);
+    for (const auto& k : occupied_cells) t.updateNode(k, true);
+    requireSameTree(fast, brute);
+    // 2 m along an upward (void) beam: cleared when enabled (inside the ROI), unknown in the plain map
+    const Eigen::Vector3d up = s.origin + 2.0 * s.void_directions.back().cast<double>();
+    CHECK(fast.probability(up) < 0.5);
+    CHECK_FALSE(plain.isKnown(up));
+  }
+}
+
+TEST_CASE("degenerate sweeps: empty, a point at the origin, bad input", "[unit]") {
+  OccupancyMap map(0.05);
+  Sweep s;
+  vantage::insertSweep(map, s, {});
+  CHECK(map.empty());
+  s.points.push_back({0.01f, 0.01f, 0.01f});  // the sensor's own cell: occupied, no free cells
+  OccupancyMap ref(0.05);
+  insertBoth(map, ref, s, {});
+  requireSameTree(map, ref);
+  CHECK(map.leafCount() == 1);
+
+  Sweep bad;
+  bad.origin = {std::nan(""), 0.0, 0.0};
+  CHECK_THROWS_AS(vantage::insertSweep(map, bad, {}), vantage::InputError);
+  bad.origin = {0.0, 0.0, 0.0};
+  bad.points.push_back({std::numeric_limits<float>::infinity(), 0.0f, 0.0f});
+  CHECK_THROWS_AS(vantage::insertSweep(map, bad, {}), vantage::InputError);
+  InsertOptions o;
+  o.clear_void_rays = true;
+  o.void_ray_range = -1.0;
+  CHECK_THROWS_AS(vantage::insertSweep(map, s, o), vantage::InputError);
+}
