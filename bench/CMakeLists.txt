@@ -7,3 +7,10 @@ endif()
 add_executable(bench_kernels bench_kernels.cpp)
 target_link_libraries(bench_kernels PRIVATE vantage::vantage benchmark::benchmark)
 vantage_set_warnings(bench_kernels)
+
+# --- map building ---
+add_executable(bench_mapping bench_mapping.cpp)
+target_link_libraries(bench_mapping PRIVATE vantage::vantage benchmark::benchmark)
+target_include_directories(bench_mapping PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(bench_mapping PRIVATE VANTAGE_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+vantage_set_warnings(bench_mapping)

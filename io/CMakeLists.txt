@@ -7,3 +7,7 @@ vantage_add_layer(io
     vantage::kernels)
 
 # Further sources are added per area with target_sources(vantage_io PRIVATE ...) below.
+
+# --- point clouds ---
+target_sources(vantage_io PRIVATE src/point_cloud_io.cpp)
+target_link_libraries(vantage_io PRIVATE BZip2::BZip2)

@@ -1,0 +1,135 @@
+// Map insertion: Vantage's insertSweep against OctoMap's own OcTree::insertPointCloud, in the same
+// binary and run, on a single VLP-16 revolution (16 x 1800 = 28 800 rays) in a synthetic yard and on
+// the two real scans of tests/data. Before timing, each case checks that both trees are identical
+// (node count and the .ot bytes).
+#include <benchmark/benchmark.h>
+
+#include <octomap/OcTree.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "support/synthetic_sweep.hpp"
+#include "vantage/engine/map_builder.hpp"
+#include "vantage/io/point_cloud_io.hpp"
+
+namespace {
+
+struct Case {
+  vantage::Sweep sweep;
+  double resolution = 0.05;
+};
+
+/// A yard: ground, a 60 m x 40 m x 8 m enclosure, a few round obstacles; one revolution from 0.7 m.
+Case yardRevolution() {
+  vantage::test::SyntheticWorld w;
+  w.has_ground = true;
+  w.room = {{-25.0, -15.0, -1.0}, {35.0, 25.0, 8.0}};
+  w.spheres = {{{4.0, 2.0, 1.0}, 1.0}, {{-6.0, 5.0, 0.5}, 1.5}, {{10.0, -6.0, 2.0}, 2.0}, {{-3.0, -4.0, 0.3}, 0.6}};
+  Case c;
+  c.sweep = vantage::test::syntheticSweep(w, {0.2, 0.1, 0.7}, 1800, 1, 0.0, 0.03, 42);
+  return c;
+}
+
+Case realScan(const std::string& file, const Eigen::Vector3d& origin) {
+  Case c;
+  c.sweep.origin = origin;
+  c.sweep.points = vantage::io::readPointCloud(std::string(VANTAGE_BENCH_DATA_DIR) + "/" + file);
+  return c;
+}
+
+const Case& getCase(int id) {
+  static std::map<int, Case> cases;
+  auto it = cases.find(id);
+  if (it != cases.end()) return it->second;
+  switch (id) {
+    case 0: return cases[0] = yardRevolution();
+    case 1: return cases[1] = realScan("lidar_octomap_scan/scan.dat.bz2", {0.0, 0.0, 0.0});
+    default: return cases[2] = realScan("lidar_hdl32/251370668.pcd", {0.0, 0.0, 0.0});
+  }
+}
+
+const char* caseName(int id) { return id == 0 ? "yard_28800" : id == 1 ? "octomap_scan" : "hdl32"; }
+
+octomap::Pointcloud toOctomap(const vantage::PointCloud& pts) {
+  octomap::Pointcloud pc;
+  pc.reserve(pts.size());
+  for (const auto& p : pts) pc.push_back(p.x(), p.y(), p.z());
+  return pc;
+}
+
+octomap::point3d originOf(const vantage::Sweep& s) {
+  return {static_cast<float>(s.origin.x()), static_cast<float>(s.origin.y()), static_cast<float>(s.origin.z())};
+}
+
+std::string otBytes(const vantage::OccupancyMap& m) {
+  std::stringstream s;
+  m.tree().write(s);
+  return s.str();
+}
+
+/// Result check before timing: the fast tree is OctoMap's tree, byte for byte.
+void checkIdentical(int id) {
+  static std::map<int, bool> done;
+  if (done[id]) return;
+  const Case& c = getCase(id);
+  vantage::OccupancyMap fast(c.resolution), ref(c.resolution);
+  vantage::insertSweep(fast, c.sweep, {});
+  ref.tree().insertPointCloud(toOctomap(c.sweep.points), originOf(c.sweep));
+  if (fast.tree().size() != ref.tree().size() || otBytes(fast) != otBytes(ref)) {
+    std::fprintf(stderr, "result check failed for %s: trees differ\n", caseName(id));
+    std::abort();
+  }
+  done[id] = true;
+}
+
+void BM_OctoMap_InsertPointCloud(benchmark::State& state) {
+  const int id = static_cast<int>(state.range(0));
+  checkIdentical(id);
+  const Case& c = getCase(id);
+  const octomap::Pointcloud pc = toOctomap(c.sweep.points);
+  for (auto _ : state) {
+    auto* tree = new octomap::OcTree(c.resolution);
+    tree->insertPointCloud(pc, originOf(c.sweep));
+    benchmark::DoNotOptimize(tree->size());
+    state.PauseTiming();
+    delete tree;  // freeing millions of nodes is not part of the insertion
+    state.ResumeTiming();
+  }
+  state.SetLabel(caseName(id));
+  state.counters["rays/s"] = benchmark::Counter(static_cast<double>(c.sweep.points.size()) * state.iterations(),
+                                                benchmark::Counter::kIsRate);
+}
+
+void BM_Vantage_InsertSweep(benchmark::State& state) {
+  const int id = static_cast<int>(state.range(0));
+  checkIdentical(id);
+  const Case& c = getCase(id);
+  vantage::InsertOptions o;
+  o.threads = static_cast<int>(state.range(1));
+  for (auto _ : state) {
+    auto* map = new vantage::OccupancyMap(c.resolution);
+    vantage::insertSweep(*map, c.sweep, o);
+    benchmark::DoNotOptimize(map->tree().size());
+    state.PauseTiming();
+    delete map;
+    state.ResumeTiming();
+  }
+  state.SetLabel(caseName(id));
+  state.counters["rays/s"] = benchmark::Counter(static_cast<double>(c.sweep.points.size()) * state.iterations(),
+                                                benchmark::Counter::kIsRate);
+}
+
+BENCHMARK(BM_OctoMap_InsertPointCloud)->ArgName("scan")->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Vantage_InsertSweep)
+    ->ArgNames({"scan", "threads"})
+    ->ArgsProduct({{0, 1, 2}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,153 @@
+// Point cloud files: the real fixtures at their stated sizes, every format round-trip, and one-line
+// errors for corrupt, truncated, empty and wrong-format files.
+#include <catch2/catch.hpp>
+
+#include <bzlib.h>
+
+#include <cstring>
+
+#include "test_util.hpp"
+#include "vantage/io/point_cloud_io.hpp"
+#include "vantage/kernels/error.hpp"
+
+using vantage::PointCloud;
+using vantage::io::readPointCloud;
+using vantage::test::dataDir;
+using vantage::test::scratchDir;
+using vantage::test::writeFile;
+
+namespace {
+
+std::string bzip(const std::string& raw) {
+  std::vector<char> out(raw.size() + raw.size() / 100 + 1000);
+  auto len = static_cast<unsigned>(out.size());
+  REQUIRE(BZ2_bzBuffToBuffCompress(out.data(), &len, const_cast<char*>(raw.data()), static_cast<unsigned>(raw.size()),
+                                   9, 0, 0) == BZ_OK);
+  return std::string(out.data(), len);
+}
+
+std::string binaryFloats(const std::vector<float>& v) {
+  std::string s(v.size() * 4, '\0');
+  std::memcpy(s.data(), v.data(), s.size());
+  return s;
+}
+
+/// The error message of reading path; empty when it did not throw InputError.
+std::string inputError(const std::filesystem::path& path) {
+  try {
+    (void)readPointCloud(path.string());
+  } catch (const vantage::InputError& e) {
+    return e.what();
+  }
+  return {};
+}
+
+}  // namespace
+
+TEST_CASE("OctoMap's real scan.dat.bz2 loads with all 88 206 points", "[integration]") {
+  const PointCloud c = readPointCloud((dataDir() / "lidar_octomap_scan" / "scan.dat.bz2").string());
+  REQUIRE(c.size() == 88206);  // PROVENANCE.txt
+  CHECK(c.front().x() == Approx(-0.0434742f));
+  CHECK(c.front().y() == Approx(-4.82982f));
+  float zmax = -1e9f;
+  for (const auto& p : c) zmax = std::max(zmax, p.z());
+  CHECK(zmax == Approx(10.11).margin(0.01));
+}
+
+TEST_CASE("the real HDL-32 binary PCD loads without its zero-range points", "[integration]") {
+  const PointCloud c = readPointCloud((dataDir() / "lidar_hdl32" / "251370668.pcd").string());
+  CHECK(c.size() == 64056);  // 69 088 records, 5 032 of them at range 0
+  double rmax = 0;
+  for (const auto& p : c) {
+    CHECK(p.norm() > 0.0f);
+    rmax = std::max(rmax, static_cast<double>(p.norm()));
+  }
+  CHECK(rmax == Approx(77.6).margin(0.1));
+}
+
+TEST_CASE("PCD ASCII with extra fields and COUNT, PLY ASCII and binary, text round-trip", "[unit]") {
+  const auto dir = scratchDir("pcio-formats");
+  // x y z at non-leading offsets, a 3-wide normal field, a double field, NaN and a zero point dropped
+  writeFile(dir / "a.pcd",
+            "# .PCD v0.7\nVERSION 0.7\nFIELDS intensity x y z normal\nSIZE 4 4 4 8 4\nTYPE U F F F F\nCOUNT 1 1 1 1 3\n"
+            "WIDTH 4\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\nDATA ascii\n"
+            "7 1 2 3 0 0 1\n8 nan 2 3 0 0 1\n9 0 0 0 0 0 1\n10 -4.5 5 6.25 0 1 0\n");
+  PointCloud a = readPointCloud((dir / "a.pcd").string());
+  REQUIRE(a.size() == 2);
+  CHECK(a[1] == Eigen::Vector3f(-4.5f, 5.0f, 6.25f));
+
+  // binary PCD with double x y z and a uint8 field between them
+  std::string bin = "VERSION 0.7\nFIELDS x ring y z\nSIZE 8 1 8 8\nTYPE F U F F\nCOUNT 1 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\n";
+  for (const double v : {1.5, 2.5}) {
+    double xyz[3] = {v, -v, 2 * v};
+    bin.append(reinterpret_cast<const char*>(&xyz[0]), 8);
+    bin.push_back('\x05');
+    bin.append(reinterpret_cast<const char*>(&xyz[1]), 16);
+  }
+  writeFile(dir / "b.pcd", bin);
+  PointCloud b = readPointCloud((dir / "b.pcd").string());
+  REQUIRE(b.size() == 2);
+  CHECK(b[1] == Eigen::Vector3f(2.5f, -2.5f, 5.0f));
+
+  writeFile(dir / "c.ply",
+            "ply\nformat ascii 1.0\ncomment x\nelement vertex 3\nproperty double x\nproperty uchar red\nproperty double y\n"
+            "property double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+            "1 255 2 3\n4 0 5 6\n0 0 0 0\n3 0 1 2\n");
+  PointCloud c = readPointCloud((dir / "c.ply").string());
+  REQUIRE(c.size() == 2);
+  CHECK(c[1] == Eigen::Vector3f(4, 5, 6));
+
+  PointCloud cloud = {{1.25f, -2.0f, 3.0f}, {0.1f, 0.2f, 0.3f}, {-7.0f, 8.5f, 1e-3f}};
+  vantage::io::writePly((dir / "d.ply").string(), cloud);
+  CHECK(readPointCloud((dir / "d.ply").string()) == cloud);
+
+  writeFile(dir / "e.txt", "NODE 0 0 0 0 0 0\n1 2 3\n# comment\n\n4.5 5 6 99\r\n");
+  CHECK(readPointCloud((dir / "e.txt").string()) == PointCloud{{1, 2, 3}, {4.5f, 5, 6}});
+  writeFile(dir / "e.txt.bz2", bzip("1 2 3\n4 5 6\n"));
+  CHECK(readPointCloud((dir / "e.txt.bz2").string()).size() == 2);
+  writeFile(dir / "d.ply.bz2", bzip(vantage::test::readFile(dir / "d.ply")));
+  CHECK(readPointCloud((dir / "d.ply.bz2").string()) == cloud);
+}
+
+TEST_CASE("corrupt, truncated, empty and wrong-format point clouds give one-line errors", "[unit]") {
+  const auto dir = scratchDir("pcio-bad");
+  CHECK_THROWS_AS(readPointCloud((dir / "missing.pcd").string()), vantage::FileError);
+
+  const std::string pcd_head = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA binary\n";
+  const std::string ply_head = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  const std::string nine = binaryFloats({1, 2, 3, 4, 5, 6, 7, 8, 9});
+  const std::string real = vantage::test::readFile(dataDir() / "lidar_octomap_scan" / "scan.dat.bz2");
+  const struct {
+    const char* name;
+    std::string content;
+    const char* expect;
+  } cases[] = {
+      {"empty.pcd", "", "is empty"},
+      {"blank.txt", "\n\n# nothing\n", "is empty"},
+      {"trunc.pcd", pcd_head + nine.substr(0, 20), "truncated binary PCD"},
+      {"trunc-ascii.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA ascii\n1 2 3\n", "truncated ASCII PCD"},
+      {"noheader.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4", "no DATA line"},
+      {"noz.pcd", "VERSION 0.7\nFIELDS x y i\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n", "lack x, y or z"},
+      {"mismatch.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n", "different lengths"},
+      {"compressed.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA binary_compressed\n", "not supported"},
+      {"trunc.ply", ply_head + nine.substr(0, 30), "truncated binary PLY"},
+      {"bigend.ply", "ply\nformat binary_big_endian 1.0\nelement vertex 1\nproperty float x\nend_header\n", "not supported"},
+      {"nohead.ply", "ply\nformat ascii 1.0\nelement vertex 1\n", "no end_header"},
+      {"noverts.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n", "no vertices"},
+      {"zeros.ply", ply_head + binaryFloats({0, 0, 0, 0, 0, 0, 0, 0, 0}), "no valid points"},
+      {"words.txt", "hello world again\n", "not 'x y z'"},
+      {"short.txt", "1 2\n", "fewer than three"},
+      {"binary.dat", std::string("\x7f" "ELF\0\0\x01\x02", 8), "unknown format"},
+      {"notbz.txt.bz2", "1 2 3\n", "not bzip2"},
+      {"trunc.dat.bz2", real.substr(0, real.size() / 2), "corrupt or truncated bzip2"},
+      {"garbled.dat.bz2", std::string("BZh91AY&SY") + std::string(200, 'x'), "corrupt or truncated bzip2"},
+  };
+  for (const auto& k : cases) {
+    INFO(k.name);
+    writeFile(dir / k.name, k.content);
+    const std::string msg = inputError(dir / k.name);
+    CHECK_THAT(msg, Catch::Contains(k.expect));
+    CHECK_THAT(msg, Catch::Contains(k.name));
+    CHECK(msg.find('\n') == std::string::npos);
+  }
+}
