@@ -215,8 +215,18 @@ void collectVoidRay(const octomap::OcTree& tree, const point3d& origin, const po
     if (!bbx || tree.inBBX(k)) w.free_keys.insert(k);
 }
 
-/// Applies Morton-sorted updates (code << 1 | occupied) to the subtree under node, mirroring
-/// OccupancyOcTreeBase::updateNode / updateNodeRecurs. Returns whether anything under node changed.
+/// Access to the node count and size flag of an OcTree, which OctoMap keeps protected: a pointer to
+/// a protected member formed inside a derived class may be applied to any object of the base.
+struct TreeCounters : octomap::OcTree {
+  static std::size_t& size(octomap::OcTree& t) { return t.*(&TreeCounters::tree_size); }
+  static bool& sizeChanged(octomap::OcTree& t) { return t.*(&TreeCounters::size_changed); }
+};
+
+/// Applies Morton-sorted updates (code << 1 | occupied) to the subtree under a node, mirroring
+/// OccupancyOcTreeBase::updateNode / updateNodeRecurs. Disjoint subtrees are updated in parallel.
+/// Node creation, expansion and pruning go through a per-worker scratch OcTree: OctoMap's node
+/// functions only touch the tree's node counter, so each worker counts into its own and the sum is
+/// added to the real tree once (its counter is not atomic).
 class BatchUpdater {
  public:
   BatchUpdater(octomap::OcTree& tree, bool lazy)
@@ -225,8 +235,10 @@ class BatchUpdater {
         hit_(tree.getProbHitLog()),
         miss_(tree.getProbMissLog()),
         clamp_min_(tree.getClampingThresMinLog()),
-        clamp_max_(tree.getClampingThresMaxLog()) {}
+        clamp_max_(tree.getClampingThresMaxLog()),
+        scratch_([&tree] { return octomap::OcTree(tree.getResolution()); }) {}
 
+  /// Returns whether anything under node changed.
   bool apply(OcTreeNode* node, bool just_created, unsigned depth, std::uint64_t* b, std::uint64_t* e) {
     if (depth == kTreeDepth) {  // one key per leaf: the sets are disjoint and deduplicated
       const float update = (*b & 1) ? hit_ : miss_;
@@ -234,35 +246,60 @@ class BatchUpdater {
       tree_.updateNodeLogOdds(node, update);
       return true;
     }
-    if (!just_created && !tree_.nodeHasChildren(node)) {
+    octomap::OcTree& ops = scratch_.local();
+    if (!just_created && !ops.nodeHasChildren(node)) {
       // A pruned leaf: search() would return it for every key below, so OctoMap's early abort
       // compares against its value; the keys that survive expand it (and every level below).
       const float value = node->getLogOdds();
       e = std::remove_if(b, e, [&](std::uint64_t c) { return aborts(value, (c & 1) ? hit_ : miss_); });
       if (b == e) return false;
-      tree_.expandNode(node);
+      ops.expandNode(node);
     }
     const unsigned shift = 3 * (kTreeDepth - 1 - depth) + 1;
-    bool touched = false;
-    for (std::uint64_t* gb = b; gb != e;) {
+    struct Group {
+      std::uint64_t *b, *e;
+      OcTreeNode* child;
+      bool created;
+    };
+    std::array<Group, 8> groups;
+    std::size_t n = 0;
+    for (std::uint64_t* gb = b; gb != e; ++n) {
       const unsigned child = static_cast<unsigned>((*gb >> shift) & 7);
       std::uint64_t* ge = gb + 1;
       while (ge != e && ((*ge >> shift) & 7) == child) ++ge;
-      bool created = false;
-      if (!tree_.nodeChildExists(node, child)) {
-        tree_.createNodeChild(node, child);
-        created = true;
-      }
-      touched = apply(tree_.getNodeChild(node, child), created, depth + 1, gb, ge) || touched;
+      const bool created = !ops.nodeChildExists(node, child);
+      if (created) ops.createNodeChild(node, child);
+      groups[n] = {gb, ge, ops.getNodeChild(node, child), created};
       gb = ge;
     }
-    if (touched && !lazy_) {
-      if (!tree_.pruneNode(node)) node->updateOccupancyChildren();
+    std::array<char, 8> touched{};
+    if (n > 1 && e - b >= kParallelKeys) {  // big enough to be worth a task per child
+      tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+        const Group& g = groups[i];
+        touched[i] = apply(g.child, g.created, depth + 1, g.b, g.e);
+      });
+    } else {
+      for (std::size_t i = 0; i < n; ++i) touched[i] = apply(groups[i].child, groups[i].created, depth + 1, groups[i].b, groups[i].e);
     }
-    return touched;
+    const bool any = std::any_of(touched.begin(), touched.begin() + static_cast<std::ptrdiff_t>(n), [](char t) { return t != 0; });
+    if (any && !lazy_) {
+      octomap::OcTree& after = scratch_.local();  // the thread may differ after the parallel loop
+      if (!after.pruneNode(node)) node->updateOccupancyChildren();
+    }
+    return any;
+  }
+
+  /// Adds the workers' node counts to the tree.
+  void commitCounts() {
+    std::size_t delta = 0;  // unsigned wrap-around: deletions count negatively, the sum is exact
+    for (octomap::OcTree& s : scratch_) delta += s.size();
+    TreeCounters::size(tree_) += delta;
+    TreeCounters::sizeChanged(tree_) = true;
   }
 
  private:
+  static constexpr std::ptrdiff_t kParallelKeys = 1 << 14;
+
   [[nodiscard]] bool aborts(float value, float update) const {
     return (update >= 0 && value >= clamp_max_) || (update <= 0 && value <= clamp_min_);
   }
@@ -270,6 +307,7 @@ class BatchUpdater {
   octomap::OcTree& tree_;
   bool lazy_;
   float hit_, miss_, clamp_min_, clamp_max_;
+  tbb::enumerable_thread_specific<octomap::OcTree> scratch_;
 };
 
 }  // namespace
@@ -368,7 +406,8 @@ void insertSweep(OccupancyMap& map, const Sweep& sweep, const InsertOptions& opt
     return;
   }
   BatchUpdater updater(tree, options.lazy_eval);
-  updater.apply(tree.getRoot(), false, 0, first, last);
+  arena.execute([&] { updater.apply(tree.getRoot(), false, 0, first, last); });
+  updater.commitCounts();
 }
 
 }  // namespace vantage
