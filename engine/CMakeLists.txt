@@ -25,7 +25,10 @@ target_include_directories(vantage_engine SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 
 # --- map building, sweep processing, coverage ---
 target_sources(vantage_engine PRIVATE
-  src/map_builder.cpp)
+  src/map_builder.cpp
+  src/sweep_processing.cpp
+  src/coverage.cpp)
+target_link_libraries(vantage_engine PRIVATE nanoflann::nanoflann)
 
 
 

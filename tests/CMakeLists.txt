@@ -24,7 +24,9 @@ add_executable(vantage_tests
 # --- map building, sweep processing, coverage, point clouds ---
 target_sources(vantage_tests PRIVATE
   engine/test_map_builder.cpp
-  io/test_point_cloud_io.cpp)
+  io/test_point_cloud_io.cpp
+  engine/test_sweep_processing.cpp
+  engine/test_coverage.cpp)
 target_link_libraries(vantage_tests PRIVATE BZip2::BZip2)
 
 

@@ -14,8 +14,14 @@ struct SweepProcessingOptions {
   int threads = 0;                ///< <= 0: all hardware threads; results do not depend on it
 };
 
-/// Downsamples then removes outliers. Deterministic: the output order and values depend only on
-/// the input, never on the thread count.
+/// Downsamples then removes outliers.
+/// - Voxel grid (PCL's VoxelGrid rule): voxel = floor(p / leaf) per axis; each occupied voxel gives
+///   the centroid of its points (summed in double in input order, stored as float).
+/// - Radius outlier removal (PCL's RadiusOutlierRemoval rule): a point is kept when at least
+///   outlier_min_neighbours *other* points lie within outlier_radius (distance <= radius).
+/// Output order: voxels sorted by (z, y, x) cell index (input order when downsampling is off);
+/// outlier removal keeps that order. Deterministic: order and values depend only on the input, never
+/// on the thread count. Throws vantage::InputError for non-finite points or options.
 /// \note Threading guarantees: reentrant; uses its own TBB arena.
 [[nodiscard]] PointCloud processSweep(const PointCloud& points, const SweepProcessingOptions& options = {});
 
