@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   // world (scene, scan)
 
   // mapping (map, coverage)
+  commands.push_back(addMapCommand(app));
 
   // mission (simulate, experiments)
 

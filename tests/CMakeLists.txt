@@ -26,7 +26,8 @@ target_sources(vantage_tests PRIVATE
   engine/test_map_builder.cpp
   io/test_point_cloud_io.cpp
   engine/test_sweep_processing.cpp
-  engine/test_coverage.cpp)
+  engine/test_coverage.cpp
+  cli/test_cli_map.cpp)
 target_link_libraries(vantage_tests PRIVATE BZip2::BZip2)
 
 

@@ -13,6 +13,7 @@
 #include "support/synthetic_sweep.hpp"
 #include "test_util.hpp"
 #include "vantage/engine/map_builder.hpp"
+#include "vantage/io/point_cloud_io.hpp"
 #include "vantage/kernels/error.hpp"
 
 using vantage::InsertOptions;
@@ -219,4 +220,26 @@ TEST_CASE("degenerate sweeps: empty, a point at the origin, bad input", "[unit]"
   o.clear_void_rays = true;
   o.void_ray_range = -1.0;
   CHECK_THROWS_AS(vantage::insertSweep(map, s, o), vantage::InputError);
+}
+
+TEST_CASE("fast insertion equals OctoMap's on the two real scans, with and without an ROI", "[integration]") {
+  const std::string files[] = {"lidar_octomap_scan/scan.dat.bz2", "lidar_hdl32/251370668.pcd"};
+  for (const auto& f : files) {
+    INFO(f);
+    Sweep s;
+    s.points = vantage::io::readPointCloud((vantage::test::dataDir() / f).string());
+    for (const bool roi : {false, true}) {
+      OccupancyMap fast(0.2), ref(0.2);
+      if (roi) {
+        const vantage::Aabb box{{-2.0, -6.0, -1.5}, {8.0, 4.0, 3.0}};
+        fast.setRoi(box);
+        ref.setRoi(box);
+      }
+      InsertOptions o;
+      o.threads = 2;
+      insertBoth(fast, ref, s, o);
+      CHECK(leafCounts(fast).occupied > 1000);
+      requireSameTree(fast, ref);
+    }
+  }
 }
