@@ -23,11 +23,11 @@ struct Case {
   double resolution = 0.05;
 };
 
-/// A yard: ground, a 60 m x 40 m x 8 m enclosure, a few round obstacles; one revolution from 0.7 m.
+/// A yard: ground, a 30 m x 24 m x 7 m enclosure, a few round obstacles; one revolution from 0.7 m.
 Case yardRevolution() {
   vantage::test::SyntheticWorld w;
   w.has_ground = true;
-  w.room = {{-25.0, -15.0, -1.0}, {35.0, 25.0, 8.0}};
+  w.room = {{-12.0, -10.0, -1.0}, {18.0, 14.0, 6.0}};
   w.spheres = {{{4.0, 2.0, 1.0}, 1.0}, {{-6.0, 5.0, 0.5}, 1.5}, {{10.0, -6.0, 2.0}, 2.0}, {{-3.0, -4.0, 0.3}, 0.6}};
   Case c;
   c.sweep = vantage::test::syntheticSweep(w, {0.2, 0.1, 0.7}, 1800, 1, 0.0, 0.03, 42);

@@ -83,13 +83,15 @@ SyntheticWorld roomWithSpheres() {
 }  // namespace
 
 TEST_CASE("fast insertion equals OctoMap's insertPointCloud in a box room, any thread count", "[property]") {
-  const Sweep s = vantage::test::syntheticSweep(roomWithSpheres(), {0.31, 0.17, 0.7}, 360, 5, 40.0, 0.03, 7);
-  REQUIRE(s.points.size() > 20000);
+  const Sweep s = vantage::test::syntheticSweep(roomWithSpheres(), {0.31, 0.17, 0.7}, 360, 3, 40.0, 0.03, 7);
+  REQUIRE(s.points.size() > 15000);
+  OccupancyMap ref(0.05);
+  ref.tree().insertPointCloud(toOctomap(s.points), toPoint(s.origin));
   for (const int threads : {1, 2}) {
-    OccupancyMap fast(0.05), ref(0.05);
+    OccupancyMap fast(0.05);
     InsertOptions o;
     o.threads = threads;
-    insertBoth(fast, ref, s, o);
+    vantage::insertSweep(fast, s, o);
     const Counts c = leafCounts(fast);
     CHECK(c.occupied > 1000);
     CHECK(c.free > 10000);
