@@ -17,9 +17,16 @@ struct InsertOptions {
   int threads = 0;                ///< <= 0: all hardware threads; the resulting tree does not depend on it
 };
 
-/// Inserts sweep.points from sweep.origin into map; bit-identical to
-/// map.tree().insertPointCloud(cloud, origin, max_range, lazy_eval, discretize=false) for the
-/// returns, plus the optional clearing of void rays. Throws vantage::InputError for a non-finite origin.
+/// Inserts sweep.points from sweep.origin into map; bit-identical (keys, log-odds bits, structure,
+/// node count, .ot bytes) to map.tree().insertPointCloud(cloud, origin, max_range, lazy_eval,
+/// discretize=false) for the returns, the ROI acting as OctoMap's bounding-box limit. With
+/// clear_void_rays, each void direction d also frees the cells OctoMap's computeRayKeys gives from the
+/// origin to origin + void_ray_range * d (only those inside the ROI when one is set); occupied wins.
+/// Precondition for bit-identity: no node of the tree passed in is collapsible, as holds for any tree
+/// built by non-lazy insertions (an empty map, or earlier calls of this or of OctoMap's).
+/// With change detection enabled on the tree, keys are applied through OcTree::updateNode one by one.
+/// Throws vantage::InputError for a non-finite origin, point or void direction, a NaN max_range or a
+/// non-positive void_ray_range when clearing.
 /// \note Threading guarantees: modifies map; no other access to map may overlap the call.
 void insertSweep(OccupancyMap& map, const Sweep& sweep, const InsertOptions& options = {});
 
