@@ -18,6 +18,8 @@ add_executable(vantage_tests
 
 
 # --- simulated world: meshes, scenes, LiDAR ---
+target_sources(vantage_tests PRIVATE
+  io/test_mesh_io.cpp)
 
 
 
