@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   // scoring
 
   // world (scene, scan)
+  commands.push_back(addSceneCommand(app));
 
   // mapping (map, coverage)
 

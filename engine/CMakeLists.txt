@@ -20,6 +20,37 @@ target_include_directories(vantage_engine SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 
 
 # --- simulated world: scenes, LiDAR ---
+# The Gazebo models of the fixture scenes (scenes/models/, each with its PROVENANCE and licence) are
+# compiled into the library, so built-in scenes need no files at run time.
+set(_vantage_models
+  embedded_suv_obj ${PROJECT_SOURCE_DIR}/scenes/models/car_suv/suv.obj
+  embedded_house_1_dae ${PROJECT_SOURCE_DIR}/scenes/models/house_1/house_1.dae
+  embedded_water_tower_dae ${PROJECT_SOURCE_DIR}/scenes/models/industrial_water_tower/water_tower.dae)
+set(_names "")
+set(_files "")
+list(LENGTH _vantage_models _len)
+math(EXPR _last "${_len} - 1")
+foreach(_i RANGE 0 ${_last} 2)
+  math(EXPR _j "${_i} + 1")
+  list(GET _vantage_models ${_i} _name)
+  list(GET _vantage_models ${_j} _file)
+  list(APPEND _names ${_name})
+  list(APPEND _files ${_file})
+endforeach()
+string(REPLACE ";" "|" _names "${_names}")  # "|"-separated: a ";" would split the command line
+string(REPLACE ";" "|" _files_arg "${_files}")
+set(_embedded ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_models.cpp)
+add_custom_command(OUTPUT ${_embedded}
+  COMMAND ${CMAKE_COMMAND} "-DOUTPUT=${_embedded}" "-DNAMES=${_names}" "-DFILES=${_files_arg}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${_files} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "Embedding the built-in scenes' meshes"
+  VERBATIM)
+target_sources(vantage_engine PRIVATE
+  src/scene.cpp
+  src/builtin_scenes.cpp
+  src/lidar.cpp
+  ${_embedded})
 
 
 

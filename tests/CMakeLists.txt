@@ -19,7 +19,9 @@ add_executable(vantage_tests
 
 # --- simulated world: meshes, scenes, LiDAR ---
 target_sources(vantage_tests PRIVATE
-  io/test_mesh_io.cpp)
+  io/test_mesh_io.cpp
+  engine/test_scene.cpp
+  engine/test_lidar.cpp)
 
 
 

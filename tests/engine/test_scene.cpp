@@ -1,0 +1,192 @@
+// Scenes: scene-file parsing and its errors, built-in scene sanity, ground heights, export round trip.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <functional>
+
+#include "test_util.hpp"
+#include "vantage/engine/scene.hpp"
+#include "vantage/io/mesh_io.hpp"
+#include "vantage/io/scene_file.hpp"
+#include "vantage/kernels/error.hpp"
+
+using vantage::Scene;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string inputError(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const vantage::InputError& e) {
+    return e.what();
+  }
+  return "<no InputError>";
+}
+
+/// Triangle corners by position (independent of how vertices are shared).
+std::vector<Eigen::Vector3f> corners(const vantage::TriangleMesh& m) {
+  std::vector<Eigen::Vector3f> c;
+  for (const auto& t : m.triangles)
+    for (int k = 0; k < 3; ++k) c.push_back(m.vertices[static_cast<std::size_t>(t[k])]);
+  return c;
+}
+
+fs::path fixtureSceneDir(const std::string& name) {
+  const auto dir = vantage::test::scratchDir(name);
+  fs::copy_file(vantage::test::dataDir() / "car_suv/suv.obj", dir / "suv.obj");
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("a scene file places the SUV fixture as Gazebo does", "[integration]") {
+  const auto dir = fixtureSceneDir("scene_suv");
+  vantage::test::writeFile(dir / "suv.yaml",
+                           "name: my_suv\n"
+                           "object:\n  mesh: suv.obj\n  scale: 0.06          # model.sdf <scale>\n"
+                           "  position: [10, 0, 0.5]\n  rpy: [0, 0, -1.5707963267948966]\n"
+                           "roi_margin: 0.5\nstart: [4, 0, 0]\n");
+  const Scene s = Scene::fromFile((dir / "suv.yaml").string());
+  CHECK(s.name() == "my_suv");
+  const auto b = s.objectBounds();
+  // Yaw -90°: (x, y) -> (y, -x); PROVENANCE bbox x [-1.336, 1.268], y [-2.443, 2.577], z [-0.008, 2.148].
+  CHECK(b.min.x() == Approx(10.0 - 2.443).margin(2e-3));
+  CHECK(b.max.x() == Approx(10.0 + 2.577).margin(2e-3));
+  CHECK(b.min.y() == Approx(-1.268).margin(2e-3));
+  CHECK(b.max.y() == Approx(1.336).margin(2e-3));
+  CHECK(b.min.z() == Approx(0.5 - 0.008).margin(2e-3));
+  CHECK(s.roi().min.x() == Approx(b.min.x() - 0.5));
+  CHECK(s.roi().max.z() == Approx(b.max.z() + 0.5));
+  CHECK(s.groundHeight(4.0, 0.0) == 0.0);  // default ground: plane at 0
+  CHECK(s.startPose().x == 4.0);
+}
+
+TEST_CASE("scene file errors are one line naming the key or file", "[unit]") {
+  const auto dir = fixtureSceneDir("scene_errors");
+  auto check = [&](const std::string& text, const std::string& needle) {
+    vantage::test::writeFile(dir / "s.yaml", text);
+    const std::string what = inputError([&] { (void)vantage::io::readSceneFile((dir / "s.yaml").string()); });
+    INFO(text << " -> " << what);
+    CHECK_THAT(what, Catch::Contains(needle));
+    CHECK_THAT(what, Catch::Contains("s.yaml"));
+    CHECK(what.find('\n') == std::string::npos);
+  };
+  check("", "is empty");
+  check("start: [0, 0, 0]\n", "key 'object' is missing");
+  check("object: {mesh: suv.obj}\n", "key 'start' is missing");
+  check("object: {mesh: nope.obj}\nstart: [0, 0, 0]\n", "object.mesh");
+  check("object: {mesh: suv.obj, scale: big}\nstart: [0, 0, 0]\n", "object.scale");
+  check("object: {mesh: suv.obj, scale: -1}\nstart: [0, 0, 0]\n", "must be positive");
+  check("object: {mesh: suv.obj, position: [1, 2]}\nstart: [0, 0, 0]\n", "object.position");
+  check("object: {mesh: suv.obj}\nstart: [0, 0]\n", "key 'start'");
+  check("object: {mesh: suv.obj}\nstart: [0, 0, .nan]\n", "finite");
+  check("object: {mesh: suv.obj}\nroi_margin: -1\nstart: [0, 0, 0]\n", "roi_margin");
+  check("object: {mesh: suv.obj}\nground: {}\nstart: [0, 0, 0]\n", "ground");
+  check("object: {mesh: suv.obj}\nsurroundings: {mesh: suv.obj}\nstart: [0, 0, 0]\n", "surroundings");
+  check("object: {mesh: suv.obj}\nsurroundings:\n  - {mesh: suv.obj, walkable: maybe}\nstart: [0, 0, 0]\n",
+        "surroundings[0].walkable");
+  check("object: {mesh: suv.obj}\nstart: [0, 0, 0]\ncolour: red\n", "'colour' is not a known key");
+  check("object: {mesh: suv.obj\nstart: [0, 0, 0]\n", "not valid YAML");
+  CHECK_THROWS_AS(vantage::io::readSceneFile((dir / "missing.yaml").string()), vantage::FileError);
+  // A mesh that exists but is broken: the mesh loader's error names the file.
+  vantage::test::writeFile(dir / "bad.obj", "");
+  vantage::test::writeFile(dir / "s.yaml", "object: {mesh: bad.obj}\nstart: [0, 0, 0]\n");
+  CHECK_THAT(inputError([&] { (void)Scene::fromFile((dir / "s.yaml").string()); }), Catch::Contains("bad.obj"));
+  // No ground under the start pose.
+  vantage::test::writeFile(dir / "s.yaml", "object: {mesh: suv.obj, scale: 0.06}\nground: {mesh: suv.obj}\nstart: [500, 0, 0]\n");
+  CHECK_THAT(inputError([&] { (void)Scene::fromFile((dir / "s.yaml").string()); }), Catch::Contains("no ground under"));
+  CHECK_THAT(inputError([] { (void)vantage::loadScene("atlantis"); }), Catch::Contains("helicopter"));
+}
+
+TEST_CASE("built-in scenes have the paper's sizes and a free, flat start", "[integration]") {
+  struct Want {
+    const char* name;
+    Eigen::Vector3d size;
+    double tol;
+  };
+  for (const Want& w : {Want{"car", {4.5, 1.8, 1.5}, 1e-6}, Want{"house", {10.6, 9.1, 5.7}, 1e-5},
+                        Want{"facade", {35.0, 12.7, 4.0}, 1e-5}, Want{"helicopter", {8.0, 3.0, 3.0}, 1e-5},
+                        Want{"suv", {5.020, 2.604, 2.157}, 2e-3}, Want{"house1", {16.49, 12.931, 7.687}, 2e-3},
+                        Want{"water_tower", {6.239, 6.239, 23.33}, 2e-3}}) {
+    INFO(w.name);
+    const Scene s = vantage::builtinScene(w.name);
+    CHECK(s.name() == w.name);
+    const auto size = s.objectBounds().size();
+    for (int i = 0; i < 3; ++i) CHECK(size[i] == Approx(w.size[i]).margin(w.tol));
+    CHECK(s.roi().size().x() == Approx(size.x() + 2.0));  // default margin 1 m
+    // The start pose stands on flat ground outside the object's box, with a robot-sized clearance.
+    const auto st = s.startPose();
+    const double g = s.groundHeight(st.x, st.y);
+    REQUIRE(std::isfinite(g));
+    for (double dx : {-0.45, 0.0, 0.45})
+      for (double dy : {-0.45, 0.0, 0.45}) CHECK(s.groundHeight(st.x + dx, st.y + dy) == Approx(g).margin(1e-6));
+    const auto ob = s.objectBounds().inflated(0.45);
+    CHECK_FALSE((st.x > ob.min.x() && st.x < ob.max.x() && st.y > ob.min.y() && st.y < ob.max.y()));
+    // The walkable ground reaches round the object's box at the start's height (1 m beyond it).
+    const auto r = s.objectBounds().inflated(1.0);
+    for (double x : {r.min.x(), r.max.x()})
+      for (double y : {r.min.y(), r.max.y()}) CHECK(s.groundHeight(x, y) == Approx(g).margin(1e-6));
+  }
+}
+
+TEST_CASE("built-in scenes are deterministic", "[determinism]") {
+  for (const auto& name : vantage::builtinSceneNames()) {
+    INFO(name);
+    const Scene a = vantage::builtinScene(name), b = vantage::builtinScene(name);
+    CHECK(a.object().vertices == b.object().vertices);
+    CHECK(a.object().triangles == b.object().triangles);
+    CHECK(a.environment().vertices == b.environment().vertices);
+    CHECK(a.environment().triangles == b.environment().triangles);
+  }
+}
+
+TEST_CASE("helicopter deck: stairwells and edges are drops, the ramp climbs", "[unit]") {
+  const Scene s = vantage::builtinScene("helicopter");
+  CHECK(s.groundHeight(0.0, -5.0) == Approx(1.2));      // on the deck
+  CHECK(s.groundHeight(-8.5, 5.5) == Approx(0.0));      // in a stairwell opening
+  CHECK(s.groundHeight(8.5, -5.5) == Approx(0.0));
+  CHECK(s.groundHeight(0.0, -9.5) == Approx(0.0));      // off the south (open) edge
+  CHECK(s.groundHeight(-15.0, 0.0) == Approx(0.6));     // half way up the ramp
+  CHECK(s.groundHeight(-15.0, 2.0) == Approx(0.0));     // beside the ramp: the ground
+  const Scene f = vantage::builtinScene("facade");
+  CHECK(f.groundHeight(0.0, -5.0) == Approx(0.0));
+  CHECK(f.groundHeight(0.0, -8.0) == Approx(-0.15));    // below the step
+  CHECK(f.groundHeight(-21.1, 0.0) == Approx(0.12));    // on a kerb
+  CHECK(std::isnan(f.groundHeight(100.0, 0.0)));        // off the terrain, no plane
+}
+
+TEST_CASE("scene export writes a scene file that loads back the same world", "[integration]") {
+  const auto dir = vantage::test::scratchDir("scene_export");
+  for (const std::string name : {"helicopter", "facade"}) {
+    const Scene a = vantage::builtinScene(name);
+    const auto files = vantage::exportScene(a, (dir / (name + ".yaml")).string());
+    CHECK(files.size() == 2 + a.surroundings().size() + (a.terrain() ? 1 : 0));
+    const Scene b = Scene::fromFile((dir / (name + ".yaml")).string());
+    CHECK(b.name() == a.name());
+    CHECK(corners(b.object()) == corners(a.object()));
+    CHECK(corners(b.environment()) == corners(a.environment()));
+    CHECK(b.roi().min == a.roi().min);
+    CHECK(b.startPose().yaw == a.startPose().yaw);
+    CHECK(b.groundHeight(-15.0, 0.0) == a.groundHeight(-15.0, 0.0));
+  }
+}
+
+TEST_CASE("vantage scene info and export", "[integration]") {
+  auto r = vantage::test::runCli("scene info helicopter", "scene-info");
+  CHECK(r.status == 0);
+  CHECK_THAT(r.out, Catch::Contains("\"name\": \"helicopter\""));
+  CHECK_THAT(r.out, Catch::Contains("\"roi\""));
+  CHECK_THAT(r.out, Catch::Contains("\"object\": 100"));
+  const auto dir = vantage::test::scratchDir("scene_cli");
+  r = vantage::test::runCli("scene export suv --out " + (dir / "suv.yaml").string(), "scene-export");
+  CHECK(r.status == 0);
+  CHECK(fs::exists(dir / "suv_object.ply"));
+  r = vantage::test::runCli("scene info " + (dir / "suv.yaml").string(), "scene-info-file");
+  CHECK(r.status == 0);
+  CHECK_THAT(r.out, Catch::Contains("\"object\": 1514"));
+  CHECK_THAT(r.out, Catch::Contains("CC-BY-3.0"));
+  r = vantage::test::runCli("scene info nowhere", "scene-info-bad");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::StartsWith("vantage: error: unknown scene 'nowhere'"));
+}
