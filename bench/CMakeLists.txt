@@ -7,3 +7,8 @@ endif()
 add_executable(bench_kernels bench_kernels.cpp)
 target_link_libraries(bench_kernels PRIVATE vantage::vantage benchmark::benchmark)
 vantage_set_warnings(bench_kernels)
+
+# --- simulated world: LiDAR ---
+add_executable(bench_lidar bench_lidar.cpp)
+target_link_libraries(bench_lidar PRIVATE vantage::vantage benchmark::benchmark)
+vantage_set_warnings(bench_lidar)

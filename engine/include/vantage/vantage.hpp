@@ -10,3 +10,5 @@
 #include "vantage/engine/build_info.hpp"
 #include "vantage/engine/occupancy_map.hpp"
 #include "vantage/engine/parallel.hpp"
+#include "vantage/engine/scene.hpp"
+#include "vantage/engine/lidar.hpp"
