@@ -37,7 +37,8 @@ std::vector<Tri> allTriangles(const vantage::Scene& s) {
 }
 
 /// Nearest hit distance in (0, max_range], or +inf.
-double bruteForce(const std::vector<Tri>& tris, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_range) {
+double bruteForce(const std::vector<Tri>& tris, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                  double max_range) {
   double best = std::numeric_limits<double>::infinity();
   for (const auto& t : tris) {
     const Eigen::Vector3d p = d.cross(t.e2);
@@ -78,7 +79,8 @@ void checkAgainstBruteForce() {
     // Walk the sweep's returns in ray order: a ray is a return iff the next point lies along it.
     const bool is_hit = pi < sweep.points.size() &&
                         ((sweep.points[pi].cast<double>() - sweep.origin).normalized() - d).norm() < 1e-5;
-    const double got = is_hit ? (sweep.points[pi].cast<double>() - sweep.origin).norm() : std::numeric_limits<double>::infinity();
+    const double got = is_hit ? (sweep.points[pi].cast<double>() - sweep.origin).norm()
+                              : std::numeric_limits<double>::infinity();
     if (is_hit) ++pi;
     if (!want_check) continue;
     const double ref = bruteForce(tris, sweep.origin, d, o.max_range);
@@ -88,7 +90,8 @@ void checkAgainstBruteForce() {
   }
   // Edge-on rays may hit a shared edge in one test and not the other: allow 1 in 10 000.
   if (checked < 10000 || mismatched * 10000 > checked || pi != sweep.points.size()) {
-    std::fprintf(stderr, "result check failed: %zu of %zu rays differ from brute force\n", mismatched, checked);
+    std::fprintf(stderr, "result check failed: %zu of %zu rays differ from brute force\n", mismatched,
+                 checked);
     std::abort();
   }
 }
@@ -103,20 +106,30 @@ void BM_LidarSweep_Embree(benchmark::State& state) {
     auto sweep = sim.simulate(scene.startPose(), ++seed);
     benchmark::DoNotOptimize(sweep.points.data());
   }
-  state.counters["rays/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * 1152000.0,
-                                                benchmark::Counter::kIsRate);
+  state.counters["rays/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * 1152000.0, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_LidarSweep_Embree)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LidarSweep_Embree)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 void BM_LidarSweep_BuildAndCast(benchmark::State& state) {  // one-shot simulateSweep(): BVH build included
   const auto& scene = facade();
   std::uint64_t seed = 0;
   for (auto _ : state) {
-    auto sweep = vantage::simulateSweep(scene, scene.startPose(), {}, ++seed, static_cast<int>(state.range(0)));
+    auto sweep =
+        vantage::simulateSweep(scene, scene.startPose(), {}, ++seed, static_cast<int>(state.range(0)));
     benchmark::DoNotOptimize(sweep.points.data());
   }
 }
-BENCHMARK(BM_LidarSweep_BuildAndCast)->ArgName("threads")->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LidarSweep_BuildAndCast)
+    ->ArgName("threads")
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 void BM_LidarSweep_BruteForce1in64(benchmark::State& state) {
   const auto& scene = facade();

@@ -1,7 +1,7 @@
 // `vantage scene`: information about a scene (built-in or a scene file) and export of a built-in
 // scene as a scene file with its meshes.
-#include <nlohmann/json.hpp>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "vantage/engine/scene.hpp"
@@ -23,9 +23,11 @@ Command addSceneCommand(CLI::App& root) {
   std::string builtin;
   for (const auto& n : builtinSceneNames()) builtin += (builtin.empty() ? "" : ", ") + n;
 
-  auto* info = app->add_subcommand("info", "Print a scene's name, object box (m), triangle counts and ROI as JSON");
+  auto* info =
+      app->add_subcommand("info", "Print a scene's name, object box (m), triangle counts and ROI as JSON");
   auto info_scene = std::make_shared<std::string>();
-  info->add_option("scene", *info_scene, "A built-in scene (" + builtin + ") or a scene file (.yaml)")->required();
+  info->add_option("scene", *info_scene, "A built-in scene (" + builtin + ") or a scene file (.yaml)")
+      ->required();
 
   auto* exp = app->add_subcommand("export", "Write a scene as a scene file plus its meshes (binary PLY)");
   auto exp_scene = std::make_shared<std::string>();

@@ -38,9 +38,10 @@ constexpr double kPi = 3.14159265358979323846;
 /// A saloon-sized car, 4.5 × 1.8 × 1.5 m, length along x, on flat ground.
 Scene carScene() {
   TriangleMesh car;
-  addBox(car, {-2.25, -0.9, 0.35}, {2.25, 0.9, 1.0});           // body
+  addBox(car, {-2.25, -0.9, 0.35}, {2.25, 0.9, 1.0});  // body
   addLoft(car, {{-1.5, -0.85, 1.0}, {1.0, -0.85, 1.0}, {1.0, 0.85, 1.0}, {-1.5, 0.85, 1.0}},
-          {{-1.2, -0.72, 1.5}, {0.45, -0.72, 1.5}, {0.45, 0.72, 1.5}, {-1.2, 0.72, 1.5}}, false, true);  // cabin
+          {{-1.2, -0.72, 1.5}, {0.45, -0.72, 1.5}, {0.45, 0.72, 1.5}, {-1.2, 0.72, 1.5}}, false,
+          true);  // cabin
   for (double x : {-1.45, 1.45})
     for (double y : {-0.79, 0.79}) addCylinderY(car, {x, y, 0.33}, 0.33, 0.22, 16);  // wheels
   return Scene("car", std::move(car), {}, 0.0, std::nullopt, 1.0, {-5.0, 0.0, 0.0});
@@ -57,7 +58,8 @@ Scene houseScene() {
   addQuad(h, {5 + e, 4 + e, eave_z}, {-5 - e, 4 + e, eave_z}, {-5 - e, 0.0, ridge}, {5 + e, 0.0, ridge});
   addPolygon(h, {{-5.0, 4.0, 3.0}, {-5.0, -4.0, 3.0}, {-5.0, 0.0, ridge - 0.05}});
   addPolygon(h, {{5.0, -4.0, 3.0}, {5.0, 4.0, 3.0}, {5.0, 0.0, ridge - 0.05}});
-  addQuad(h, {-5 - e, 4 + e, eave_z}, {5 + e, 4 + e, eave_z}, {5 + e, -4 - e, eave_z}, {-5 - e, -4 - e, eave_z});  // soffit
+  addQuad(h, {-5 - e, 4 + e, eave_z}, {5 + e, 4 + e, eave_z}, {5 + e, -4 - e, eave_z},
+          {-5 - e, -4 - e, eave_z});  // soffit
   for (double x : {-3.5, -1.0, 2.5})
     for (double z : {0.9, 2.1}) {
       addBox(h, {x - 0.6, -4.12, z - 0.05}, {x + 0.6, -4.0, z + 0.03});  // sills, front
@@ -81,11 +83,16 @@ Scene facadeScene() {
   auto facadeWithWindows = [&](double y, double dir) {
     // dir = -1: the face looks towards -y (front); +1 towards +y (back).
     std::vector<double> xs{x0};
-    for (double c : wx) { xs.push_back(c - hw); xs.push_back(c + hw); }
+    for (double c : wx) {
+      xs.push_back(c - hw);
+      xs.push_back(c + hw);
+    }
     xs.push_back(x1);
     auto wall = [&](double xa, double xb, double za, double zb) {
-      if (dir < 0) addQuad(b, {xa, y, za}, {xb, y, za}, {xb, y, zb}, {xa, y, zb});
-      else addQuad(b, {xb, y, za}, {xa, y, za}, {xa, y, zb}, {xb, y, zb});
+      if (dir < 0)
+        addQuad(b, {xa, y, za}, {xb, y, za}, {xb, y, zb}, {xa, y, zb});
+      else
+        addQuad(b, {xb, y, za}, {xa, y, za}, {xa, y, zb}, {xb, y, zb});
     };
     wall(x0, x1, 0.0, wz0);
     wall(x0, x1, wz1, height);
@@ -111,9 +118,9 @@ Scene facadeScene() {
   facadeWithWindows(depth, 1.0);
   addQuad(b, {x0, depth, 0.0}, {x0, 0.0, 0.0}, {x0, 0.0, height}, {x0, depth, height});  // west end
   addQuad(b, {x1, 0.0, 0.0}, {x1, depth, 0.0}, {x1, depth, height}, {x1, 0.0, height});  // east end
-  addPolygon(b, detail::rectZ(x0, 0.0, x1, depth, height));                               // flat roof
-  for (const auto& r : {Rect{x0, 0.0, x1, 0.3}, Rect{x0, depth - 0.3, x1, depth}, Rect{x0, 0.3, x0 + 0.3, depth - 0.3},
-                        Rect{x1 - 0.3, 0.3, x1, depth - 0.3}})
+  addPolygon(b, detail::rectZ(x0, 0.0, x1, depth, height));                              // flat roof
+  for (const auto& r : {Rect{x0, 0.0, x1, 0.3}, Rect{x0, depth - 0.3, x1, depth},
+                        Rect{x0, 0.3, x0 + 0.3, depth - 0.3}, Rect{x1 - 0.3, 0.3, x1, depth - 0.3}})
     addBox(b, {r.x0, r.y0, height}, {r.x1, r.y1, height + 0.3});  // parapet
   // Colonnade: square pillars 0.4 m, 4 m tall, every 5 m, 2.5 m in front of the wall.
   for (int i = 0; i < 7; ++i) {
@@ -146,7 +153,10 @@ Scene helicopterScene() {
   TriangleMesh heli;
   // Skirt: a frustum from the deck (5.0 × 3.0 m) up to the fuselage floor (4.6 × 2.4 m).
   addLoft(heli, {{-1.2, -1.5, deck_z}, {3.8, -1.5, deck_z}, {3.8, 1.5, deck_z}, {-1.2, 1.5, deck_z}},
-          {{-1.0, -1.2, deck_z + 0.5}, {3.6, -1.2, deck_z + 0.5}, {3.6, 1.2, deck_z + 0.5}, {-1.0, 1.2, deck_z + 0.5}},
+          {{-1.0, -1.2, deck_z + 0.5},
+           {3.6, -1.2, deck_z + 0.5},
+           {3.6, 1.2, deck_z + 0.5},
+           {-1.0, 1.2, deck_z + 0.5}},
           false, true);
   // Cabin: an octagonal section 2.4 m wide, 2.0 m tall, from x = -1.2 to 3.2, and a tapering nose to 4.0.
   const double cz = deck_z + 1.5;
@@ -169,10 +179,14 @@ Scene helicopterScene() {
   const std::vector<Rect> wells{{-10.0, 4.5, -7.0, 6.5}, {7.0, -6.5, 10.0, -4.5}};
   TriangleMesh d;
   detail::addSlabTop(d, deck, wells, deck_z);
-  addQuad(d, {deck.x0, deck.y0, 0.0}, {deck.x1, deck.y0, 0.0}, {deck.x1, deck.y0, deck_z}, {deck.x0, deck.y0, deck_z});
-  addQuad(d, {deck.x1, deck.y1, 0.0}, {deck.x0, deck.y1, 0.0}, {deck.x0, deck.y1, deck_z}, {deck.x1, deck.y1, deck_z});
-  addQuad(d, {deck.x0, deck.y1, 0.0}, {deck.x0, deck.y0, 0.0}, {deck.x0, deck.y0, deck_z}, {deck.x0, deck.y1, deck_z});
-  addQuad(d, {deck.x1, deck.y0, 0.0}, {deck.x1, deck.y1, 0.0}, {deck.x1, deck.y1, deck_z}, {deck.x1, deck.y0, deck_z});
+  addQuad(d, {deck.x0, deck.y0, 0.0}, {deck.x1, deck.y0, 0.0}, {deck.x1, deck.y0, deck_z},
+          {deck.x0, deck.y0, deck_z});
+  addQuad(d, {deck.x1, deck.y1, 0.0}, {deck.x0, deck.y1, 0.0}, {deck.x0, deck.y1, deck_z},
+          {deck.x1, deck.y1, deck_z});
+  addQuad(d, {deck.x0, deck.y1, 0.0}, {deck.x0, deck.y0, 0.0}, {deck.x0, deck.y0, deck_z},
+          {deck.x0, deck.y1, deck_z});
+  addQuad(d, {deck.x1, deck.y0, 0.0}, {deck.x1, deck.y1, 0.0}, {deck.x1, deck.y1, deck_z},
+          {deck.x1, deck.y0, deck_z});
   for (const auto& w : wells) detail::addShaftWalls(d, w, 0.0, deck_z);
   // Ramp off the west edge (open there): 2.5 m wide, 6 m long (11° slope).
   TriangleMesh ramp;
@@ -191,7 +205,8 @@ Scene helicopterScene() {
       addBox(st, {p.x() - 0.02, p.y() - 0.02, deck_z}, {p.x() + 0.02, p.y() + 0.02, deck_z + 1.0});
     }
     const V lo = a.cwiseMin(b), hi = a.cwiseMax(b);
-    addBox(st, {lo.x() - 0.015, lo.y() - 0.015, deck_z + 0.985}, {hi.x() + 0.015, hi.y() + 0.015, deck_z + 1.015});
+    addBox(st, {lo.x() - 0.015, lo.y() - 0.015, deck_z + 0.985},
+           {hi.x() + 0.015, hi.y() + 0.015, deck_z + 1.015});
   };
   stanchionLine({deck.x0 + 0.1, deck.y1 - 0.1, 0}, {deck.x1 - 0.1, deck.y1 - 0.1, 0});  // north edge
   stanchionLine({deck.x1 - 0.1, deck.y0 + 0.1, 0}, {deck.x1 - 0.1, deck.y1 - 0.1, 0});  // east edge
@@ -200,19 +215,19 @@ Scene helicopterScene() {
     stanchionLine({w.x0 - 0.1, w.y1 + 0.1, 0}, {w.x1 + 0.1, w.y1 + 0.1, 0});
     stanchionLine({w.x1 + 0.1, w.y0 - 0.1, 0}, {w.x1 + 0.1, w.y1 + 0.1, 0});
   }
-  std::vector<ScenePart> parts{{"deck", std::move(d), true}, {"ramp", std::move(ramp), true},
-                               {"stanchions", std::move(st), false}};
+  std::vector<ScenePart> parts{
+      {"deck", std::move(d), true}, {"ramp", std::move(ramp), true}, {"stanchions", std::move(st), false}};
   return Scene("helicopter", std::move(heli), std::move(parts), 0.0, std::nullopt, 1.0, {-8.0, -4.0, 0.0});
 }
 
-const char* kGazeboCredit =
-    " (osrf/gazebo_models, CC-BY-3.0; see scenes/models/*/PROVENANCE.txt)";
+const char* kGazeboCredit = " (osrf/gazebo_models, CC-BY-3.0; see scenes/models/*/PROVENANCE.txt)";
 
 Scene suvScene() {
   io::MeshPlacement p;  // model.sdf: <scale>0.06</scale>, <pose>0 0 0 0 0 -1.5708</pose>
   p.scale = Eigen::Vector3d::Constant(0.06);
   p.rpy = {0.0, 0.0, -kPi / 2};
-  auto m = io::placeMesh(io::readMeshFromMemory(detail::embedded_suv_obj, detail::embedded_suv_obj_size, ".obj", "suv.obj"), p);
+  auto m = io::placeMesh(
+      io::readMeshFromMemory(detail::embedded_suv_obj, detail::embedded_suv_obj_size, ".obj", "suv.obj"), p);
   return Scene("suv", std::move(m), {}, 0.0, std::nullopt, 1.0, {-6.0, 0.0, 0.0},
                std::string("SUV by Nate Koenig") + kGazeboCredit);
 }
@@ -220,14 +235,16 @@ Scene suvScene() {
 Scene house1Scene() {
   io::MeshPlacement p;  // model.sdf: <scale>1.5</scale>
   p.scale = Eigen::Vector3d::Constant(1.5);
-  auto m = io::placeMesh(io::readMeshFromMemory(detail::embedded_house_1_dae, detail::embedded_house_1_dae_size, ".dae", "house_1.dae"), p);
+  auto m = io::placeMesh(io::readMeshFromMemory(detail::embedded_house_1_dae,
+                                                detail::embedded_house_1_dae_size, ".dae", "house_1.dae"),
+                         p);
   return Scene("house1", std::move(m), {}, 0.0, std::nullopt, 1.0, {-12.0, -9.0, 0.6},
                std::string("House 1 by Cole Biesemeyer and Nate Koenig") + kGazeboCredit);
 }
 
 Scene waterTowerScene() {
-  auto m = io::readMeshFromMemory(detail::embedded_water_tower_dae, detail::embedded_water_tower_dae_size, ".dae",
-                                  "water_tower.dae");
+  auto m = io::readMeshFromMemory(detail::embedded_water_tower_dae, detail::embedded_water_tower_dae_size,
+                                  ".dae", "water_tower.dae");
   return Scene("water_tower", std::move(m), {}, 0.0, std::nullopt, 1.0, {-7.0, 0.0, 0.0},
                std::string("Water tower by Nate Koenig") + kGazeboCredit);
 }

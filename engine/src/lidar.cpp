@@ -44,7 +44,9 @@ double rollRad(const LidarOptions& o, std::int64_t firing) {
 struct Trig {
   double c, s;
 };
-Trig trig(double a) { return {std::cos(a), std::sin(a)}; }
+Trig trig(double a) {
+  return {std::cos(a), std::sin(a)};
+}
 
 /// The one formula for a ray's direction, shared by lidarRayDirection() and the kernel.
 inline Eigen::Vector3d direction(Trig elev, Trig azim, Trig roll, Trig yaw) {
@@ -62,9 +64,10 @@ void checkPose(const Pose2& p) {
 
 void LidarOptions::validate() const {
   auto bad = [](const std::string& what) { throw InputError("invalid LiDAR options: " + what); };
-  if (beams <= 0 || firings_per_revolution <= 0 || revolutions <= 0) bad("beams, firings and revolutions must be positive");
-  for (double v : {min_elevation_deg, max_elevation_deg, rotation_hz, roll_start_deg, roll_end_deg, mount_height,
-                   max_range, range_noise_sigma})
+  if (beams <= 0 || firings_per_revolution <= 0 || revolutions <= 0)
+    bad("beams, firings and revolutions must be positive");
+  for (double v : {min_elevation_deg, max_elevation_deg, rotation_hz, roll_start_deg, roll_end_deg,
+                   mount_height, max_range, range_noise_sigma})
     if (!std::isfinite(v)) bad("values must be finite");
   if (min_elevation_deg > max_elevation_deg) bad("min_elevation_deg > max_elevation_deg");
   if (rotation_hz <= 0.0 || max_range <= 0.0) bad("rotation_hz and max_range must be positive");
@@ -117,7 +120,8 @@ LidarSimulator::LidarSimulator(const Scene& scene, LidarOptions options, int thr
     auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                                                3 * sizeof(unsigned), mesh->triangles.size()));
     for (std::size_t i = 0; i < mesh->triangles.size(); ++i)
-      for (int c = 0; c < 3; ++c) idx[3 * i + static_cast<std::size_t>(c)] = static_cast<unsigned>(mesh->triangles[i][c]);
+      for (int c = 0; c < 3; ++c)
+        idx[3 * i + static_cast<std::size_t>(c)] = static_cast<unsigned>(mesh->triangles[i][c]);
     rtcCommitGeometry(g);
     rtcAttachGeometry(impl_->scene, g);
     rtcReleaseGeometry(g);
@@ -126,7 +130,8 @@ LidarSimulator::LidarSimulator(const Scene& scene, LidarOptions options, int thr
     enableFlushDenormals();
     rtcCommitScene(impl_->scene);
   });
-  if (rtcGetDeviceError(impl_->device) != RTC_ERROR_NONE) throw std::runtime_error("Embree scene build failed");
+  if (rtcGetDeviceError(impl_->device) != RTC_ERROR_NONE)
+    throw std::runtime_error("Embree scene build failed");
 }
 
 LidarSimulator::~LidarSimulator() = default;
@@ -149,9 +154,11 @@ Sweep LidarSimulator::simulate(const Pose2& pose, std::uint64_t seed, std::uint6
   const std::int64_t blocks = (firings + kFiringsPerBlock - 1) / kFiringsPerBlock;
 
   // Tables: the same trig values lidarRayDirection() computes, evaluated once.
-  std::vector<Trig> elev(static_cast<std::size_t>(o.beams)), azim(static_cast<std::size_t>(o.firings_per_revolution));
+  std::vector<Trig> elev(static_cast<std::size_t>(o.beams)),
+      azim(static_cast<std::size_t>(o.firings_per_revolution));
   for (int b = 0; b < o.beams; ++b) elev[static_cast<std::size_t>(b)] = trig(elevationRad(o, b));
-  for (int f = 0; f < o.firings_per_revolution; ++f) azim[static_cast<std::size_t>(f)] = trig(azimuthRad(o, f));
+  for (int f = 0; f < o.firings_per_revolution; ++f)
+    azim[static_cast<std::size_t>(f)] = trig(azimuthRad(o, f));
   const Trig yaw = trig(pose.yaw);
 
   struct Block {
@@ -201,7 +208,8 @@ Sweep LidarSimulator::simulate(const Pose2& pose, std::uint64_t seed, std::uint6
                   continue;
                 }
                 const std::uint64_t ray = static_cast<std::uint64_t>(f * o.beams + b);
-                const double r = std::max(0.0, static_cast<double>(rh.ray.tfar) + sigma * lidarNoise(seed, scan, ray));
+                const double r =
+                    std::max(0.0, static_cast<double>(rh.ray.tfar) + sigma * lidarNoise(seed, scan, ray));
                 res.points.push_back((origin + r * d).cast<float>());
               }
             }

@@ -19,8 +19,8 @@ inline int addVertex(TriangleMesh& m, const Eigen::Vector3d& p) {
 }
 
 /// Quad a-b-c-d (counter-clockwise seen from the side it faces) as two triangles.
-inline void addQuad(TriangleMesh& m, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                    const Eigen::Vector3d& d) {
+inline void addQuad(TriangleMesh& m, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                    const Eigen::Vector3d& c, const Eigen::Vector3d& d) {
   const int i = addVertex(m, a), j = addVertex(m, b), k = addVertex(m, c), l = addVertex(m, d);
   m.triangles.emplace_back(i, j, k);
   m.triangles.emplace_back(i, k, l);
@@ -90,8 +90,10 @@ struct Rect {
 inline void addSlabTop(TriangleMesh& m, const Rect& outer, const std::vector<Rect>& holes, double z) {
   std::vector<double> xs{outer.x0, outer.x1}, ys{outer.y0, outer.y1};
   for (const auto& h : holes) {
-    xs.push_back(h.x0); xs.push_back(h.x1);
-    ys.push_back(h.y0); ys.push_back(h.y1);
+    xs.push_back(h.x0);
+    xs.push_back(h.x1);
+    ys.push_back(h.y0);
+    ys.push_back(h.y1);
   }
   std::sort(xs.begin(), xs.end());
   std::sort(ys.begin(), ys.end());

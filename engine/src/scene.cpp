@@ -14,13 +14,15 @@ namespace vantage {
 namespace {
 namespace fs = std::filesystem;
 
-bool finitePose(const Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw); }
+bool finitePose(const Pose2& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw);
+}
 
 }  // namespace
 
 Scene::Scene(std::string name, TriangleMesh object, std::vector<ScenePart> surroundings,
-             std::optional<double> ground_plane_height, std::optional<TriangleMesh> terrain, double roi_margin,
-             Pose2 start, std::string attribution)
+             std::optional<double> ground_plane_height, std::optional<TriangleMesh> terrain,
+             double roi_margin, Pose2 start, std::string attribution)
     : name_(std::move(name)),
       attribution_(std::move(attribution)),
       object_(std::move(object)),
@@ -31,9 +33,11 @@ Scene::Scene(std::string name, TriangleMesh object, std::vector<ScenePart> surro
       start_(start) {
   const std::string where = "scene '" + name_ + "': ";
   if (object_.empty()) throw InputError(where + "the object mesh has no triangles");
-  if (!std::isfinite(roi_margin_) || roi_margin_ < 0.0) throw InputError(where + "ROI margin must be finite and >= 0");
+  if (!std::isfinite(roi_margin_) || roi_margin_ < 0.0)
+    throw InputError(where + "ROI margin must be finite and >= 0");
   if (plane_ && !std::isfinite(*plane_)) throw InputError(where + "ground height must be finite");
-  if (!plane_ && (!terrain_ || terrain_->empty())) throw InputError(where + "needs a ground plane or a terrain mesh");
+  if (!plane_ && (!terrain_ || terrain_->empty()))
+    throw InputError(where + "needs a ground plane or a terrain mesh");
   if (!finitePose(start_)) throw InputError(where + "start pose must be finite");
   object_bounds_ = object_.bounds();
   if (!object_bounds_.valid()) throw InputError(where + "the object mesh has non-finite vertices");
@@ -101,7 +105,9 @@ void Scene::buildGroundIndex() {
   for (std::size_t k = 0; k < g.tris.size(); ++k) {
     cellRange(g.tris[k], i0, i1, j0, j1);
     for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) g.cell_tris[static_cast<std::size_t>(count[static_cast<std::size_t>(j * g.nx + i)]++)] = static_cast<int>(k);
+      for (int i = i0; i <= i1; ++i)
+        g.cell_tris[static_cast<std::size_t>(count[static_cast<std::size_t>(j * g.nx + i)]++)] =
+            static_cast<int>(k);
   }
 }
 
@@ -111,7 +117,8 @@ double Scene::groundHeight(double x, double y) const {
   if (!g.tris.empty()) {
     const double fi = std::floor((x - g.origin.x()) / g.cell), fj = std::floor((y - g.origin.y()) / g.cell);
     // Points on the far border of the index belong to the last cell.
-    const int i = fi == g.nx ? g.nx - 1 : static_cast<int>(fi), j = fj == g.ny ? g.ny - 1 : static_cast<int>(fj);
+    const int i = fi == g.nx ? g.nx - 1 : static_cast<int>(fi),
+              j = fj == g.ny ? g.ny - 1 : static_cast<int>(fj);
     if (fi >= 0 && fj >= 0 && i < g.nx && j < g.ny) {
       const std::size_t c = static_cast<std::size_t>(j * g.nx + i);
       for (int k = g.cell_start[c]; k < g.cell_start[c + 1]; ++k) {
@@ -141,7 +148,9 @@ Scene Scene::fromDescription(const io::SceneDescription& d) {
                d.start, d.attribution);
 }
 
-Scene Scene::fromFile(const std::string& path) { return fromDescription(io::readSceneFile(path)); }
+Scene Scene::fromFile(const std::string& path) {
+  return fromDescription(io::readSceneFile(path));
+}
 
 io::SceneDescription Scene::describe(const std::vector<std::string>& files) const {
   const std::size_t need = 1 + surroundings_.size() + (terrain_ ? 1 : 0);
@@ -199,7 +208,8 @@ Scene loadScene(const std::string& name_or_file) {
   if (ext == ".yaml" || ext == ".yml" || fs::exists(name_or_file, ec)) return Scene::fromFile(name_or_file);
   std::string known;
   for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-  throw InputError("unknown scene '" + name_or_file + "' (built-in scenes: " + known + "; or a .yaml scene file)");
+  throw InputError("unknown scene '" + name_or_file + "' (built-in scenes: " + known +
+                   "; or a .yaml scene file)");
 }
 
 }  // namespace vantage

@@ -1,10 +1,10 @@
 // Mesh reading through assimp and binary PLY writing.
 #include "vantage/io/mesh_io.hpp"
 
-#include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -24,11 +24,14 @@ namespace {
 
 std::string lowerExtension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }
 
-bool supported(const std::string& ext) { return ext == ".obj" || ext == ".ply" || ext == ".stl" || ext == ".dae"; }
+bool supported(const std::string& ext) {
+  return ext == ".obj" || ext == ".ply" || ext == ".stl" || ext == ".dae";
+}
 
 /// assimp's messages may span lines; errors from Vantage are one line.
 std::string oneLine(std::string s) {
@@ -40,7 +43,8 @@ std::string oneLine(std::string s) {
 
 /// Cheap content checks per format, so a file of another kind (or garbage) is not silently accepted
 /// by one of assimp's lenient text parsers (its OBJ reader accepts almost any text).
-void checkSignature(const std::string& ext, const unsigned char* data, std::size_t size, const std::string& name) {
+void checkSignature(const std::string& ext, const unsigned char* data, std::size_t size,
+                    const std::string& name) {
   if (size == 0) throw InputError("mesh file '" + name + "' is empty");
   const std::string head(reinterpret_cast<const char*>(data), std::min<std::size_t>(size, 512));
   auto bad = [&](const std::string& what) {
@@ -53,7 +57,8 @@ void checkSignature(const std::string& ext, const unsigned char* data, std::size
     if (text.find("\nend_header") == std::string::npos)
       throw InputError("mesh file '" + name + "' has a truncated or corrupt PLY header (no end_header)");
   } else if (ext == ".dae") {
-    if (head.find('<') == std::string::npos || (head.find("<?xml") == std::string::npos && head.find("COLLADA") == std::string::npos))
+    if (head.find('<') == std::string::npos ||
+        (head.find("<?xml") == std::string::npos && head.find("COLLADA") == std::string::npos))
       bad("Collada (XML)");
   } else if (ext == ".stl") {
     const bool ascii = head.compare(0, 5, "solid") == 0 && head.find("facet") != std::string::npos;
@@ -106,16 +111,19 @@ void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
       Eigen::Vector3i t;
       for (int c = 0; c < 3; ++c) {
         const unsigned int i = face.mIndices[c];
-        if (i >= mesh->mNumVertices) throw InputError("mesh file '" + name + "' has a face index out of range");
+        if (i >= mesh->mNumVertices)
+          throw InputError("mesh file '" + name + "' has a face index out of range");
         t[c] = remap[i];
       }
       out.triangles.push_back(t);
     }
   }
-  for (unsigned int c = 0; c < node->mNumChildren; ++c) collect(scene, node->mChildren[c], m, out, index, name);
+  for (unsigned int c = 0; c < node->mNumChildren; ++c)
+    collect(scene, node->mChildren[c], m, out, index, name);
 }
 
-TriangleMesh importMesh(const unsigned char* data, std::size_t size, const std::string& ext, const std::string& name) {
+TriangleMesh importMesh(const unsigned char* data, std::size_t size, const std::string& ext,
+                        const std::string& name) {
   if (!supported(ext))
     throw InputError("mesh file '" + name + "' has an unsupported extension '" + ext + "' (expected " +
                      supportedMeshExtensions() + ")");
@@ -141,14 +149,17 @@ TriangleMesh importMesh(const unsigned char* data, std::size_t size, const std::
 
 }  // namespace
 
-const char* supportedMeshExtensions() noexcept { return ".obj .ply .stl .dae"; }
+const char* supportedMeshExtensions() noexcept {
+  return ".obj .ply .stl .dae";
+}
 
 TriangleMesh readMesh(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw FileError("cannot open mesh file '" + path + "'");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError("cannot open mesh file '" + path + "'");
-  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
+                                         std::istreambuf_iterator<char>());
   if (in.bad()) throw FileError("cannot read mesh file '" + path + "'");
   return importMesh(bytes.data(), bytes.size(), lowerExtension(path), path);
 }
@@ -157,7 +168,8 @@ TriangleMesh readMeshFromMemory(const void* data, std::size_t size, const std::s
                                 const std::string& name) {
   std::string ext = extension;
   if (!ext.empty() && ext[0] != '.') ext = "." + ext;
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return importMesh(static_cast<const unsigned char*>(data), size, ext, name);
 }
 
@@ -165,7 +177,8 @@ void writeMeshPly(const std::string& path, const TriangleMesh& mesh) {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw FileError("cannot write mesh file '" + path + "'");
   out << "ply\nformat binary_little_endian 1.0\ncomment written by vantage (metres, Z up)\n"
-      << "element vertex " << mesh.vertices.size() << "\nproperty float x\nproperty float y\nproperty float z\n"
+      << "element vertex " << mesh.vertices.size()
+      << "\nproperty float x\nproperty float y\nproperty float z\n"
       << "element face " << mesh.triangles.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
   static_assert(sizeof(float) == 4 && sizeof(int) == 4, "PLY float/int are 32-bit");
   // PLY binary_little_endian: this writer assumes a little-endian host (x86-64, AArch64).

@@ -69,11 +69,14 @@ class Parser {
     fs::path path(rel);
     if (path.is_relative()) path = dir_ / path;
     std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) fail(key + ".mesh", "names a mesh file that does not exist: '" + path.string() + "'");
+    if (!fs::is_regular_file(path, ec))
+      fail(key + ".mesh", "names a mesh file that does not exist: '" + path.string() + "'");
     p.mesh = path.lexically_normal().string();
     if (const auto s = n["scale"]) {
-      if (s.IsSequence()) p.scale = vec3(s, key + ".scale");
-      else p.scale = Eigen::Vector3d::Constant(number(s, key + ".scale"));
+      if (s.IsSequence())
+        p.scale = vec3(s, key + ".scale");
+      else
+        p.scale = Eigen::Vector3d::Constant(number(s, key + ".scale"));
       if ((p.scale.array() <= 0.0).any()) fail(key + ".scale", "must be positive");
     }
     if (const auto s = n["position"]) p.position = vec3(s, key + ".position");
@@ -140,11 +143,19 @@ void emitPlacementBody(YAML::Emitter& e, const fs::path& dir, const MeshPlacemen
   e << YAML::Key << "mesh" << YAML::Value << relativeTo(dir, p.mesh);
   if (p.scale != Eigen::Vector3d::Ones()) {
     e << YAML::Key << "scale" << YAML::Value;
-    if (p.scale[0] == p.scale[1] && p.scale[1] == p.scale[2]) e << p.scale[0];
-    else emitVec(e, p.scale);
+    if (p.scale[0] == p.scale[1] && p.scale[1] == p.scale[2])
+      e << p.scale[0];
+    else
+      emitVec(e, p.scale);
   }
-  if (!p.position.isZero(0.0)) { e << YAML::Key << "position" << YAML::Value; emitVec(e, p.position); }
-  if (!p.rpy.isZero(0.0)) { e << YAML::Key << "rpy" << YAML::Value; emitVec(e, p.rpy); }
+  if (!p.position.isZero(0.0)) {
+    e << YAML::Key << "position" << YAML::Value;
+    emitVec(e, p.position);
+  }
+  if (!p.rpy.isZero(0.0)) {
+    e << YAML::Key << "rpy" << YAML::Value;
+    emitVec(e, p.rpy);
+  }
 }
 
 }  // namespace

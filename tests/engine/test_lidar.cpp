@@ -45,7 +45,8 @@ TEST_CASE("LiDAR ray directions follow the VLP-16 pattern and the roll model", "
   const std::int64_t last = o.raysPerSweep() - 1;
   const double a = 359.8 * kDeg, e = 15 * kDeg, phi = -40 * kDeg;
   const Eigen::Vector3d s(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
-  const Eigen::Vector3d r1(s.x(), s.y() * std::cos(phi) - s.z() * std::sin(phi), s.y() * std::sin(phi) + s.z() * std::cos(phi));
+  const Eigen::Vector3d r1(s.x(), s.y() * std::cos(phi) - s.z() * std::sin(phi),
+                           s.y() * std::sin(phi) + s.z() * std::cos(phi));
   CHECK((vantage::lidarRayDirection(o, last, 0.0) - r1).norm() < 1e-12);
   // Yaw rotates about z.
   const Eigen::Vector3d y = vantage::lidarRayDirection(o, 5, 0.5 * 3.14159265358979323846);
@@ -83,7 +84,8 @@ TEST_CASE("LiDAR over flat ground: returns where the plane is, void rays elsewhe
   for (std::int64_t r = 0; r < o.raysPerSweep(); ++r) {
     const Eigen::Vector3d d = vantage::lidarRayDirection(o, r, pose.yaw);
     const bool hit = d.z() < 0.0 && 0.70 / -d.z() <= 100.0;
-    if (d.z() < 0.0 && std::abs(0.70 / -d.z() - 100.0) < 0.1) continue;  // too close to the range limit to call
+    if (d.z() < 0.0 && std::abs(0.70 / -d.z() - 100.0) < 0.1)
+      continue;  // too close to the range limit to call
     if (hit) {
       ++expected_hits;
       REQUIRE(pi < sweep.points.size());
@@ -143,7 +145,8 @@ TEST_CASE("LiDAR range noise is Gaussian with sigma 3 cm and fixed by the seed",
   CHECK(other.points != sweep.points);
 }
 
-TEST_CASE("LiDAR sweep of the facade is bitwise identical for 1 and 2 threads and run to run", "[determinism]") {
+TEST_CASE("LiDAR sweep of the facade is bitwise identical for 1 and 2 threads and run to run",
+          "[determinism]") {
   const Scene scene = vantage::builtinScene("facade");
   const vantage::Pose2 pose = scene.startPose();
   const auto one = vantage::simulateSweep(scene, pose, {}, 2020, 1);

@@ -92,10 +92,13 @@ TEST_CASE("scene file errors are one line naming the key or file", "[unit]") {
   // A mesh that exists but is broken: the mesh loader's error names the file.
   vantage::test::writeFile(dir / "bad.obj", "");
   vantage::test::writeFile(dir / "s.yaml", "object: {mesh: bad.obj}\nstart: [0, 0, 0]\n");
-  CHECK_THAT(inputError([&] { (void)Scene::fromFile((dir / "s.yaml").string()); }), Catch::Contains("bad.obj"));
+  CHECK_THAT(inputError([&] { (void)Scene::fromFile((dir / "s.yaml").string()); }),
+             Catch::Contains("bad.obj"));
   // No ground under the start pose.
-  vantage::test::writeFile(dir / "s.yaml", "object: {mesh: suv.obj, scale: 0.06}\nground: {mesh: suv.obj}\nstart: [500, 0, 0]\n");
-  CHECK_THAT(inputError([&] { (void)Scene::fromFile((dir / "s.yaml").string()); }), Catch::Contains("no ground under"));
+  vantage::test::writeFile(
+      dir / "s.yaml", "object: {mesh: suv.obj, scale: 0.06}\nground: {mesh: suv.obj}\nstart: [500, 0, 0]\n");
+  CHECK_THAT(inputError([&] { (void)Scene::fromFile((dir / "s.yaml").string()); }),
+             Catch::Contains("no ground under"));
   CHECK_THAT(inputError([] { (void)vantage::loadScene("atlantis"); }), Catch::Contains("helicopter"));
 }
 
@@ -105,10 +108,11 @@ TEST_CASE("built-in scenes have the paper's sizes and a free, flat start", "[int
     Eigen::Vector3d size;
     double tol;
   };
-  for (const Want& w : {Want{"car", {4.5, 1.8, 1.5}, 1e-6}, Want{"house", {10.6, 9.1, 5.7}, 1e-5},
-                        Want{"facade", {35.0, 12.7, 4.0}, 1e-5}, Want{"helicopter", {8.0, 3.0, 3.0}, 1e-5},
-                        Want{"suv", {5.020, 2.604, 2.157}, 2e-3}, Want{"house1", {16.49, 12.931, 7.687}, 2e-3},
-                        Want{"water_tower", {6.239, 6.239, 23.33}, 2e-3}}) {
+  for (const Want& w :
+       {Want{"car", {4.5, 1.8, 1.5}, 1e-6}, Want{"house", {10.6, 9.1, 5.7}, 1e-5},
+        Want{"facade", {35.0, 12.7, 4.0}, 1e-5}, Want{"helicopter", {8.0, 3.0, 3.0}, 1e-5},
+        Want{"suv", {5.020, 2.604, 2.157}, 2e-3}, Want{"house1", {16.49, 12.931, 7.687}, 2e-3},
+        Want{"water_tower", {6.239, 6.239, 23.33}, 2e-3}}) {
     INFO(w.name);
     const Scene s = vantage::builtinScene(w.name);
     CHECK(s.name() == w.name);
@@ -120,7 +124,8 @@ TEST_CASE("built-in scenes have the paper's sizes and a free, flat start", "[int
     const double g = s.groundHeight(st.x, st.y);
     REQUIRE(std::isfinite(g));
     for (double dx : {-0.45, 0.0, 0.45})
-      for (double dy : {-0.45, 0.0, 0.45}) CHECK(s.groundHeight(st.x + dx, st.y + dy) == Approx(g).margin(1e-6));
+      for (double dy : {-0.45, 0.0, 0.45})
+        CHECK(s.groundHeight(st.x + dx, st.y + dy) == Approx(g).margin(1e-6));
     const auto ob = s.objectBounds().inflated(0.45);
     CHECK_FALSE((st.x > ob.min.x() && st.x < ob.max.x() && st.y > ob.min.y() && st.y < ob.max.y()));
     // The walkable ground reaches round the object's box at the start's height (1 m beyond it).
@@ -143,17 +148,17 @@ TEST_CASE("built-in scenes are deterministic", "[determinism]") {
 
 TEST_CASE("helicopter deck: stairwells and edges are drops, the ramp climbs", "[unit]") {
   const Scene s = vantage::builtinScene("helicopter");
-  CHECK(s.groundHeight(0.0, -5.0) == Approx(1.2));      // on the deck
-  CHECK(s.groundHeight(-8.5, 5.5) == Approx(0.0));      // in a stairwell opening
+  CHECK(s.groundHeight(0.0, -5.0) == Approx(1.2));  // on the deck
+  CHECK(s.groundHeight(-8.5, 5.5) == Approx(0.0));  // in a stairwell opening
   CHECK(s.groundHeight(8.5, -5.5) == Approx(0.0));
-  CHECK(s.groundHeight(0.0, -9.5) == Approx(0.0));      // off the south (open) edge
-  CHECK(s.groundHeight(-15.0, 0.0) == Approx(0.6));     // half way up the ramp
-  CHECK(s.groundHeight(-15.0, 2.0) == Approx(0.0));     // beside the ramp: the ground
+  CHECK(s.groundHeight(0.0, -9.5) == Approx(0.0));   // off the south (open) edge
+  CHECK(s.groundHeight(-15.0, 0.0) == Approx(0.6));  // half way up the ramp
+  CHECK(s.groundHeight(-15.0, 2.0) == Approx(0.0));  // beside the ramp: the ground
   const Scene f = vantage::builtinScene("facade");
   CHECK(f.groundHeight(0.0, -5.0) == Approx(0.0));
-  CHECK(f.groundHeight(0.0, -8.0) == Approx(-0.15));    // below the step
-  CHECK(f.groundHeight(-21.1, 0.0) == Approx(0.12));    // on a kerb
-  CHECK(std::isnan(f.groundHeight(100.0, 0.0)));        // off the terrain, no plane
+  CHECK(f.groundHeight(0.0, -8.0) == Approx(-0.15));  // below the step
+  CHECK(f.groundHeight(-21.1, 0.0) == Approx(0.12));  // on a kerb
+  CHECK(std::isnan(f.groundHeight(100.0, 0.0)));      // off the terrain, no plane
 }
 
 TEST_CASE("scene export writes a scene file that loads back the same world", "[integration]") {

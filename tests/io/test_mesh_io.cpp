@@ -104,7 +104,8 @@ TEST_CASE("mesh loaders reject empty, truncated, corrupt and wrong-format files 
   for (const auto& t : tri.triangles) {
     const float normal[3] = {0.f, 0.f, 1.f};
     stl.append(reinterpret_cast<const char*>(normal), 12);
-    for (int c = 0; c < 3; ++c) stl.append(reinterpret_cast<const char*>(tri.vertices[static_cast<std::size_t>(t[c])].data()), 12);
+    for (int c = 0; c < 3; ++c)
+      stl.append(reinterpret_cast<const char*>(tri.vertices[static_cast<std::size_t>(t[c])].data()), 12);
     stl.append(2, '\0');
   }
   write("ok.stl", stl);
@@ -119,8 +120,10 @@ TEST_CASE("mesh loaders reject empty, truncated, corrupt and wrong-format files 
       {truncated(dir / "ok.stl", "trunc.stl", 0.7), "truncated"},
       {truncated(data / "house_1/house_1.dae", "trunc.dae", 0.5), "trunc.dae"},
       {write("trunc.obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\n"), "trunc.obj"},
-      {write("corrupt.ply", "ply\nformat binary_little_endian 1.0\nelement vertex banana\nend_header\n"), "corrupt.ply"},
-      {write("corrupt.dae", "<?xml version=\"1.0\"?><COLLADA><library_geometries><geometry><mesh></COLLADA>"), "corrupt.dae"},
+      {write("corrupt.ply", "ply\nformat binary_little_endian 1.0\nelement vertex banana\nend_header\n"),
+       "corrupt.ply"},
+      {write("corrupt.dae", "<?xml version=\"1.0\"?><COLLADA><library_geometries><geometry><mesh></COLLADA>"),
+       "corrupt.dae"},
       {write("corrupt.obj", "v 0 0 0\nv 1 x 0\nv 0 1 0\nf 1 2 3\n"), "corrupt.obj"},
       {write("words.obj", "this is a shopping list\nmilk\n"), "no triangles"},
       {write("png.obj", std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16)), "not a Wavefront OBJ"},

@@ -13,17 +13,17 @@ namespace vantage {
 /// The scan action's sensor model. Defaults: SPEC §1 step 1 (paper Sec. III-A, IV-A) and the
 /// Velodyne VLP-16 datasheet.
 struct LidarOptions {
-  int beams = 16;                       ///< VLP-16: 16 lasers
-  double min_elevation_deg = -15.0;     ///< VLP-16: −15° … +15° …
-  double max_elevation_deg = 15.0;      ///< … every 2°
-  int firings_per_revolution = 1800;    ///< 0.2° azimuth resolution at 10 Hz (VLP-16 datasheet; SPEC default)
-  double rotation_hz = 10.0;            ///< VLP-16 default spin rate (SPEC default); sets the roll's duration
-  int revolutions = 40;                 ///< revolutions collected over the roll (SPEC default: 1.15 M rays)
-  double roll_start_deg = 40.0;         ///< paper Sec. III-A: base rolls from +40° …
-  double roll_end_deg = -40.0;          ///< … to −40°
-  double mount_height = 0.70;           ///< sensor origin above the ground at the standing pose (SPEC §1)
-  double max_range = 100.0;             ///< VLP-16 range; farther or no surface = void ray (SPEC §1)
-  double range_noise_sigma = 0.03;      ///< Gaussian range noise, m (VLP-16 accuracy ±3 cm; SPEC §1)
+  int beams = 16;                     ///< VLP-16: 16 lasers
+  double min_elevation_deg = -15.0;   ///< VLP-16: −15° … +15° …
+  double max_elevation_deg = 15.0;    ///< … every 2°
+  int firings_per_revolution = 1800;  ///< 0.2° azimuth resolution at 10 Hz (VLP-16 datasheet; SPEC default)
+  double rotation_hz = 10.0;          ///< VLP-16 default spin rate (SPEC default); sets the roll's duration
+  int revolutions = 40;               ///< revolutions collected over the roll (SPEC default: 1.15 M rays)
+  double roll_start_deg = 40.0;       ///< paper Sec. III-A: base rolls from +40° …
+  double roll_end_deg = -40.0;        ///< … to −40°
+  double mount_height = 0.70;         ///< sensor origin above the ground at the standing pose (SPEC §1)
+  double max_range = 100.0;           ///< VLP-16 range; farther or no surface = void ray (SPEC §1)
+  double range_noise_sigma = 0.03;    ///< Gaussian range noise, m (VLP-16 accuracy ±3 cm; SPEC §1)
 
   /// Throws vantage::InputError for non-positive counts, a non-finite or negative value, or
   /// min_elevation_deg > max_elevation_deg.

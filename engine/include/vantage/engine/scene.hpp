@@ -14,7 +14,7 @@ namespace vantage {
 
 /// One piece of the surroundings, in the map frame.
 struct ScenePart {
-  std::string name;      ///< for export ("deck", "kerbs", the mesh file's stem …)
+  std::string name;  ///< for export ("deck", "kerbs", the mesh file's stem …)
   TriangleMesh mesh;
   bool walkable = false;  ///< the robot may stand on its upward faces (a deck, a ramp, a kerb)
 };
@@ -74,8 +74,8 @@ class Scene {
     Eigen::Vector2d origin = Eigen::Vector2d::Zero();
     double cell = 1.0;
     int nx = 0, ny = 0;
-    std::vector<int> cell_start;  ///< CSR offsets, nx*ny + 1
-    std::vector<int> cell_tris;   ///< triangle indices into tris
+    std::vector<int> cell_start;        ///< CSR offsets, nx*ny + 1
+    std::vector<int> cell_tris;         ///< triangle indices into tris
     std::vector<Eigen::Matrix3d> tris;  ///< columns are the vertices
   };
   void buildGroundIndex();

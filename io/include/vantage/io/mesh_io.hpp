@@ -26,8 +26,8 @@ namespace vantage::io {
 
 /// As readMesh(), from bytes in memory; `extension` (".obj", ".dae", …) selects the format and
 /// `name` is used in error messages. OBJ material libraries are not looked up.
-[[nodiscard]] TriangleMesh readMeshFromMemory(const void* data, std::size_t size, const std::string& extension,
-                                              const std::string& name);
+[[nodiscard]] TriangleMesh readMeshFromMemory(const void* data, std::size_t size,
+                                              const std::string& extension, const std::string& name);
 
 /// Writes a binary little-endian PLY (float x, y, z vertices; uchar-counted int triangle lists) that
 /// readMesh() reads back exactly. Throws vantage::FileError on failure.

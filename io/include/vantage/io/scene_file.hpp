@@ -36,11 +36,11 @@ namespace vantage::io {
 
 /// A mesh file placed in the world.
 struct MeshPlacement {
-  std::string mesh;                                       ///< absolute or relative-to-cwd path (resolved)
-  Eigen::Vector3d scale = Eigen::Vector3d::Ones();        ///< per-axis factor (Gazebo <scale>)
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();     ///< m
-  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();          ///< roll, pitch, yaw in rad
-  bool walkable = false;                                  ///< the robot may stand on it (surroundings only)
+  std::string mesh;                                    ///< absolute or relative-to-cwd path (resolved)
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();     ///< per-axis factor (Gazebo <scale>)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< m
+  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();       ///< roll, pitch, yaw in rad
+  bool walkable = false;                               ///< the robot may stand on it (surroundings only)
 };
 
 /// What a scene file says, with every mesh path resolved against the file's directory.
