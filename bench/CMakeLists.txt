@@ -14,3 +14,8 @@ target_link_libraries(bench_mapping PRIVATE vantage::vantage benchmark::benchmar
 target_include_directories(bench_mapping PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(bench_mapping PRIVATE VANTAGE_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 vantage_set_warnings(bench_mapping)
+
+# --- simulated world: LiDAR ---
+add_executable(bench_lidar bench_lidar.cpp)
+target_link_libraries(bench_lidar PRIVATE vantage::vantage benchmark::benchmark)
+vantage_set_warnings(bench_lidar)

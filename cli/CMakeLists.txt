@@ -9,3 +9,6 @@ vantage_set_warnings(vantage_cli)
 
 # --- mapping (map, coverage) ---
 target_sources(vantage_cli PRIVATE cmd_map.cpp)
+
+# --- world (scene, scan) ---
+target_sources(vantage_cli PRIVATE cmd_scene.cpp)

@@ -21,6 +21,9 @@ Command addInfoCommand(CLI::App& root);
 // mapping
 Command addMapCommand(CLI::App& root);
 
+// world
+Command addSceneCommand(CLI::App& root);
+
 /// Exit status for bad usage or bad input (a wrong flag, a missing file, malformed data).
 inline constexpr int kUsageError = 2;
 

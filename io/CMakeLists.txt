@@ -17,3 +17,9 @@ target_include_directories(vantage_io SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 # --- point clouds ---
 target_sources(vantage_io PRIVATE src/point_cloud_io.cpp)
 target_link_libraries(vantage_io PRIVATE BZip2::BZip2)
+
+# --- simulated world: meshes, scene files ---
+target_sources(vantage_io PRIVATE
+  src/mesh_io.cpp
+  src/scene_file.cpp)
+target_link_libraries(vantage_io PRIVATE assimp::assimp yaml-cpp)
