@@ -12,3 +12,6 @@ target_sources(vantage_cli PRIVATE cmd_map.cpp)
 
 # --- world (scene, scan) ---
 target_sources(vantage_cli PRIVATE cmd_scene.cpp)
+
+# --- mission (simulate, experiments) ---
+target_sources(vantage_cli PRIVATE cmd_simulate.cpp)

@@ -24,6 +24,10 @@ Command addMapCommand(CLI::App& root);
 // world
 Command addSceneCommand(CLI::App& root);
 
+// mission
+Command addSimulateCommand(CLI::App& root);
+Command addExperimentsCommand(CLI::App& root);
+
 /// Exit status for bad usage or bad input (a wrong flag, a missing file, malformed data).
 inline constexpr int kUsageError = 2;
 

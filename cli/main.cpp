@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
   commands.push_back(addMapCommand(app));
 
   // mission (simulate, experiments)
+  commands.push_back(addSimulateCommand(app));
+  commands.push_back(addExperimentsCommand(app));
 
 
   // CLI11 reports an unknown subcommand or a leading unknown flag as "A subcommand is required";

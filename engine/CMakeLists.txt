@@ -65,7 +65,10 @@ target_link_libraries(vantage_engine PRIVATE nanoflann::nanoflann)
 
 # --- mission loop ---
 target_sources(vantage_engine PRIVATE
-  src/mission_report.cpp)
+  src/mission.cpp
+  src/mission_config.cpp
+  src/mission_report.cpp
+  src/simulation.cpp)
 target_link_libraries(vantage_engine PRIVATE nlohmann_json::nlohmann_json)
 
 set_source_files_properties(src/build_info.cpp PROPERTIES COMPILE_DEFINITIONS

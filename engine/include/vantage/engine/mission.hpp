@@ -1,0 +1,111 @@
+// The active-mapping loop of the paper (Sec. III, Fig. 2; SPEC §1): scan → process → map update →
+// elevation and traversability → RRT candidates → information gain and costs → NBV → RRT* path.
+// `Mission` is the embedder's API: feed it the sweep taken at a standing pose, get the next goal and
+// the path to it. It knows nothing about where sweeps come from (a real LiDAR or the simulator).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vantage/engine/map_builder.hpp"
+#include "vantage/engine/mission_result.hpp"
+#include "vantage/engine/occupancy_map.hpp"
+#include "vantage/engine/scorer.hpp"
+#include "vantage/engine/sweep_processing.hpp"
+#include "vantage/kernels/geometry.hpp"
+#include "vantage/planners/costs.hpp"
+#include "vantage/planners/elevation_map.hpp"
+#include "vantage/planners/terrain_planner.hpp"
+#include "vantage/planners/traversability.hpp"
+
+namespace vantage {
+
+/// How the next scan pose is chosen. Baselines share the loop, the map and the costs.
+enum class PlannerKind {
+  kNbv,     ///< argmax utility U_c (Eq. 1): the paper's planner
+  kRandom,  ///< a uniformly random RRT candidate (seeded)
+  kCircle,  ///< evenly spaced scans on a circle around the ROI: the candidate nearest the next waypoint
+};
+[[nodiscard]] PlannerKind parsePlannerKind(const std::string& name);
+[[nodiscard]] std::string plannerKindName(PlannerKind kind);
+
+/// Every knob of the loop except the sensor. Defaults are SPEC's; each carries its source.
+struct MissionOptions {
+  std::uint64_t seed = 1;             ///< `mission.seed`: every random stream derives from it (SPEC §5)
+  int threads = 0;                    ///< `mission.threads`: <= 0 all hardware threads; outputs do not depend on it
+  int max_scans = 40;                 ///< `mission.max_scans`: scan budget (issue default 40)
+  PlannerKind planner = PlannerKind::kNbv;  ///< `mission.planner`
+  double circle_radius = 0.0;         ///< `mission.circle.radius`, m; 0: ROI half-diagonal (xy) + 1 m
+  int circle_scans = 8;               ///< `mission.circle.scans`: waypoints on the circle
+  double sensor_height = 0.70;        ///< `mission.sensor_height`, m above the ground (SPEC §1 step 1)
+  double object_min_height = 0.30;    ///< `cost.position.object_min_height`, m: occupied voxels this far above the
+                                      ///< robot's ground count as the object for d_object (the ground inside the
+                                      ///< ROI is occupied too and must not repel every candidate)
+  double map_resolution = 0.05;       ///< `map.resolution`, m (SPEC §1 step 3)
+  SweepProcessingOptions processing;  ///< `processing.*` (SPEC §1 step 2)
+  InsertOptions insert;               ///< `map.*` (SPEC §1 step 3)
+  ScoreOptions ig;                    ///< `ig.*` (SPEC §2)
+  planners::ElevationMapOptions elevation;          ///< `elevation.*` (SPEC §1 step 4)
+  planners::TraversabilityOptions traversability;   ///< `traversability.*` (SPEC §1 step 5)
+  planners::PlannerOptions planning;                ///< `rrt.*` (SPEC §1 steps 6, 9)
+  planners::CostOptions cost;                       ///< `cost.*` (SPEC §3)
+  /// `termination.*` (Eq. 10). Relative form by default so one value serves objects of every size:
+  /// stop when U_best falls below 5 % of the first decision's (chosen on the built-in scenes, see docs/RESULTS.md).
+  planners::TerminationRule termination{0.0, 0.05};
+  double walk_speed = 0.5;            ///< `time.walk_speed`, m/s (SPEC §4)
+  double scan_duration = 20.0;        ///< `time.scan_duration`, s per scan action (SPEC §4)
+};
+
+/// What the mission decided after a scan.
+struct MissionStep {
+  enum class Outcome {
+    kGoal,          ///< walk `path` to `goal` and scan again
+    kConverged,     ///< U_best < u_thres (Eq. 10)
+    kScanBudget,    ///< max_scans reached
+    kNoCandidates,  ///< the RRT found no valid candidate (robot boxed in or on unknown ground)
+    kNoPath,        ///< RRT* found no path to the chosen candidate
+  };
+  Outcome outcome = Outcome::kNoCandidates;
+  Pose2 goal;
+  std::vector<Pose2> path;           ///< from the robot's pose to goal, both included
+  ScanRecord record;                 ///< this scan and its decision (coverage left NaN)
+  std::vector<CandidateRecord> candidates;
+  [[nodiscard]] bool done() const noexcept { return outcome != Outcome::kGoal; }
+};
+[[nodiscard]] std::string outcomeName(MissionStep::Outcome outcome);
+
+/// The loop, one scan at a time.
+/// \note Threading guarantees: none for the object (one mission per thread); internally parallel
+/// inside its own ThreadArena, with outputs identical for any thread count (SPEC §5).
+class Mission {
+ public:
+  /// `roi` is the object's approximate box plus margin, known in advance (SPEC §1 step 3).
+  /// Throws vantage::InputError for invalid options or ROI.
+  Mission(const MissionOptions& options, const Aabb& roi);
+  ~Mission();
+  Mission(Mission&&) noexcept;
+  Mission& operator=(Mission&&) noexcept;
+
+  /// Integrates the raw sweep taken standing at `pose` (map frame) and plans the next view.
+  /// Throws vantage::InputError for a non-finite pose or sweep origin.
+  [[nodiscard]] MissionStep addScan(const Sweep& sweep, const Pose2& pose);
+
+  [[nodiscard]] const OccupancyMap& map() const noexcept;
+  /// Accumulated processed cloud (what went into the map), map frame.
+  [[nodiscard]] const PointCloud& cloud() const noexcept;
+  /// Processed points of the last scan.
+  [[nodiscard]] const PointCloud& lastProcessed() const noexcept;
+  [[nodiscard]] const std::vector<Pose2>& visited() const noexcept;
+  /// The current elevation/traversability window as a picture layer.
+  [[nodiscard]] TerrainLayer terrainLayer() const;
+  [[nodiscard]] const MissionOptions& options() const noexcept;
+  [[nodiscard]] std::size_t raysPerCandidate() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vantage

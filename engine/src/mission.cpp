@@ -1,0 +1,286 @@
+// The active-mapping loop (paper Fig. 2), one scan at a time.
+#include "vantage/engine/mission.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <random>
+
+#include "vantage/engine/parallel.hpp"
+#include "vantage/kernels/error.hpp"
+#include "vantage/planners/nbv_selector.hpp"
+
+namespace vantage {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Purposes of the derived random streams (planners::deriveSeed's third argument).
+constexpr std::uint64_t kStreamCandidates = 0;
+constexpr std::uint64_t kStreamPath = 1;
+constexpr std::uint64_t kStreamRandomPlanner = 2;
+
+}  // namespace
+
+PlannerKind parsePlannerKind(const std::string& name) {
+  if (name == "nbv") return PlannerKind::kNbv;
+  if (name == "random") return PlannerKind::kRandom;
+  if (name == "circle") return PlannerKind::kCircle;
+  throw InputError("unknown planner '" + name + "' (expected nbv, random or circle)");
+}
+
+std::string plannerKindName(PlannerKind kind) {
+  switch (kind) {
+    case PlannerKind::kNbv: return "nbv";
+    case PlannerKind::kRandom: return "random";
+    case PlannerKind::kCircle: return "circle";
+  }
+  return "?";
+}
+
+std::string outcomeName(MissionStep::Outcome outcome) {
+  switch (outcome) {
+    case MissionStep::Outcome::kGoal: return "goal";
+    case MissionStep::Outcome::kConverged: return "utility_threshold";
+    case MissionStep::Outcome::kScanBudget: return "scan_budget";
+    case MissionStep::Outcome::kNoCandidates: return "no_candidates";
+    case MissionStep::Outcome::kNoPath: return "no_path";
+  }
+  return "?";
+}
+
+struct Mission::Impl {
+  Impl(const MissionOptions& o, const Aabb& r)
+      : options(o),
+        roi(r),
+        arena(o.threads),
+        map(o.map_resolution),
+        scorer(withThreads(o)),
+        elevation(o.elevation),
+        selector(o.cost, o.termination) {
+    if (!roi.valid()) throw InputError("mission ROI must be a finite box with min <= max");
+    if (o.max_scans < 1) throw InputError("mission.max_scans must be at least 1");
+    if (!(o.sensor_height > 0.0)) throw InputError("mission.sensor_height must be positive");
+    if (o.planner == PlannerKind::kCircle && o.circle_scans < 1) throw InputError("mission.circle.scans must be >= 1");
+    map.setRoi(roi);
+  }
+
+  static ScoreOptions withThreads(const MissionOptions& o) {
+    ScoreOptions s = o.ig;
+    s.threads = o.threads;
+    return s;
+  }
+
+  MissionStep addScan(const Sweep& sweep, const Pose2& pose);
+  PointCloud objectVoxels(double ground_z) const;
+  std::size_t chooseBaseline(const planners::ScanCandidates& c, const Pose2& robot);
+
+  MissionOptions options;
+  Aabb roi;
+  ThreadArena arena;
+  OccupancyMap map;
+  Scorer scorer;
+  planners::ElevationMap elevation;
+  planners::NbvSelector selector;
+  std::optional<planners::TraversabilityMap> traversability;
+  PointCloud cloud;
+  PointCloud last;
+  std::vector<Pose2> visited;
+  int scans = 0;
+  int circle_next = 0;
+};
+
+PointCloud Mission::Impl::objectVoxels(double ground_z) const {
+  // Occupied leaves of the ROI map above the robot's ground: the object (and anything standing in
+  // the ROI), not the ground plane the ROI also contains.
+  PointCloud out;
+  const auto& tree = map.tree();
+  const double z_min = ground_z + options.object_min_height;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const octomap::point3d c = it.getCoordinate();
+    if (c.z() < z_min) continue;
+    if (!roi.contains(Eigen::Vector3d(c.x(), c.y(), c.z()))) continue;
+    out.emplace_back(c.x(), c.y(), c.z());
+  }
+  return out;
+}
+
+std::size_t Mission::Impl::chooseBaseline(const planners::ScanCandidates& c, const Pose2& robot) {
+  if (options.planner == PlannerKind::kRandom) {
+    std::mt19937_64 rng(planners::deriveSeed(options.seed, static_cast<std::uint64_t>(scans), kStreamRandomPlanner));
+    return static_cast<std::size_t>(rng() % c.size());
+  }
+  // Circle: waypoints evenly spaced around the ROI's centre, starting from the robot's bearing and
+  // going anticlockwise; the candidate nearest the next waypoint is taken (the elevation window is
+  // robot-centred, so the waypoint itself may not be plannable yet).
+  const Eigen::Vector3d centre = roi.center();
+  const double radius = options.circle_radius > 0.0
+                            ? options.circle_radius
+                            : 0.5 * std::hypot(roi.size().x(), roi.size().y()) + 1.0;
+  const double start_angle = std::atan2(visited.front().y - centre.y(), visited.front().x - centre.x());
+  ++circle_next;
+  const double a = start_angle + 2.0 * kPi * circle_next / options.circle_scans;
+  const double wx = centre.x() + radius * std::cos(a), wy = centre.y() + radius * std::sin(a);
+  std::size_t best = 0;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    const double d = std::hypot(c.poses[k].x - wx, c.poses[k].y - wy);
+    if (d < best_d) best_d = d, best = k;  // strict: lower index on ties
+  }
+  (void)robot;
+  return best;
+}
+
+MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw) || !sweep.origin.allFinite())
+    throw InputError("scan pose and sweep origin must be finite");
+  const auto t_step = std::chrono::steady_clock::now();
+  MissionStep step;
+  ScanRecord& rec = step.record;
+  rec.index = ++scans;
+  rec.pose = pose;
+  rec.coverage = std::numeric_limits<double>::quiet_NaN();
+  rec.returns = sweep.points.size();
+
+  // Sweep processing and map update (SPEC §1 steps 2–3).
+  SweepProcessingOptions processing = options.processing;
+  processing.threads = options.threads;
+  last = processSweep(sweep.points, processing);
+  InsertOptions insert = options.insert;
+  insert.threads = options.threads;
+  Sweep processed{sweep.origin, last, sweep.void_directions};
+  insertSweep(map, processed, insert);
+  cloud.insert(cloud.end(), last.begin(), last.end());
+  rec.processed = last.size();
+  visited.push_back(pose);
+
+  if (scans >= options.max_scans ||
+      (options.planner == PlannerKind::kCircle && scans >= std::min(options.max_scans, options.circle_scans))) {
+    step.outcome = MissionStep::Outcome::kScanBudget;
+    return step;
+  }
+
+  // Terrain (SPEC §1 steps 4–5). The LiDAR cannot see the ground under the robot's own body, which it
+  // is standing on: that disc is known ground at the feet's height.
+  const auto t_plan = std::chrono::steady_clock::now();
+  const double ground_z = sweep.origin.z() - options.sensor_height;
+  elevation.insert(sweep.points);
+  elevation.addGroundDisc(pose.x, pose.y, ground_z, options.traversability.footprint_radius);
+  elevation.recenter(pose.x, pose.y);
+  planners::TraversabilityOptions trav_options = options.traversability;
+  trav_options.threads = options.threads;
+  traversability.emplace(elevation, trav_options);
+
+  // Candidates (step 6).
+  const auto candidates = planners::growCandidates(*traversability, pose, options.planning,
+                                                   planners::deriveSeed(options.seed, static_cast<std::uint64_t>(scans), kStreamCandidates));
+  if (candidates.size() == 0) {
+    step.outcome = MissionStep::Outcome::kNoCandidates;
+    rec.t_planning_s = secondsSince(t_plan);
+    return step;
+  }
+
+  // Scoring, costs and the decision (steps 7–8): the t_nbv of SPEC §4.
+  const auto t_nbv = std::chrono::steady_clock::now();
+  scorer.setMap(map);
+  std::vector<CandidateView> views;
+  views.reserve(candidates.size());
+  for (const auto& c : candidates.poses) {
+    const auto h = elevation.height(c.x, c.y);
+    views.push_back({Eigen::Vector3d(c.x, c.y, (h ? *h : ground_z) + options.sensor_height), c.yaw});
+  }
+  const auto scores = scorer.score(views);
+  std::vector<double> gains(scores.size());
+  for (std::size_t k = 0; k < scores.size(); ++k) gains[k] = scores[k].gain;
+  const auto decision = selector.decide(candidates.poses, gains, pose, visited, objectVoxels(ground_z));
+  std::size_t chosen = decision.best.value_or(0);
+  bool converged = decision.terminate;
+  if (options.planner != PlannerKind::kNbv) {
+    chosen = chooseBaseline(candidates, pose);
+    converged = false;  // baselines run to their scan budget
+  }
+  rec.t_nbv_s = secondsSince(t_nbv);
+
+  rec.decided = true;
+  rec.candidates = candidates.size();
+  rec.u_best = decision.utilities[chosen];
+  rec.gain = decision.gains[chosen];
+  rec.position_cost = decision.position_costs[chosen];
+  rec.traversal_cost = decision.traversal_costs[chosen];
+  rec.next = candidates.poses[chosen];
+  step.candidates.reserve(candidates.size());
+  for (std::size_t k = 0; k < candidates.size(); ++k)
+    step.candidates.push_back({candidates.poses[k], decision.utilities[k], decision.gains[k]});
+  if (converged) {
+    step.outcome = MissionStep::Outcome::kConverged;
+    rec.t_planning_s = secondsSince(t_plan);
+    return step;
+  }
+
+  // Path (step 9): RRT* to the chosen candidate, never longer than its RRT branch.
+  const auto branch = candidates.branch(chosen);
+  const auto path = planners::planPath(*traversability, pose, candidates.poses[chosen], options.planning,
+                                       planners::deriveSeed(options.seed, static_cast<std::uint64_t>(scans), kStreamPath), &branch);
+  rec.t_planning_s = secondsSince(t_plan);
+  if (path.status != planners::PlannedPath::Status::kFound) {
+    step.outcome = MissionStep::Outcome::kNoPath;
+    return step;
+  }
+  step.outcome = MissionStep::Outcome::kGoal;
+  step.goal = candidates.poses[chosen];
+  step.path = path.states;
+  rec.path_length = path.length;
+  (void)t_step;
+  return step;
+}
+
+Mission::Mission(const MissionOptions& options, const Aabb& roi) : impl_(std::make_unique<Impl>(options, roi)) {}
+Mission::~Mission() = default;
+Mission::Mission(Mission&&) noexcept = default;
+Mission& Mission::operator=(Mission&&) noexcept = default;
+
+MissionStep Mission::addScan(const Sweep& sweep, const Pose2& pose) {
+  MissionStep out;
+  impl_->arena.execute([&] {
+    enableFlushDenormals();
+    out = impl_->addScan(sweep, pose);
+  });
+  return out;
+}
+
+const OccupancyMap& Mission::map() const noexcept { return impl_->map; }
+const PointCloud& Mission::cloud() const noexcept { return impl_->cloud; }
+const PointCloud& Mission::lastProcessed() const noexcept { return impl_->last; }
+const std::vector<Pose2>& Mission::visited() const noexcept { return impl_->visited; }
+const MissionOptions& Mission::options() const noexcept { return impl_->options; }
+std::size_t Mission::raysPerCandidate() const noexcept { return kernels::RayPattern(impl_->options.ig.rays).size(); }
+
+TerrainLayer Mission::terrainLayer() const {
+  TerrainLayer layer;
+  if (!impl_->traversability) return layer;
+  const auto& t = *impl_->traversability;
+  const auto lo = t.windowMin();
+  layer.x0 = lo.x();
+  layer.y0 = lo.y();
+  layer.cell = t.cell();
+  layer.nx = layer.ny = t.size();
+  layer.height.resize(static_cast<std::size_t>(t.size()) * static_cast<std::size_t>(t.size()));
+  layer.state.resize(layer.height.size());
+  for (int j = 0; j < t.size(); ++j)
+    for (int i = 0; i < t.size(); ++i) {
+      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(t.size()) + static_cast<std::size_t>(i);
+      layer.height[k] = impl_->elevation.windowHeight(i, j);
+      layer.state[k] = std::isnan(t.traversability(i, j)) ? 0 : (t.safe(i, j) ? 1 : 2);
+    }
+  return layer;
+}
+
+}  // namespace vantage

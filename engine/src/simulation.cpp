@@ -1,0 +1,99 @@
+// The simulated mission loop: scan → Mission::addScan → walk → scan, with coverage after each scan.
+#include "vantage/engine/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "vantage/engine/coverage.hpp"
+#include "vantage/kernels/error.hpp"
+#include "vantage/kernels/gain.hpp"
+
+namespace vantage {
+
+struct SimulatedMission::Impl {
+  Impl(const Scene& s, const MissionOptions& o, const LidarOptions& l)
+      : scene(s), lidar(scene, l, o.threads), mission(withSensor(o, l), s.roi()), coverage(s.object(), coverageOptions(o)) {}
+
+  // The candidates' sensor stands where the simulated one does.
+  static MissionOptions withSensor(MissionOptions o, const LidarOptions& l) {
+    o.sensor_height = l.mount_height;
+    return o;
+  }
+
+  static CoverageOptions coverageOptions(const MissionOptions& o) {
+    CoverageOptions c;
+    c.threads = o.threads;
+    c.seed = o.seed;
+    return c;
+  }
+
+  Scene scene;  // a copy: the caller's scene may go away
+  LidarSimulator lidar;
+  Mission mission;
+  CoverageEvaluator coverage;
+  MissionResult result;
+};
+
+SimulatedMission::SimulatedMission(const Scene& scene, const MissionOptions& options, const LidarOptions& lidar)
+    : impl_(std::make_unique<Impl>(scene, options, lidar)) {
+  if (!std::isfinite(scene.groundHeight(scene.startPose().x, scene.startPose().y)))
+    throw InputError("scene '" + scene.name() + "': no ground under the start pose");
+}
+
+SimulatedMission::~SimulatedMission() = default;
+
+const MissionResult& SimulatedMission::run(const ScanCallback& on_scan) {
+  Impl& s = *impl_;
+  const MissionOptions& o = s.mission.options();
+  MissionResult& r = s.result;
+  r = {};
+  r.scene = s.scene.name();
+  r.gain = kernels::gainKindName(o.ig.gain);
+  r.planner = plannerKindName(o.planner);
+  r.seed = o.seed;
+  r.threads = o.threads;
+  r.roi = s.scene.roi();
+  r.object = s.scene.object();
+  r.rays_per_candidate = s.mission.raysPerCandidate();
+  r.candidates = o.planning.candidates;
+
+  Pose2 pose = s.scene.startPose();
+  r.path.push_back(pose);
+  double compute = 0.0, nbv_sum = 0.0, planning_sum = 0.0;
+  int decisions = 0;
+  for (int scan = 0;; ++scan) {
+    const Sweep sweep = s.lidar.simulate(pose, o.seed, static_cast<std::uint64_t>(scan));
+    const auto t0 = std::chrono::steady_clock::now();
+    MissionStep step = s.mission.addScan(sweep, pose);
+    compute += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    s.coverage.addPoints(s.mission.lastProcessed());
+    step.record.coverage = s.coverage.coverage();
+    r.scans.push_back(step.record);
+    if (step.record.decided) {
+      ++decisions;
+      nbv_sum += step.record.t_nbv_s;
+      planning_sum += step.record.t_planning_s;
+      r.last_candidates = step.candidates;
+    }
+    if (on_scan) on_scan(r.scans.back(), step);
+    if (step.done()) {
+      r.terminated_by = outcomeName(step.outcome);
+      break;
+    }
+    for (std::size_t k = 1; k < step.path.size(); ++k) r.path.push_back(step.path[k]);
+    r.distance_m += step.record.path_length;
+    pose = step.goal;
+  }
+  r.coverage = r.scans.back().coverage;
+  r.t_compute_s = compute;
+  r.t_nbv_s = decisions ? nbv_sum / decisions : 0.0;
+  r.t_planning_s = decisions ? planning_sum / decisions : 0.0;
+  r.t_all_s = r.distance_m / o.walk_speed + static_cast<double>(r.scans.size()) * o.scan_duration + compute;
+  r.terrain = s.mission.terrainLayer();
+  return r;
+}
+
+const MissionResult& SimulatedMission::result() const noexcept { return impl_->result; }
+const Mission& SimulatedMission::mission() const noexcept { return impl_->mission; }
+
+}  // namespace vantage
