@@ -6,3 +6,6 @@ set_target_properties(vantage_cli PROPERTIES OUTPUT_NAME vantage)
 target_link_libraries(vantage_cli PRIVATE vantage::vantage CLI11::CLI11 nlohmann_json::nlohmann_json)
 vantage_set_warnings(vantage_cli)
 # Subcommands are added per area with target_sources(vantage_cli PRIVATE cmd_<name>.cpp) below.
+
+# --- information-gain scoring ---
+target_sources(vantage_cli PRIVATE cmd_score.cpp)

@@ -18,6 +18,8 @@ struct Command {
 };
 
 Command addInfoCommand(CLI::App& root);
+// scoring
+Command addScoreCommand(CLI::App& root);
 
 /// Exit status for bad usage or bad input (a wrong flag, a missing file, malformed data).
 inline constexpr int kUsageError = 2;

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   std::vector<Command> commands;
   commands.push_back(addInfoCommand(app));
   // scoring
+  commands.push_back(addScoreCommand(app));
 
   // world (scene, scan)
 

@@ -12,3 +12,8 @@ vantage_add_layer(kernels
     TBB::tbb)
 
 # Further sources are added per area with target_sources(vantage_kernels PRIVATE ...) below.
+
+# --- information-gain scoring ---
+target_sources(vantage_kernels PRIVATE
+  src/gain.cpp
+  src/reference_walk.cpp)

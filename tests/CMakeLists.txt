@@ -14,6 +14,9 @@ add_executable(vantage_tests
   cli/test_cli.cpp)
 
 # --- information-gain scoring ---
+target_sources(vantage_tests PRIVATE
+  scoring/test_scoring.cpp
+  scoring/test_score_cli.cpp)
 
 
 

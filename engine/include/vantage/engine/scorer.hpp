@@ -1,0 +1,93 @@
+// Information-gain scoring of scan candidates (paper Sec. III-A, Eqs. 2–7; SPEC §2): G_c, the
+// mean gain per ray and the ray count for a batch of candidate sensor poses, over the current
+// occupancy map. Embree, TBB and the scene are hidden behind this small API.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "vantage/engine/occupancy_map.hpp"
+#include "vantage/kernels/gain.hpp"
+#include "vantage/kernels/geometry.hpp"
+#include "vantage/kernels/ray_pattern.hpp"
+
+namespace vantage {
+
+using kernels::GainKind;
+
+/// Options of the scorer. Defaults are SPEC §2's (`ig.*` keys).
+struct ScoreOptions {
+  GainKind gain = GainKind::OcclusionAware;  ///< `ig.gain` (SPEC §2; the paper evaluates OA and RSE)
+  kernels::RayPatternOptions rays;           ///< `ig.angular_step_deg` 1°, ±55°, `ig.max_range` 20 m (SPEC §2)
+  double min_visibility = 1e-4;              ///< `ig.min_visibility` (SPEC §2 default; 0 disables the cutoff)
+  double unknown_low = 0.2;                  ///< `ig.unknown_band` (Isler et al.'s reference code)
+  double unknown_high = 0.8;
+  std::optional<Aabb> roi;                   ///< gain is counted inside this box; default: the map's roi(), else its knownBounds()
+  int threads = 0;                           ///< <= 0: all hardware threads; results do not depend on it (SPEC §5)
+};
+
+/// One scan candidate: sensor origin (map frame, metres) and heading (radians).
+struct CandidateView {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  double yaw = 0.0;
+};
+
+/// Score of one candidate.
+struct CandidateScore {
+  double gain = 0.0;          ///< G_c = Σ_r Σ_v I(v)  (Eq. 2)
+  double gain_per_ray = 0.0;  ///< G_c / |R_c|
+  std::size_t rays = 0;       ///< |R_c|
+  std::size_t voxels = 0;     ///< voxels integrated on the rays (a closed-form run counts all its voxels)
+};
+
+/// Progress report: candidates done out of total. Called on the thread that called score().
+using ProgressFn = std::function<void(std::size_t done, std::size_t total)>;
+
+/// Scores candidates with the production kernel: the map's leaves, merged into homogeneous boxes,
+/// are an Embree scene; each ray integrates every box and every unknown gap it crosses in closed
+/// form (SPEC §2, Exactness). Results equal the per-voxel reference walk of SPEC §2 within 1e-9
+/// relative (cutoff 0) and 1e-5 (default cutoff), and are bitwise identical for any thread count.
+/// \note Threading guarantees: score() is const and may be called concurrently from several
+/// threads; setMap() and setOptions() must not overlap any other call. The Scorer keeps its own
+/// copy of what it needs from the map: the map may change or go away after setMap() returns.
+class Scorer {
+ public:
+  /// Throws vantage::InputError for invalid options (step <= 0, a negative cutoff, an inverted ROI...).
+  explicit Scorer(const ScoreOptions& options = {});
+  ~Scorer();
+  Scorer(Scorer&&) noexcept;
+  Scorer& operator=(Scorer&&) noexcept;
+  Scorer(const Scorer&) = delete;
+  Scorer& operator=(const Scorer&) = delete;
+
+  /// (Re)builds the scene from the map's leaves inside the ROI. Call after every map update.
+  void setMap(const OccupancyMap& map);
+  /// Changes the options; the scene is kept when the ROI is unchanged (e.g. a new gain kind).
+  void setOptions(const ScoreOptions& options);
+  [[nodiscard]] const ScoreOptions& options() const noexcept;
+
+  /// One score per candidate, in input order. Throws vantage::InputError for a non-finite candidate
+  /// and std::logic_error when no map was set.
+  [[nodiscard]] std::vector<CandidateScore> score(const std::vector<CandidateView>& candidates,
+                                                  const ProgressFn& progress = {}) const;
+
+  /// Statistics of the current scene (for benchmarks and diagnostics).
+  struct SceneStats {
+    std::size_t leaves = 0;       ///< octree leaves inside the ROI
+    std::size_t boxes = 0;        ///< homogeneous boxes after merging
+    double build_seconds = 0.0;   ///< wall time of the last setMap()
+  };
+  [[nodiscard]] SceneStats sceneStats() const noexcept;
+  /// The ROI in use (set by setMap()); nullopt before, or when the map is empty and has no ROI.
+  [[nodiscard]] std::optional<Aabb> roi() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vantage

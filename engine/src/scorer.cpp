@@ -1,0 +1,521 @@
+// Production information-gain kernel (SPEC §2): Embree over the octree's leaves.
+//
+// Design. Every octree leaf inside the ROI is a homogeneous axis-aligned box of voxels (one P_o).
+// setMap() merges face-adjacent leaves of bit-identical probability and equal cross-section into
+// larger boxes (three sort-and-sweep passes, x then y then z), and hands the boxes to Embree as
+// one user geometry. A ray is then a sequence of boxes separated by gaps of unknown space, and
+// each box and each gap is integrated in closed form by the shared RayGainAccumulator: the number
+// of voxels the segment crosses inside a box (or a gap) is exact from the integer cell indices of
+// its two ends (1 + Σ|Δi|, what an Amanatides–Woo walk would step through), so a ray costs
+// O(boxes crossed), not O(voxels crossed).
+//
+// Why it is fast:
+//  * Closed-form runs: a merged free box or a long unknown gap is one step, not tens of voxels.
+//  * Early exit: the accumulator stops the ray at the occupied endpoint or once the visibility
+//    cutoff makes the rest worthless (with RSE: and the unknown run is broken).
+//  * Coherence cache: neighbouring rays of one candidate (consecutive azimuths) cross nearly the
+//    same boxes. The box that contains the ray's current point is unique (boxes are disjoint), so
+//    when one of the boxes the previous ray crossed contains it, it *is* the closest-box answer and
+//    no Embree query is needed: a slab test (~10 ns) replaces a BVH traversal (~150 ns). Embree is
+//    queried only when the point lies in an unknown gap or in a box the previous ray missed.
+//  * Queries are exact: Embree's float traversal only proposes boxes (bounds padded); the
+//    intersect callback decides in double precision with a fixed tie rule, so the answer does not
+//    depend on the BVH, the thread count or float rounding.
+//  * Work is split into (candidate, ray block) tasks with a fixed partition; per-task sums are
+//    written to slots and added in a fixed order, so results are bitwise identical for any
+//    thread count (SPEC §5).
+#include "vantage/engine/scorer.hpp"
+
+#include <embree3/rtcore.h>
+#include <octomap/OcTree.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "vantage/engine/parallel.hpp"
+#include "vantage/kernels/error.hpp"
+#include "vantage/kernels/voxel_walk.hpp"
+
+#if defined(__SSE__) || defined(_M_X64)
+#include <xmmintrin.h>
+#define VANTAGE_SCORER_HAVE_CSR 1
+#endif
+
+namespace vantage {
+namespace {
+
+using kernels::VoxelIndex;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr unsigned kNoBox = std::numeric_limits<unsigned>::max();
+constexpr std::size_t kRayBlock = 1024;   // rays per task: ~40 tasks per default candidate, enough to balance 2–8 threads
+constexpr std::size_t kCacheSize = 24;    // boxes of the previous ray kept for the coherence cache
+
+// A homogeneous box of voxels [lo, hi) in voxel index space (index = floor(p / res)).
+struct Box {
+  std::array<std::int32_t, 3> lo, hi;
+};
+
+// Restores the caller's MXCSR after setting FTZ/DAZ: the calling thread joins the arena's work.
+class FlushDenormalsScope {
+ public:
+  FlushDenormalsScope() noexcept {
+#ifdef VANTAGE_SCORER_HAVE_CSR
+    saved_ = _mm_getcsr();
+#endif
+    enableFlushDenormals();
+  }
+  ~FlushDenormalsScope() {
+#ifdef VANTAGE_SCORER_HAVE_CSR
+    _mm_setcsr(saved_);
+#endif
+  }
+  FlushDenormalsScope(const FlushDenormalsScope&) = delete;
+  FlushDenormalsScope& operator=(const FlushDenormalsScope&) = delete;
+
+ private:
+  unsigned saved_ = 0;
+};
+
+// One ray in double precision.
+struct RayD {
+  double o[3], d[3], inv[3];
+};
+
+// Slab test of box b against the ray (double precision). A zero direction component keeps the ray
+// in the half-open slab [lo, hi) so the box containing a point is unique.
+inline bool slab(const Box& b, const RayD& r, double res, double& te, double& tx) noexcept {
+  te = -kInf;
+  tx = kInf;
+  for (int a = 0; a < 3; ++a) {
+    const double lo = static_cast<double>(b.lo[a]) * res, hi = static_cast<double>(b.hi[a]) * res;
+    if (r.d[a] == 0.0) {
+      if (r.o[a] < lo || r.o[a] >= hi) return false;
+      continue;
+    }
+    double ta = (lo - r.o[a]) * r.inv[a], tb = (hi - r.o[a]) * r.inv[a];
+    if (ta > tb) std::swap(ta, tb);
+    te = std::max(te, ta);
+    tx = std::min(tx, tb);
+  }
+  return te < tx;
+}
+
+// The intersect context handed through Embree to the callback (Embree passes our pointer along).
+struct QueryContext {
+  RTCIntersectContext base;  // must be first
+  const Box* boxes = nullptr;
+  double res = 0.0;
+  RayD ray{};
+  double t_cur = 0.0, t_end = 0.0;
+  unsigned best = kNoBox;
+  double best_hit = kInf, best_te = kInf, best_tx = kInf;
+};
+
+void boundsCallback(const RTCBoundsFunctionArguments* args) {
+  const auto* data = static_cast<const std::pair<const Box*, double>*>(args->geometryUserPtr);
+  const Box& b = data->first[args->primID];
+  const double res = data->second;
+  RTCBounds* o = args->bounds_o;
+  auto lower = [](double x) { return static_cast<float>(x - 1e-4 - 1e-6 * std::abs(x)); };  // pad: float traversal only proposes
+  auto upper = [](double x) { return static_cast<float>(x + 1e-4 + 1e-6 * std::abs(x)); };
+  o->lower_x = lower(b.lo[0] * res);
+  o->lower_y = lower(b.lo[1] * res);
+  o->lower_z = lower(b.lo[2] * res);
+  o->upper_x = upper(b.hi[0] * res);
+  o->upper_y = upper(b.hi[1] * res);
+  o->upper_z = upper(b.hi[2] * res);
+  o->align0 = o->align1 = 0.0f;
+}
+
+// Closest box along the ray from t_cur: minimal max(te, t_cur) over boxes with tx > t_cur and
+// te < t_end; ties go to the smaller te, then the smaller box id, so the answer is unique.
+void intersectCallback(const RTCIntersectFunctionNArguments* args) {
+  if (!args->valid[0]) return;
+  auto* ctx = reinterpret_cast<QueryContext*>(args->context);
+  const unsigned id = args->primID;
+  double te, tx;
+  if (!slab(ctx->boxes[id], ctx->ray, ctx->res, te, tx)) return;
+  if (!(tx > ctx->t_cur) || !(te < ctx->t_end)) return;
+  const double hit = std::max(te, ctx->t_cur);
+  const bool better = hit < ctx->best_hit || (hit == ctx->best_hit && (te < ctx->best_te || (te == ctx->best_te && id < ctx->best)));
+  if (!better) return;
+  ctx->best = id;
+  ctx->best_hit = hit;
+  ctx->best_te = te;
+  ctx->best_tx = tx;
+  auto* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
+  // Keep Embree's float range conservative: it must still visit every box that could tie or win.
+  rh->ray.tfar = static_cast<float>(hit + 1e-4 + 1e-6 * std::abs(hit));
+  rh->hit.geomID = args->geomID;
+  rh->hit.primID = id;
+}
+
+inline VoxelIndex clampToBox(VoxelIndex c, const Box& b) noexcept {
+  for (int a = 0; a < 3; ++a) c[a] = std::clamp<std::int64_t>(c[a], b.lo[a], std::int64_t{b.hi[a]} - 1);
+  return c;
+}
+
+inline VoxelIndex voxelAt(const RayD& r, double t, double res) noexcept {
+  return kernels::voxelOf(Eigen::Vector3d(r.o[0] + t * r.d[0], r.o[1] + t * r.d[1], r.o[2] + t * r.d[2]), res);
+}
+
+// Sort-and-sweep merge along axis a: boxes with equal probability bits, equal extents on the
+// other two axes and touching faces along a become one box.
+void mergeAlong(int a, std::vector<Box>& boxes, std::vector<double>& prob) {
+  const int b = (a + 1) % 3, c = (a + 2) % 3;
+  std::vector<std::uint32_t> order(boxes.size());
+  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  auto bits = [&](std::uint32_t i) {
+    std::uint64_t u;
+    std::memcpy(&u, &prob[i], sizeof u);
+    return u;
+  };
+  std::sort(order.begin(), order.end(), [&](std::uint32_t i, std::uint32_t j) {
+    const Box &x = boxes[i], &y = boxes[j];
+    const auto kx = std::make_tuple(bits(i), x.lo[b], x.hi[b], x.lo[c], x.hi[c], x.lo[a]);
+    const auto ky = std::make_tuple(bits(j), y.lo[b], y.hi[b], y.lo[c], y.hi[c], y.lo[a]);
+    return kx < ky;
+  });
+  std::vector<Box> out;
+  std::vector<double> out_p;
+  out.reserve(boxes.size());
+  out_p.reserve(boxes.size());
+  for (std::uint32_t i : order) {
+    const Box& x = boxes[i];
+    if (!out.empty()) {
+      Box& y = out.back();
+      if (bits(i) == [&] { std::uint64_t u; std::memcpy(&u, &out_p.back(), sizeof u); return u; }() &&
+          y.lo[b] == x.lo[b] && y.hi[b] == x.hi[b] && y.lo[c] == x.lo[c] && y.hi[c] == x.hi[c] && y.hi[a] == x.lo[a]) {
+        y.hi[a] = x.hi[a];
+        continue;
+      }
+    }
+    out.push_back(x);
+    out_p.push_back(prob[i]);
+  }
+  boxes.swap(out);
+  prob.swap(out_p);
+}
+
+}  // namespace
+
+struct Scorer::Impl {
+  ScoreOptions options;
+  kernels::GainParams params;
+  kernels::RayPattern pattern;
+  std::optional<Aabb> roi;
+  double res = 0.0;
+  std::vector<Box> boxes;
+  std::vector<double> prob, ent;
+  std::pair<const Box*, double> geometry_data{nullptr, 0.0};
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  bool has_map = false;
+  SceneStats stats;
+
+  explicit Impl(const ScoreOptions& o) : options(o), pattern(o.rays) { configure(o); }
+  ~Impl() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+
+  void configure(const ScoreOptions& o) {
+    kernels::GainParams p;
+    p.kind = o.gain;
+    p.min_visibility = o.min_visibility;
+    p.unknown_low = o.unknown_low;
+    p.unknown_high = o.unknown_high;
+    kernels::validate(p);
+    if (o.roi && !o.roi->valid()) throw InputError("region of interest must be a finite box with min <= max on every axis");
+    if (o.threads > 1024) throw InputError("thread count " + std::to_string(o.threads) + " is larger than 1024");
+    params = p;
+  }
+
+  void build(const OccupancyMap& map);
+  void scoreRange(const CandidateView* cands, std::size_t n, CandidateScore* out) const;
+  void rayBlock(const CandidateView& c, std::size_t r0, std::size_t r1, double& gain, std::size_t& voxels) const;
+  unsigned query(QueryContext& ctx) const;
+};
+
+void Scorer::Impl::build(const OccupancyMap& map) {
+  const auto start = std::chrono::steady_clock::now();
+  res = map.resolution();
+  roi = options.roi ? options.roi : (map.roi() ? map.roi() : map.knownBounds());
+  boxes.clear();
+  prob.clear();
+  ent.clear();
+  std::size_t leaves = 0;
+  if (roi) {
+    const octomap::OcTree& tree = map.tree();
+    const VoxelIndex rlo = kernels::voxelOf(roi->min, res), rhi = kernels::voxelOf(roi->max, res);
+    const int depth = static_cast<int>(tree.getTreeDepth());
+    const std::int64_t offset = std::int64_t{1} << (depth - 1);
+    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+      const octomap::OcTreeKey k = it.getIndexKey();
+      const std::int32_t size = std::int32_t{1} << (depth - static_cast<int>(it.getDepth()));
+      Box b;
+      bool inside = true;
+      for (int a = 0; a < 3; ++a) {
+        b.lo[a] = static_cast<std::int32_t>(std::int64_t{k[a]} - offset);
+        b.hi[a] = b.lo[a] + size;
+        inside = inside && b.hi[a] > rlo[a] && b.lo[a] <= rhi[a];
+      }
+      if (!inside) continue;
+      ++leaves;
+      boxes.push_back(b);
+      prob.push_back(it->getOccupancy());
+    }
+    // Two rounds of x, y, z merging: a second round picks up slabs that became equal in the first.
+    for (int round = 0; round < 2; ++round)
+      for (int a = 0; a < 3; ++a) mergeAlong(a, boxes, prob);
+    ent.resize(prob.size());
+    for (std::size_t i = 0; i < prob.size(); ++i) ent[i] = kernels::entropy(prob[i]);
+  }
+
+  if (scene) {
+    rtcReleaseScene(scene);
+    scene = nullptr;
+  }
+  if (!device) {
+    device = rtcNewDevice(nullptr);  // never "threads=N": that installs a process-wide TBB limit
+    if (!device) throw std::runtime_error("cannot create the Embree device");
+  }
+  scene = rtcNewScene(device);
+  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
+  if (!boxes.empty()) {
+    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+    geometry_data = {boxes.data(), res};
+    rtcSetGeometryUserPrimitiveCount(geom, static_cast<unsigned>(boxes.size()));
+    rtcSetGeometryUserData(geom, &geometry_data);
+    rtcSetGeometryBoundsFunction(geom, boundsCallback, &geometry_data);
+    rtcSetGeometryIntersectFunction(geom, intersectCallback);
+    rtcCommitGeometry(geom);
+    rtcAttachGeometry(scene, geom);
+    rtcReleaseGeometry(geom);
+  }
+  ThreadArena arena(options.threads);
+  arena.execute([&] { rtcCommitScene(scene); });  // Embree's parallel build runs in our arena
+  if (rtcGetDeviceError(device) != RTC_ERROR_NONE) throw std::runtime_error("Embree failed to build the scene");
+  has_map = true;
+  stats.leaves = leaves;
+  stats.boxes = boxes.size();
+  stats.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+unsigned Scorer::Impl::query(QueryContext& ctx) const {
+  ctx.best = kNoBox;
+  ctx.best_hit = ctx.best_te = ctx.best_tx = kInf;
+  if (boxes.empty()) return kNoBox;
+  RTCRayHit rh;
+  rh.ray.org_x = static_cast<float>(ctx.ray.o[0]);
+  rh.ray.org_y = static_cast<float>(ctx.ray.o[1]);
+  rh.ray.org_z = static_cast<float>(ctx.ray.o[2]);
+  rh.ray.dir_x = static_cast<float>(ctx.ray.d[0]);
+  rh.ray.dir_y = static_cast<float>(ctx.ray.d[1]);
+  rh.ray.dir_z = static_cast<float>(ctx.ray.d[2]);
+  rh.ray.tnear = static_cast<float>(std::max(0.0, ctx.t_cur - 1e-4 - 1e-6 * std::abs(ctx.t_cur)));
+  rh.ray.tfar = static_cast<float>(ctx.t_end + 1e-4 + 1e-6 * std::abs(ctx.t_end));
+  rh.ray.time = 0.0f;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene, &ctx.base, &rh);
+  return ctx.best;
+}
+
+void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t r1, double& gain,
+                            std::size_t& voxels) const {
+  const double cy = std::cos(c.yaw), sy = std::sin(c.yaw);
+  const double range = pattern.options().max_range;
+  const double delta = kernels::kFaceNudge * res;
+  const double h_unknown = kernels::entropy(0.5);
+  QueryContext ctx;
+  rtcInitIntersectContext(&ctx.base);
+  ctx.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // consecutive rays of one candidate
+  ctx.boxes = boxes.data();
+  ctx.res = res;
+  std::array<unsigned, kCacheSize> cache{}, current{};
+  std::size_t cache_n = 0;
+  double total = 0.0;
+  std::size_t total_voxels = 0;
+  for (std::size_t r = r0; r < r1; ++r) {
+    const Eigen::Vector3d d = kernels::worldDirection(pattern, r, cy, sy);
+    double t0, t1;
+    std::size_t current_n = 0;
+    if (!kernels::clipSegment(c.origin, d, range, *roi, t0, t1)) {
+      cache_n = 0;
+      continue;
+    }
+    RayD& ray = ctx.ray;
+    for (int a = 0; a < 3; ++a) {
+      ray.o[a] = c.origin[a];
+      ray.d[a] = d[a];
+      ray.inv[a] = d[a] != 0.0 ? 1.0 / d[a] : kInf;
+    }
+    VoxelIndex first, last;
+    kernels::segmentEndVoxels(c.origin, d, t0, t1, res, first, last);
+    kernels::RayGainAccumulator acc(params);
+    // The voxels on the ray are those the sub-segment [t0 + δ, t1 − δ] passes through (SPEC §2's
+    // start/end rule): a sliver of a voxel within δ of either end does not count.
+    double t_cur = t0 + delta, t_end = t1 - delta;
+    if (!(t_cur < t_end)) {  // a segment shorter than 2δ: the one voxel at its middle
+      t_cur = 0.5 * (t0 + t1);
+      t_end = std::nextafter(t_cur, kInf);
+    }
+    VoxelIndex prev{};
+    bool have_prev = false, reached_end = false;
+    std::int64_t ray_voxels = 0;
+    std::size_t hint = 0;
+    for (;;) {
+      // Coherence cache: a box the previous ray crossed that contains the current point is the
+      // unique closest box (see the design note), so no query is needed.
+      unsigned id = kNoBox;
+      double te = 0.0, tx = 0.0;
+      for (std::size_t j = 0; j < cache_n; ++j) {
+        const std::size_t k = (hint + j) % cache_n;
+        double a, b;
+        if (slab(boxes[cache[k]], ray, res, a, b) && a <= t_cur && t_cur < b && a < t_end) {
+          id = cache[k];
+          te = a;
+          tx = b;
+          hint = k + 1;
+          break;
+        }
+      }
+      if (id == kNoBox) {
+        ctx.t_cur = t_cur;
+        ctx.t_end = t_end;
+        id = query(ctx);
+        if (id == kNoBox) break;
+        te = ctx.best_te;
+        tx = ctx.best_tx;
+      }
+      if (current_n < kCacheSize) current[current_n++] = id;
+      const Box& box = boxes[id];
+      const double t_in = std::max(te, t_cur);
+      const VoxelIndex bf = clampToBox(voxelAt(ray, t_in + delta, res), box);
+      const VoxelIndex bl = clampToBox(voxelAt(ray, std::min(tx, t_end + delta) - delta, res), box);
+      const std::int64_t gap = have_prev ? kernels::voxelsBetween(prev, bf) - 2 : kernels::voxelsBetween(first, bf) - 1;
+      if (gap > 0) {
+        ray_voxels += gap;
+        if (!acc.add(0.5, h_unknown, gap)) {
+          reached_end = true;
+          break;
+        }
+      }
+      const std::int64_t k = kernels::voxelsBetween(bf, bl);
+      ray_voxels += k;
+      if (!acc.add(prob[id], ent[id], k) || tx >= t_end) {
+        reached_end = true;
+        break;
+      }
+      prev = bl;
+      have_prev = true;
+      t_cur = tx;
+    }
+    if (!reached_end) {  // unknown space up to the segment's end
+      const std::int64_t k = have_prev ? kernels::voxelsBetween(prev, last) - 1 : kernels::voxelsBetween(first, last);
+      if (k > 0) {
+        ray_voxels += k;
+        acc.add(0.5, h_unknown, k);
+      }
+    }
+    total += acc.gain();
+    total_voxels += static_cast<std::size_t>(ray_voxels);
+    cache = current;
+    cache_n = current_n;
+  }
+  gain = total;
+  voxels = total_voxels;
+}
+
+void Scorer::Impl::scoreRange(const CandidateView* cands, std::size_t n, CandidateScore* out) const {
+  const std::size_t rays = pattern.size();
+  const std::size_t blocks = (rays + kRayBlock - 1) / kRayBlock;
+  std::vector<double> slot_gain(n * blocks, 0.0);
+  std::vector<std::size_t> slot_voxels(n * blocks, 0);
+  if (roi && rays > 0) {
+    ThreadArena arena(options.threads);
+    arena.execute([&] {
+      // simple_partitioner + grain 1: a fixed partition into (candidate, block) tasks (SPEC §5).
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, n * blocks, 1),
+          [&](const tbb::blocked_range<std::size_t>& range) {
+            FlushDenormalsScope ftz;
+            for (std::size_t t = range.begin(); t != range.end(); ++t) {
+              const std::size_t ci = t / blocks, b = t % blocks;
+              const std::size_t r0 = b * kRayBlock, r1 = std::min(rays, r0 + kRayBlock);
+              rayBlock(cands[ci], r0, r1, slot_gain[t], slot_voxels[t]);
+            }
+          },
+          tbb::simple_partitioner());
+    });
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    CandidateScore s;
+    for (std::size_t b = 0; b < blocks; ++b) {  // fixed order: bitwise identical for any thread count
+      s.gain += slot_gain[i * blocks + b];
+      s.voxels += slot_voxels[i * blocks + b];
+    }
+    s.rays = rays;
+    s.gain_per_ray = rays > 0 ? s.gain / static_cast<double>(rays) : 0.0;
+    out[i] = s;
+  }
+}
+
+Scorer::Scorer(const ScoreOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+Scorer::~Scorer() = default;
+Scorer::Scorer(Scorer&&) noexcept = default;
+Scorer& Scorer::operator=(Scorer&&) noexcept = default;
+
+void Scorer::setMap(const OccupancyMap& map) { impl_->build(map); }
+
+void Scorer::setOptions(const ScoreOptions& options) {
+  impl_->configure(options);
+  const bool same_pattern = options.rays.angular_step_deg == impl_->options.rays.angular_step_deg &&
+                            options.rays.min_elevation_deg == impl_->options.rays.min_elevation_deg &&
+                            options.rays.max_elevation_deg == impl_->options.rays.max_elevation_deg &&
+                            options.rays.max_range == impl_->options.rays.max_range;
+  if (!same_pattern) impl_->pattern = kernels::RayPattern(options.rays);
+  const bool same_roi = options.roi.has_value() == impl_->options.roi.has_value() &&
+                        (!options.roi || (options.roi->min == impl_->options.roi->min && options.roi->max == impl_->options.roi->max));
+  impl_->options = options;
+  if (!same_roi) impl_->has_map = false;  // the scene was clipped to the old ROI: setMap() again
+}
+
+const ScoreOptions& Scorer::options() const noexcept { return impl_->options; }
+
+std::vector<CandidateScore> Scorer::score(const std::vector<CandidateView>& candidates, const ProgressFn& progress) const {
+  if (!impl_->has_map) throw std::logic_error("Scorer::score() called before setMap()");
+  for (std::size_t i = 0; i < candidates.size(); ++i)
+    if (!candidates[i].origin.allFinite() || !std::isfinite(candidates[i].yaw))
+      throw InputError("candidate " + std::to_string(i) + " has a non-finite origin or yaw");
+  std::vector<CandidateScore> out(candidates.size());
+  // With a progress callback, work goes in chunks of candidates so it can be reported from this
+  // thread; the per-ray arithmetic and the summation order are the same either way.
+  const std::size_t chunk = progress ? 8 : std::max<std::size_t>(candidates.size(), 1);
+  for (std::size_t i = 0; i < candidates.size(); i += chunk) {
+    const std::size_t n = std::min(chunk, candidates.size() - i);
+    impl_->scoreRange(candidates.data() + i, n, out.data() + i);
+    if (progress) progress(i + n, candidates.size());
+  }
+  return out;
+}
+
+Scorer::SceneStats Scorer::sceneStats() const noexcept { return impl_->stats; }
+std::optional<Aabb> Scorer::roi() const noexcept { return impl_->roi; }
+
+}  // namespace vantage

@@ -1,0 +1,132 @@
+// Information-gain formulations of SPEC §2 (paper Sec. III-A, Eqs. 2–7) and the per-ray
+// accumulator every kernel feeds, so the ray semantics (visibility with factor 1 − P_o, unknown
+// band, occupied endpoint, void rays, visibility cutoff) live in exactly one place. The accumulator
+// consumes runs of k identical voxels in closed form (entropy.hpp), which is what lets a kernel
+// integrate a homogeneous octree leaf or an unknown gap in O(1).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "vantage/kernels/entropy.hpp"
+
+namespace vantage::kernels {
+
+/// Per-voxel information formulation (`ig.gain`).
+enum class GainKind {
+  OcclusionAware,   ///< "oa", Eq. 4: I(v) = P_v(v) · H(v) for every voxel of V_r, the endpoint included
+  RearSideEntropy,  ///< "rse", Eq. 7: I_OA of the unknown run right before an occupied endpoint
+};
+
+/// Parses "oa" / "rse" (as the CLI and configuration spell them). Throws vantage::InputError otherwise.
+[[nodiscard]] GainKind parseGainKind(const std::string& name);
+/// The short name parseGainKind() accepts: "oa" or "rse".
+[[nodiscard]] const char* gainKindName(GainKind kind) noexcept;
+
+/// Parameters of the per-ray semantics. Defaults are SPEC §2's.
+struct GainParams {
+  GainKind kind = GainKind::OcclusionAware;  ///< `ig.gain` (SPEC §2; the paper evaluates both)
+  double min_visibility = 1e-4;              ///< `ig.min_visibility` (SPEC §2 default; 0 disables the cutoff)
+  double unknown_low = 0.2;                  ///< `ig.unknown_band` lower end (Isler et al.'s reference code)
+  double unknown_high = 0.8;                 ///< `ig.unknown_band` upper end (Isler et al.'s reference code)
+  double occupied_threshold = 0.5;           ///< P_o above this is occupied (OctoMap's default threshold)
+};
+
+/// Validates params; throws vantage::InputError for a negative or non-finite cutoff or an empty band.
+void validate(const GainParams& params);
+
+/// Accumulates the gain of one ray from the runs of voxels it crosses, in order.
+/// Usage: for each run of k voxels that share probability p, call add(p, k) while it returns true;
+/// then read gain(). A run of voxels without a node (unknown) is add(0.5, k).
+/// \note Threading guarantees: a plain value type; one instance per ray per thread.
+class RayGainAccumulator {
+ public:
+  explicit RayGainAccumulator(const GainParams& params) noexcept
+      : kind_(params.kind),
+        cutoff_(params.min_visibility),
+        low_(params.unknown_low),
+        high_(params.unknown_high),
+        occ_(params.occupied_threshold) {}
+
+  /// Consumes k voxels of probability p (entropy h = entropy(p), passed in so a kernel can cache it).
+  /// Returns false when nothing later on this ray can change the result: the occupied endpoint was
+  /// reached, or the visibility cutoff applies (SPEC §2, "Visibility cutoff").
+  bool add(double p, double h, std::int64_t k) noexcept {
+    if (k <= 0) return !done_;
+    if (p > occ_) {  // the ray's endpoint: the first voxel of this run, included in V_r
+      if (visibility_ >= cutoff_) {
+        const double i = visibility_ * h;
+        if (kind_ == GainKind::OcclusionAware) gain_ += i;
+        // Rear Side Entropy: the occupied endpoint itself does not count; the run before it does.
+      }
+      if (kind_ == GainKind::RearSideEntropy) gain_ += pending_;
+      pending_ = 0.0;
+      ended_on_occupied_ = true;
+      done_ = true;
+      return false;
+    }
+    const bool unknown = p >= low_ && p <= high_;
+    const double q = 1.0 - p;
+    // Voxels i = 0..k-1 of the run have visibility V q^i; those below the cutoff add nothing.
+    const std::int64_t m = countAboveCutoff(q, k);
+    const double part = m > 0 ? integrateRun(visibility_, p, h, m).gain : 0.0;
+    if (kind_ == GainKind::OcclusionAware) {
+      gain_ += part;
+    } else if (unknown) {
+      pending_ += part;
+      in_unknown_run_ = true;
+    } else {
+      pending_ = 0.0;  // a known voxel outside the band breaks the run of unknown voxels
+      in_unknown_run_ = false;
+    }
+    visibility_ = (k == 1) ? visibility_ * q : visibility_ * std::pow(q, static_cast<double>(k));
+    if (visibility_ < cutoff_) {
+      // OA: nothing more can be added. RSE: the run already walked still counts if the ray goes on
+      // to end on an occupied voxel, so stop only once that run is empty.
+      // (pending_ is 0 outside an unknown run; an unknown run that added nothing can be dropped.)
+      if (kind_ == GainKind::OcclusionAware || pending_ == 0.0) {
+        done_ = true;
+        return false;
+      }
+    }
+    return true;
+  }
+
+  /// Convenience: add(p, entropy(p), k).
+  bool add(double p, std::int64_t k) noexcept { return add(p, entropy(p), k); }
+
+  /// G for this ray (Eq. 2's inner sum). A void ray (no occupied endpoint) gives 0 for RSE.
+  [[nodiscard]] double gain() const noexcept { return gain_; }
+  [[nodiscard]] double visibility() const noexcept { return visibility_; }
+  [[nodiscard]] bool done() const noexcept { return done_; }
+  [[nodiscard]] bool endedOnOccupied() const noexcept { return ended_on_occupied_; }
+
+ private:
+  // Number of leading voxels of a run whose visibility V q^i is >= the cutoff, capped at k.
+  [[nodiscard]] std::int64_t countAboveCutoff(double q, std::int64_t k) const noexcept {
+    if (cutoff_ <= 0.0) return k;
+    if (visibility_ < cutoff_) return 0;
+    if (k == 1 || q >= 1.0) return k;  // visibility_ >= cutoff_ already checked for the first voxel
+    if (q <= 0.0) return 1;
+    // Largest i with V q^i >= c is floor(ln(c/V) / ln q); checked against the product form so a
+    // rounding at the boundary cannot drop or add a voxel compared with a per-voxel walk.
+    double li = std::floor(std::log(cutoff_ / visibility_) / std::log(q));
+    if (li < 0.0) li = 0.0;
+    std::int64_t i = li >= static_cast<double>(k) ? k - 1 : static_cast<std::int64_t>(li);
+    while (i + 1 < k && visibility_ * std::pow(q, static_cast<double>(i + 1)) >= cutoff_) ++i;
+    while (i > 0 && visibility_ * std::pow(q, static_cast<double>(i)) < cutoff_) --i;
+    return i + 1;
+  }
+
+  GainKind kind_;
+  double cutoff_, low_, high_, occ_;
+  double visibility_ = 1.0;
+  double gain_ = 0.0;
+  double pending_ = 0.0;  // RSE: I_OA of the current unbroken unknown run
+  bool in_unknown_run_ = false;
+  bool done_ = false;
+  bool ended_on_occupied_ = false;
+};
+
+}  // namespace vantage::kernels

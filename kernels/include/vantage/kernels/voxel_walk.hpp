@@ -1,0 +1,118 @@
+// The voxels on a ray, exactly as SPEC §2 defines them: the ray segment o + t·d, t ∈ [0, r_max],
+// clipped to the ROI box; voxel index floor(p / res) per axis in double precision; the start voxel
+// is the one containing p0 + δ·d and the end voxel the one containing p1 − δ·d (δ = 1e-6 · res);
+// the voxels in between in the order the ray enters them (3-D DDA, Amanatides & Woo 1987).
+// Every kernel clips and picks start/end voxels with these functions so they all mean the same.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <limits>
+
+#include "vantage/kernels/geometry.hpp"
+#include "vantage/kernels/ray_pattern.hpp"
+
+namespace vantage::kernels {
+
+/// Integer voxel index (floor(p / res) per axis).
+using VoxelIndex = std::array<std::int64_t, 3>;
+
+/// δ of SPEC §2 as a fraction of the resolution.
+inline constexpr double kFaceNudge = 1e-6;
+
+/// World direction of pattern ray r for a candidate heading (cos yaw, sin yaw): a rotation about z.
+[[nodiscard]] inline Eigen::Vector3d worldDirection(const RayPattern& pattern, std::size_t r, double cos_yaw,
+                                                    double sin_yaw) noexcept {
+  const double x = pattern.dx()[r], y = pattern.dy()[r];
+  return {cos_yaw * x - sin_yaw * y, sin_yaw * x + cos_yaw * y, pattern.dz()[r]};
+}
+
+/// Clips the segment o + t·d, t ∈ [0, max_range], to the closed box (slab method). Returns false
+/// when nothing of positive length remains; otherwise sets [t0, t1].
+[[nodiscard]] inline bool clipSegment(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_range,
+                                      const Aabb& box, double& t0, double& t1) noexcept {
+  double lo = 0.0, hi = max_range;
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] == 0.0) {
+      if (o[a] < box.min[a] || o[a] > box.max[a]) return false;
+      continue;
+    }
+    const double inv = 1.0 / d[a];
+    double ta = (box.min[a] - o[a]) * inv, tb = (box.max[a] - o[a]) * inv;
+    if (ta > tb) std::swap(ta, tb);
+    if (ta > lo) lo = ta;
+    if (tb < hi) hi = tb;
+  }
+  if (!(lo < hi)) return false;
+  t0 = lo;
+  t1 = hi;
+  return true;
+}
+
+/// Voxel containing p.
+[[nodiscard]] inline VoxelIndex voxelOf(const Eigen::Vector3d& p, double res) noexcept {
+  return {static_cast<std::int64_t>(std::floor(p.x() / res)), static_cast<std::int64_t>(std::floor(p.y() / res)),
+          static_cast<std::int64_t>(std::floor(p.z() / res))};
+}
+
+/// First and last voxel of the clipped segment [t0, t1] (SPEC §2's δ rule). The last voxel is
+/// never behind the first along any axis (a segment shorter than 2δ stays in one voxel).
+inline void segmentEndVoxels(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t0, double t1, double res,
+                             VoxelIndex& first, VoxelIndex& last) noexcept {
+  const double delta = kFaceNudge * res;
+  first = voxelOf(o + (t0 + delta) * d, res);
+  last = voxelOf(o + (t1 - delta) * d, res);
+  for (int a = 0; a < 3; ++a)
+    if ((d[a] > 0.0 && last[a] < first[a]) || (d[a] < 0.0 && last[a] > first[a]) || d[a] == 0.0) last[a] = first[a];
+}
+
+/// Number of voxels a DDA visits from voxel a to voxel b inclusive (each step changes one axis by 1).
+[[nodiscard]] inline std::int64_t voxelsBetween(const VoxelIndex& a, const VoxelIndex& b) noexcept {
+  return 1 + std::llabs(b[0] - a[0]) + std::llabs(b[1] - a[1]) + std::llabs(b[2] - a[2]);
+}
+
+/// Amanatides–Woo walk from `first` to `last` along o + t·d: calls visit(VoxelIndex) for each voxel
+/// in order until it returns false. Terminates on the step count, so rounding in the t values can
+/// never make it overshoot `last`. Returns the number of voxels visited.
+template <class Visit>
+std::int64_t walkVoxels(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res, const VoxelIndex& first,
+                        const VoxelIndex& last, Visit&& visit) {
+  VoxelIndex c = first;
+  std::int64_t step[3];
+  double t_max[3], t_delta[3];
+  std::int64_t remaining[3];
+  for (int a = 0; a < 3; ++a) {
+    step[a] = d[a] > 0.0 ? 1 : -1;
+    remaining[a] = std::llabs(last[a] - first[a]);
+    if (d[a] == 0.0) {
+      t_max[a] = t_delta[a] = std::numeric_limits<double>::infinity();
+    } else {
+      const double boundary = static_cast<double>(c[a] + (d[a] > 0.0 ? 1 : 0)) * res;
+      t_max[a] = (boundary - o[a]) / d[a];
+      t_delta[a] = res / std::abs(d[a]);
+    }
+  }
+  std::int64_t visited = 1;
+  if (!visit(c)) return visited;
+  const std::int64_t steps = remaining[0] + remaining[1] + remaining[2];
+  for (std::int64_t s = 0; s < steps; ++s) {
+    int a = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 3; ++i)
+      if (remaining[i] > 0 && (a < 0 || t_max[i] < best)) {
+        a = i;
+        best = t_max[i];
+      }
+    c[a] += step[a];
+    t_max[a] += t_delta[a];
+    --remaining[a];
+    ++visited;
+    if (!visit(c)) break;
+  }
+  return visited;
+}
+
+}  // namespace vantage::kernels

@@ -1,0 +1,102 @@
+// `vantage score`: output format, bitwise determinism across thread counts, one-line errors.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+
+#include "test_util.hpp"
+
+using vantage::test::runCli;
+
+namespace {
+
+std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+
+std::string mapPath() { return "\"" + (vantage::test::dataDir() / "octree_bt" / "geb079.bt").string() + "\""; }
+
+std::string writeCandidates(const std::string& dir, const std::string& name, const std::string& text) {
+  const auto path = vantage::test::scratchDir(dir) / name;
+  vantage::test::writeFile(path, text);
+  return "\"" + path.string() + "\"";
+}
+
+const char* kCandidates =
+    "x,y,z,yaw\n0,0,0.7,0\n5,2,1.0,1.2\n15,-3,0.5,3\n-2,4,1.1,-0.5\n22.5,1.25,0.9,2.2\n8,-6,1.4,0.1\n";
+
+}  // namespace
+
+TEST_CASE("vantage score writes one round-trip CSV row per candidate", "[integration]") {
+  const auto cands = writeCandidates("score-format", "c.csv", kCandidates);
+  const auto r = runCli("score --map " + mapPath() + " --candidates " + cands + " --step 6 --gain rse", "score-format");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(r.err.empty());
+  CHECK(lines(r.out) == 7);
+  CHECK_THAT(r.out, Catch::StartsWith("index,x,y,z,yaw,gain,gain_per_ray,rays\n0,0,0,0.69999999999999996,0,"));
+  CHECK_THAT(r.out, Catch::Contains(",1080\n"));  // 6° step: 18 × 60 rays
+  // A non-trivial gain for the candidate next to the building.
+  const auto row = r.out.substr(r.out.find("\n1,") + 1);
+  const auto fields = row.substr(0, row.find('\n'));
+  CHECK(std::stod(fields.substr(fields.find(",1.2,") + 5)) > 10.0);
+}
+
+TEST_CASE("vantage score output is identical for 1, 2 and 4 threads and run to run", "[determinism]") {
+  const auto cands = writeCandidates("score-determinism", "c.csv", kCandidates);
+  for (const std::string gain : {"oa", "rse"}) {
+    std::string first;
+    for (const std::string threads : {"1", "2", "4", "2"}) {
+      const auto r = runCli("score --map " + mapPath() + " --candidates " + cands + " --step 4 --gain " + gain +
+                                " --threads " + threads,
+                            "score-det");
+      INFO("gain " << gain << " threads " << threads << ": " << r.err);
+      REQUIRE(r.status == 0);
+      if (first.empty()) first = r.out;
+      CHECK(r.out == first);
+    }
+    CHECK(lines(first) == 7);
+  }
+  // --out writes the same bytes as stdout.
+  const auto dir = vantage::test::scratchDir("score-out");
+  const auto out = dir / "scores.csv";
+  const auto a = runCli("score --map " + mapPath() + " --candidates " + cands + " --step 4 --out \"" + out.string() + "\"", "score-out");
+  const auto b = runCli("score --map " + mapPath() + " --candidates " + cands + " --step 4", "score-out2");
+  REQUIRE(a.status == 0);
+  CHECK(a.out.empty());
+  CHECK(vantage::test::readFile(out) == b.out);
+}
+
+TEST_CASE("vantage score rejects bad input with one line and status 2", "[integration]") {
+  const auto good = writeCandidates("score-errors", "good.csv", "x,y,z,yaw\n0,0,0.7,0\n");
+  const auto dir = vantage::test::scratchDir("score-errors-files");
+  vantage::test::writeFile(dir / "header.csv", "x,y,yaw\n0,0,0\n");
+  vantage::test::writeFile(dir / "nan.csv", "x,y,z,yaw\n0,nan,0.7,0\n");
+  vantage::test::writeFile(dir / "corrupt.bt", "# Octomap OcTree binary file\nres 0.05\ndata\n\x01\x02");
+  vantage::test::writeFile(dir / "text.bt", "hello\n");
+  auto q = [&](const char* name) { return "\"" + (dir / name).string() + "\""; };
+  const std::string m = " --map " + mapPath();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"score --map /no/such/map.bt --candidates " + good, "map.bt"},
+      {"score --map " + q("corrupt.bt") + " --candidates " + good, "corrupt"},
+      {"score --map " + q("text.bt") + " --candidates " + good, "not an OctoMap"},
+      {"score" + m + " --candidates /no/such/c.csv", "c.csv"},
+      {"score" + m + " --candidates " + q("header.csv"), "header"},
+      {"score" + m + " --candidates " + q("nan.csv"), "nan"},
+      {"score" + m + " --candidates " + good + " --roi 1,1,1,0,0,0", "inverted"},
+      {"score" + m + " --candidates " + good + " --roi 1,2,3", "6 numbers"},
+      {"score" + m + " --candidates " + good + " --step 0", "--step"},
+      {"score" + m + " --candidates " + good + " --step -1", "--step"},
+      {"score" + m + " --candidates " + good + " --max-range 0", "--max-range"},
+      {"score" + m + " --candidates " + good + " --min-visibility -1", "--min-visibility"},
+      {"score" + m + " --candidates " + good + " --gain xyz", "xyz"},
+      {"score" + m + " --candidates " + good + " --threads -3", "--threads"},
+      {"score --candidates " + good, "--map"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const auto r = runCli(args, "score-error");
+    INFO("args: " << args << "\nstderr: " << r.err);
+    CHECK(r.status == 2);
+    CHECK(lines(r.err) == 1);
+    CHECK_THAT(r.err, Catch::StartsWith("vantage: error: "));
+    CHECK_THAT(r.err, Catch::Contains(needle, Catch::CaseSensitive::No));
+    CHECK(r.out.empty());
+  }
+}

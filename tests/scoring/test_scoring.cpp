@@ -1,0 +1,382 @@
+// Information-gain scoring (SPEC §2): the shared accumulator, the reference walk against closed
+// forms, and the production Scorer against the reference walk on random, adversarial and real maps.
+#include <catch2/catch.hpp>
+#include <octomap/OcTree.h>
+
+#include <cmath>
+#include <random>
+
+#include "test_util.hpp"
+#include "vantage/vantage.hpp"
+#include "vantage/kernels/reference_walk.hpp"
+#include "vantage/kernels/voxel_walk.hpp"
+
+using namespace vantage;
+using kernels::GainKind;
+
+namespace {
+
+constexpr double kLn2 = 0.69314718055994530942;
+
+double relDiff(double a, double b) {
+  const double scale = std::max({std::abs(a), std::abs(b), 1e-300});
+  return std::abs(a - b) / scale;
+}
+
+kernels::GainParams paramsOf(GainKind kind, double cutoff) {
+  kernels::GainParams p;
+  p.kind = kind;
+  p.min_visibility = cutoff;
+  return p;
+}
+
+// Reference G_c for every candidate, with the same ROI rule as the Scorer.
+std::vector<double> referenceScores(const OccupancyMap& map, const ScoreOptions& o, const Aabb& roi,
+                                    const std::vector<CandidateView>& cands) {
+  const kernels::RayPattern pattern(o.rays);
+  kernels::GainParams p = paramsOf(o.gain, o.min_visibility);
+  std::vector<double> out;
+  for (const auto& c : cands) out.push_back(kernels::referenceCandidateGain(map.tree(), pattern, c.origin, c.yaw, roi, p).gain);
+  return out;
+}
+
+// Compares the Scorer with the reference walk for both gains and both cutoffs (SPEC §2 tolerances).
+void compareWithReference(const OccupancyMap& map, const std::vector<CandidateView>& cands, ScoreOptions o,
+                          const Aabb& roi, const std::string& what) {
+  for (GainKind kind : {GainKind::OcclusionAware, GainKind::RearSideEntropy}) {
+    for (double cutoff : {0.0, 1e-4}) {
+      o.gain = kind;
+      o.min_visibility = cutoff;
+      o.roi = roi;
+      Scorer scorer(o);
+      scorer.setMap(map);
+      const auto fast = scorer.score(cands);
+      const auto ref = referenceScores(map, o, roi, cands);
+      const double tol = cutoff == 0.0 ? 1e-9 : 1e-5;
+      for (std::size_t i = 0; i < cands.size(); ++i) {
+        INFO(what << " gain=" << kernels::gainKindName(kind) << " cutoff=" << cutoff << " candidate " << i << " at "
+                  << cands[i].origin.transpose() << " yaw " << cands[i].yaw << ": fast " << fast[i].gain << " ref "
+                  << ref[i]);
+        CHECK(relDiff(fast[i].gain, ref[i]) <= tol);
+        CHECK(fast[i].rays == kernels::RayPattern(o.rays).size());
+      }
+    }
+  }
+}
+
+// Random map at resolution res over [0, n·res)³: blocks of 8/4/2/1 voxels split at random, each
+// left unknown, or set to one of a few log-odds (shared values give big homogeneous leaves after
+// pruning) or a random one; plus an occupied spherical shell.
+OccupancyMap randomMap(std::uint32_t seed, int n, double res) {
+  OccupancyMap map(res);
+  octomap::OcTree& tree = map.tree();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const float shared[] = {-2.0f, -1.2f, -0.405465f, 0.0f, 0.405465f, 0.85f, 3.5f};
+  const double cx = n * res * (0.3 + 0.4 * u(rng)), cy = n * res * (0.3 + 0.4 * u(rng)), cz = n * res * (0.3 + 0.4 * u(rng));
+  const double radius = n * res * (0.15 + 0.2 * u(rng));
+  std::function<void(int, int, int, int)> fill = [&](int x, int y, int z, int size) {
+    const double r = u(rng);
+    if (size > 1 && r < 0.45) {
+      const int h = size / 2;
+      for (int i = 0; i < 8; ++i) fill(x + (i & 1) * h, y + ((i >> 1) & 1) * h, z + ((i >> 2) & 1) * h, h);
+      return;
+    }
+    if (r < 0.6) return;  // unknown hole
+    float value = (u(rng) < 0.7) ? shared[static_cast<int>(u(rng) * 7) % 7] : static_cast<float>(-2.0 + 5.5 * u(rng));
+    for (int i = 0; i < size; ++i)
+      for (int j = 0; j < size; ++j)
+        for (int k = 0; k < size; ++k) {
+          const octomap::OcTreeKey key(static_cast<octomap::key_type>(32768 + x + i), static_cast<octomap::key_type>(32768 + y + j),
+                                       static_cast<octomap::key_type>(32768 + z + k));
+          tree.setNodeValue(key, value);
+        }
+  };
+  for (int x = 0; x < n; x += 8)
+    for (int y = 0; y < n; y += 8)
+      for (int z = 0; z < n; z += 8) fill(x, y, z, 8);
+  // Occupied shell: voxels whose centre lies within half a voxel of the sphere.
+  for (int x = 0; x < n; ++x)
+    for (int y = 0; y < n; ++y)
+      for (int z = 0; z < n; ++z) {
+        const double px = (x + 0.5) * res - cx, py = (y + 0.5) * res - cy, pz = (z + 0.5) * res - cz;
+        if (std::abs(std::sqrt(px * px + py * py + pz * pz) - radius) < 0.5 * res && u(rng) < 0.8) {
+          const octomap::OcTreeKey key(static_cast<octomap::key_type>(32768 + x), static_cast<octomap::key_type>(32768 + y),
+                                       static_cast<octomap::key_type>(32768 + z));
+          tree.setNodeValue(key, 2.0f);
+        }
+      }
+  tree.updateInnerOccupancy();
+  tree.prune();
+  return map;
+}
+
+ScoreOptions coarseOptions(double step, double range) {
+  ScoreOptions o;
+  o.rays.angular_step_deg = step;
+  o.rays.max_range = range;
+  o.threads = 2;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("gain kinds parse and print", "[unit]") {
+  CHECK(kernels::parseGainKind("oa") == GainKind::OcclusionAware);
+  CHECK(kernels::parseGainKind("rse") == GainKind::RearSideEntropy);
+  CHECK(std::string(kernels::gainKindName(GainKind::RearSideEntropy)) == "rse");
+  CHECK_THROWS_AS(kernels::parseGainKind("OA"), InputError);
+  CHECK_THROWS_AS(kernels::parseGainKind(""), InputError);
+}
+
+TEST_CASE("a run of k voxels equals k single voxels in the accumulator", "[property]") {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 400; ++trial) {
+    const GainKind kind = trial % 2 ? GainKind::RearSideEntropy : GainKind::OcclusionAware;
+    const double cutoff = (trial / 2) % 2 ? 1e-4 : 0.0;
+    kernels::RayGainAccumulator runs(paramsOf(kind, cutoff)), single(paramsOf(kind, cutoff));
+    bool runs_live = true, single_live = true;
+    const int n_runs = 1 + static_cast<int>(u(rng) * 8);
+    for (int r = 0; r < n_runs; ++r) {
+      double p = u(rng) < 0.3 ? 0.5 : 0.1 + 0.85 * u(rng);
+      if (r == n_runs - 1 && u(rng) < 0.5) p = 0.97;  // an occupied endpoint
+      const auto k = static_cast<std::int64_t>(1 + u(rng) * 40);
+      if (runs_live) runs_live = runs.add(p, k);
+      for (std::int64_t i = 0; i < k && single_live; ++i) single_live = single.add(p, 1);
+    }
+    INFO("trial " << trial);
+    CHECK(relDiff(runs.gain(), single.gain()) <= (cutoff == 0.0 ? 1e-12 : 1e-9));
+    CHECK(runs.endedOnOccupied() == single.endedOnOccupied());
+  }
+}
+
+TEST_CASE("rear side entropy counts only the unknown run before an occupied endpoint", "[unit]") {
+  const auto rse = paramsOf(GainKind::RearSideEntropy, 0.0);
+  const double h5 = kernels::entropy(0.5), h12 = kernels::entropy(0.12);
+  {
+    kernels::RayGainAccumulator a(rse);  // free, unknown ×2, occupied
+    a.add(0.12, 1);
+    a.add(0.5, 2);
+    CHECK_FALSE(a.add(0.97, 1));
+    CHECK(a.gain() == Approx(0.88 * h5 + 0.88 * 0.5 * h5).epsilon(1e-14));
+  }
+  {
+    kernels::RayGainAccumulator a(rse);  // unknown, free (breaks the run), unknown, occupied
+    a.add(0.5, 1);
+    a.add(0.12, 1);
+    a.add(0.5, 1);
+    a.add(0.97, 1);
+    CHECK(a.gain() == Approx(0.5 * 0.88 * h5).epsilon(1e-14));
+  }
+  {
+    kernels::RayGainAccumulator a(rse);  // a void ray gives nothing
+    a.add(0.5, 5);
+    CHECK(a.gain() == 0.0);
+  }
+  {
+    kernels::RayGainAccumulator oa(paramsOf(GainKind::OcclusionAware, 0.0));  // OA includes the endpoint
+    oa.add(0.12, 1);
+    oa.add(0.97, 1);
+    CHECK(oa.gain() == Approx(h12 + 0.88 * kernels::entropy(0.97)).epsilon(1e-14));
+  }
+  {
+    // With the cutoff, RSE keeps an unknown run below the cutoff alive until the ray ends.
+    kernels::RayGainAccumulator a(paramsOf(GainKind::RearSideEntropy, 1e-2));
+    CHECK(a.add(0.5, 20));  // visibility 2^-20 < 1e-2, but the run may still end on a surface
+    CHECK_FALSE(a.add(0.97, 1));
+    double expect = 0.0;
+    for (int i = 0; i < 20; ++i)
+      if (std::pow(0.5, i) >= 1e-2) expect += std::pow(0.5, i) * h5;
+    CHECK(a.gain() == Approx(expect).epsilon(1e-12));
+    kernels::RayGainAccumulator b(paramsOf(GainKind::RearSideEntropy, 1e-2));
+    b.add(0.5, 20);
+    CHECK_FALSE(b.add(0.12, 1));  // a known free voxel breaks the run: nothing more can count
+    CHECK(b.gain() == 0.0);
+  }
+}
+
+TEST_CASE("all-unknown space gives 2 ln2 (1 - 2^-n) per ray", "[unit]") {
+  OccupancyMap map(0.05);
+  const Aabb roi{{-1.0, -1.0, -0.5}, {1.0, 1.0, 1.5}};
+  ScoreOptions o = coarseOptions(5.0, 3.0);
+  o.min_visibility = 0.0;
+  o.roi = roi;
+  const CandidateView c{{0.013, -0.021, 0.70}, 0.3};
+  // Expected: per ray, n = voxels between the clipped segment's end voxels.
+  const kernels::RayPattern pattern(o.rays);
+  double expect = 0.0;
+  for (std::size_t r = 0; r < pattern.size(); ++r) {
+    const Eigen::Vector3d d = kernels::worldDirection(pattern, r, std::cos(c.yaw), std::sin(c.yaw));
+    double t0 = 0.0, t1 = 0.0;
+    REQUIRE(kernels::clipSegment(c.origin, d, o.rays.max_range, roi, t0, t1));
+    kernels::VoxelIndex a, b;
+    kernels::segmentEndVoxels(c.origin, d, t0, t1, 0.05, a, b);
+    const auto n = static_cast<double>(kernels::voxelsBetween(a, b));
+    expect += 2.0 * kLn2 * (1.0 - std::pow(2.0, -n));
+  }
+  Scorer scorer(o);
+  scorer.setMap(map);
+  const auto s = scorer.score({c});
+  CHECK(relDiff(s[0].gain, expect) <= 1e-12);
+  const double ref = referenceScores(map, o, roi, {c})[0];
+  CHECK(relDiff(ref, expect) <= 1e-12);
+  CHECK(relDiff(s[0].gain_per_ray, expect / static_cast<double>(pattern.size())) <= 1e-12);
+  // Rear Side Entropy: every ray is void, so nothing.
+  o.gain = GainKind::RearSideEntropy;
+  Scorer rse(o);
+  rse.setMap(map);
+  CHECK(rse.score({c})[0].gain == 0.0);
+}
+
+TEST_CASE("a ray through uniform free space follows the geometric series", "[unit]") {
+  const double res = 0.1;
+  OccupancyMap map(res);
+  const float logodds = -1.2f;
+  for (int x = -16; x < 16; ++x)
+    for (int y = -16; y < 16; ++y)
+      for (int z = -16; z < 16; ++z)
+        map.tree().setNodeValue(octomap::OcTreeKey(static_cast<octomap::key_type>(32768 + x), static_cast<octomap::key_type>(32768 + y),
+                                                   static_cast<octomap::key_type>(32768 + z)),
+                                logodds);
+  map.tree().updateInnerOccupancy();
+  map.tree().prune();
+  CHECK(map.leafCount() < 64);  // pruned into big homogeneous leaves
+  const double p = 1.0 - 1.0 / (1.0 + std::exp(static_cast<double>(logodds)));
+  const double h = kernels::entropy(p);
+  const Aabb roi{{-1.6, -1.6, -1.6}, {1.6, 1.6, 1.6}};
+  ScoreOptions o = coarseOptions(7.0, 10.0);
+  o.min_visibility = 0.0;
+  o.roi = roi;
+  const CandidateView c{{0.031, 0.017, -0.043}, 1.1};
+  const kernels::RayPattern pattern(o.rays);
+  double expect = 0.0;
+  for (std::size_t r = 0; r < pattern.size(); ++r) {
+    const Eigen::Vector3d d = kernels::worldDirection(pattern, r, std::cos(c.yaw), std::sin(c.yaw));
+    double t0 = 0.0, t1 = 0.0;
+    REQUIRE(kernels::clipSegment(c.origin, d, o.rays.max_range, roi, t0, t1));
+    kernels::VoxelIndex a, b;
+    kernels::segmentEndVoxels(c.origin, d, t0, t1, res, a, b);
+    const auto n = static_cast<double>(kernels::voxelsBetween(a, b));
+    expect += h * (1.0 - std::pow(1.0 - p, n)) / p;
+  }
+  Scorer scorer(o);
+  scorer.setMap(map);
+  CHECK(relDiff(scorer.score({c})[0].gain, expect) <= 1e-12);
+  CHECK(relDiff(referenceScores(map, o, roi, {c})[0], expect) <= 1e-12);
+}
+
+TEST_CASE("production kernel matches the reference walk on random maps", "[property]") {
+  const double res = 0.05;
+  const int n = 32;
+  for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+    const OccupancyMap map = randomMap(seed, n, res);
+    std::mt19937 rng(seed * 31);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<CandidateView> cands;
+    for (int i = 0; i < 4; ++i)
+      cands.push_back({Eigen::Vector3d(u(rng), u(rng), u(rng)) * (n * res), 6.283 * u(rng)});
+    const Aabb roi{{0.0, 0.0, 0.0}, {n * res, n * res, n * res}};
+    compareWithReference(map, cands, coarseOptions(4.0, 3.0), roi, "random map seed " + std::to_string(seed));
+  }
+}
+
+TEST_CASE("production kernel matches the reference walk on adversarial cases", "[property]") {
+  const double res = 0.05;
+  const int n = 32;
+  const OccupancyMap map = randomMap(99, n, res);
+  const double side = n * res;
+  const Aabb full{{0.0, 0.0, 0.0}, {side, side, side}};
+  const ScoreOptions o = coarseOptions(5.0, 3.0);
+
+  SECTION("empty map with an explicit ROI") {
+    compareWithReference(OccupancyMap(res), {{{0.3, 0.2, 0.7}, 0.0}}, o, full, "empty map");
+  }
+  SECTION("candidate inside an occupied voxel") {
+    OccupancyMap m = map;
+    m.tree().setNodeValue(octomap::OcTreeKey(32768 + 10, 32768 + 11, 32768 + 12), 3.0f);
+    compareWithReference(m, {{{10.5 * res, 11.5 * res, 12.5 * res}, 0.4}}, o, full, "inside occupied");
+  }
+  SECTION("candidate outside the ROI") {
+    compareWithReference(map, {{{-0.7, 0.4, 0.6}, 0.2}, {{side + 0.5, side + 0.3, side + 0.2}, 2.0}}, o, full, "outside ROI");
+  }
+  SECTION("origin on voxel faces, edges and corners") {
+    compareWithReference(map,
+                         {{{0.40, 0.4123, 0.70}, 0.0}, {{0.40, 0.45, 0.7123}, 0.1}, {{0.40, 0.45, 0.70}, 0.7}, {{0.40, 0.45, 0.70}, 0.0}},
+                         o, full, "origin on faces");
+  }
+  SECTION("ROI clipping: an ROI smaller than the map, not aligned to voxels") {
+    const Aabb small{{0.213, 0.177, 0.301}, {1.234, 1.111, 1.017}};
+    compareWithReference(map, {{{0.6, 0.6, 0.6}, 0.3}, {{1.5, 0.1, 0.2}, 1.3}}, o, small, "small ROI");
+  }
+  SECTION("rays along voxel boundaries and through edges") {
+    // yaw = -Δ/2 turns the azimuth-0 column onto the x axis (rays inside voxel faces); -Δ/2 + 45°
+    // sends rays through voxel edges. SPEC §2 lets such a ray go either way at an edge, so the
+    // comparison is made where either way gives the same voxels' probabilities: a uniform map.
+    const double half = 2.5 * 3.14159265358979323846 / 180.0;
+    OccupancyMap uniform(res);
+    for (int x = 0; x < n; ++x)
+      for (int y = 0; y < n; ++y)
+        for (int z = 0; z < n; ++z)
+          uniform.tree().setNodeValue(octomap::OcTreeKey(static_cast<octomap::key_type>(32768 + x), static_cast<octomap::key_type>(32768 + y),
+                                                         static_cast<octomap::key_type>(32768 + z)),
+                                      -0.4f);
+    uniform.tree().updateInnerOccupancy();
+    const std::vector<CandidateView> cands = {{{0.40, 0.40, 0.40}, -half}, {{0.40, 0.40, 0.40}, -half + 0.78539816339744831},
+                                              {{0.40, 0.4321, 0.40}, -half}, {{0.40, 0.40, 0.40}, 0.0}};
+    compareWithReference(uniform, cands, o, full, "boundary rays, uniform map");
+    compareWithReference(OccupancyMap(res), cands, o, full, "boundary rays, unknown map");
+  }
+}
+
+TEST_CASE("production kernel matches the reference walk on geb079.bt", "[integration]") {
+  const OccupancyMap map = OccupancyMap::load((test::dataDir() / "octree_bt" / "geb079.bt").string());
+  const Aabb roi = *map.knownBounds();
+  const std::vector<CandidateView> cands = {{{0.0, 0.0, 0.7}, 0.0}, {{5.0, 2.0, 1.0}, 1.2}, {{15.0, -3.0, 0.5}, 3.0}};
+  compareWithReference(map, cands, coarseOptions(3.0, 20.0), roi, "geb079");
+}
+
+TEST_CASE("scores do not depend on the thread count or the progress callback", "[determinism]") {
+  const OccupancyMap map = randomMap(5, 32, 0.05);
+  std::vector<CandidateView> cands;
+  for (int i = 0; i < 20; ++i) cands.push_back({Eigen::Vector3d(0.05 + 0.07 * i, 0.8, 0.3 + 0.05 * i), 0.3 * i});
+  std::vector<std::vector<CandidateScore>> results;
+  for (int threads : {1, 2, 4}) {
+    ScoreOptions o = coarseOptions(3.0, 3.0);
+    o.threads = threads;
+    Scorer s(o);
+    s.setMap(map);
+    results.push_back(s.score(cands));
+    std::size_t calls = 0;
+    results.push_back(s.score(cands, [&](std::size_t done, std::size_t total) {
+      ++calls;
+      CHECK(done <= total);
+    }));
+    CHECK(calls > 0);
+  }
+  for (const auto& r : results)
+    for (std::size_t i = 0; i < cands.size(); ++i) {
+      CHECK(r[i].gain == results[0][i].gain);  // bitwise
+      CHECK(r[i].voxels == results[0][i].voxels);
+    }
+}
+
+TEST_CASE("scorer API errors", "[unit]") {
+  ScoreOptions bad;
+  bad.rays.angular_step_deg = 0.0;
+  CHECK_THROWS_AS(Scorer(bad), InputError);
+  bad = {};
+  bad.min_visibility = -1.0;
+  CHECK_THROWS_AS(Scorer(bad), InputError);
+  bad = {};
+  bad.roi = Aabb{{1, 1, 1}, {0, 0, 0}};
+  CHECK_THROWS_AS(Scorer(bad), InputError);
+  Scorer s;
+  CHECK_THROWS_AS(s.score({}), std::logic_error);
+  s.setMap(OccupancyMap(0.05));
+  CHECK_THROWS_AS(s.score({{{std::nan(""), 0, 0}, 0.0}}), InputError);
+  // An empty map without an ROI has nothing to score: zero gain, full ray count.
+  const auto r = s.score({{{0, 0, 0}, 0.0}});
+  CHECK(r[0].gain == 0.0);
+  CHECK(r[0].rays == 39600u);
+}
