@@ -7,3 +7,8 @@ endif()
 add_executable(bench_kernels bench_kernels.cpp)
 target_link_libraries(bench_kernels PRIVATE vantage::vantage benchmark::benchmark)
 vantage_set_warnings(bench_kernels)
+
+# --- information-gain scoring ---
+add_executable(bench_scoring bench_scoring.cpp)
+target_link_libraries(bench_scoring PRIVATE vantage::vantage benchmark::benchmark)
+vantage_set_warnings(bench_scoring)

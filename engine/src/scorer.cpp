@@ -38,6 +38,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -58,7 +59,7 @@ using kernels::VoxelIndex;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr unsigned kNoBox = std::numeric_limits<unsigned>::max();
 constexpr std::size_t kRayBlock = 1024;   // rays per task: ~40 tasks per default candidate, enough to balance 2–8 threads
-constexpr std::size_t kCacheSize = 24;    // boxes of the previous ray kept for the coherence cache
+constexpr std::size_t kCacheSize = 64;    // boxes of the previous ray's chain kept for the coherence cache
 
 // A homogeneous box of voxels [lo, hi) in voxel index space (index = floor(p / res)).
 struct Box {
@@ -110,15 +111,26 @@ inline bool slab(const Box& b, const RayD& r, double res, double& te, double& tx
   return te < tx;
 }
 
+// Per-ray state of one query, in double precision; the callback keeps the best box here.
+struct QueryLane {
+  RayD ray{};
+  double t_cur = 0.0, t_end = 0.0;
+  unsigned best = kNoBox;
+  double best_hit = kInf, best_te = kInf, best_tx = kInf;
+  void reset() noexcept {
+    best = kNoBox;
+    best_hit = best_te = best_tx = kInf;
+  }
+};
+
+constexpr unsigned kPacket = 8;  // rtcIntersect8: first boxes of 8 neighbouring rays share one BVH traversal
+
 // The intersect context handed through Embree to the callback (Embree passes our pointer along).
 struct QueryContext {
   RTCIntersectContext base;  // must be first
   const Box* boxes = nullptr;
   double res = 0.0;
-  RayD ray{};
-  double t_cur = 0.0, t_end = 0.0;
-  unsigned best = kNoBox;
-  double best_hit = kInf, best_te = kInf, best_tx = kInf;
+  QueryLane lanes[kPacket];
 };
 
 void boundsCallback(const RTCBoundsFunctionArguments* args) {
@@ -140,24 +152,30 @@ void boundsCallback(const RTCBoundsFunctionArguments* args) {
 // Closest box along the ray from t_cur: minimal max(te, t_cur) over boxes with tx > t_cur and
 // te < t_end; ties go to the smaller te, then the smaller box id, so the answer is unique.
 void intersectCallback(const RTCIntersectFunctionNArguments* args) {
-  if (!args->valid[0]) return;
   auto* ctx = reinterpret_cast<QueryContext*>(args->context);
   const unsigned id = args->primID;
-  double te, tx;
-  if (!slab(ctx->boxes[id], ctx->ray, ctx->res, te, tx)) return;
-  if (!(tx > ctx->t_cur) || !(te < ctx->t_end)) return;
-  const double hit = std::max(te, ctx->t_cur);
-  const bool better = hit < ctx->best_hit || (hit == ctx->best_hit && (te < ctx->best_te || (te == ctx->best_te && id < ctx->best)));
-  if (!better) return;
-  ctx->best = id;
-  ctx->best_hit = hit;
-  ctx->best_te = te;
-  ctx->best_tx = tx;
-  auto* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
-  // Keep Embree's float range conservative: it must still visit every box that could tie or win.
-  rh->ray.tfar = static_cast<float>(hit + 1e-4 + 1e-6 * std::abs(hit));
-  rh->hit.geomID = args->geomID;
-  rh->hit.primID = id;
+  const Box& box = ctx->boxes[id];
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (!args->valid[i]) continue;
+    QueryLane& lane = ctx->lanes[args->N == 1 ? 0 : i];
+    double te, tx;
+    if (!slab(box, lane.ray, ctx->res, te, tx)) continue;
+    if (!(tx > lane.t_cur) || !(te < lane.t_end)) continue;
+    const double hit = std::max(te, lane.t_cur);
+    const bool better =
+        hit < lane.best_hit || (hit == lane.best_hit && (te < lane.best_te || (te == lane.best_te && id < lane.best)));
+    if (!better) continue;
+    lane.best = id;
+    lane.best_hit = hit;
+    lane.best_te = te;
+    lane.best_tx = tx;
+    // Keep Embree's float range conservative: it must still visit every box that could tie or win.
+    RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
+    RTCHitN* h = RTCRayHitN_HitN(args->rayhit, args->N);
+    RTCRayN_tfar(ray, args->N, i) = static_cast<float>(hit + 1e-4 + 1e-6 * std::abs(hit));
+    RTCHitN_geomID(h, args->N, i) = args->geomID;
+    RTCHitN_primID(h, args->N, i) = id;
+  }
 }
 
 inline VoxelIndex clampToBox(VoxelIndex c, const Box& b) noexcept {
@@ -244,7 +262,8 @@ struct Scorer::Impl {
   void build(const OccupancyMap& map);
   void scoreRange(const CandidateView* cands, std::size_t n, CandidateScore* out) const;
   void rayBlock(const CandidateView& c, std::size_t r0, std::size_t r1, double& gain, std::size_t& voxels) const;
-  unsigned query(QueryContext& ctx) const;
+  void query(QueryContext& ctx) const;
+  void query8(QueryContext& ctx, const int* valid) const;
 };
 
 void Scorer::Impl::build(const OccupancyMap& map) {
@@ -259,22 +278,42 @@ void Scorer::Impl::build(const OccupancyMap& map) {
     const octomap::OcTree& tree = map.tree();
     const VoxelIndex rlo = kernels::voxelOf(roi->min, res), rhi = kernels::voxelOf(roi->max, res);
     const int depth = static_cast<int>(tree.getTreeDepth());
-    const std::int64_t offset = std::int64_t{1} << (depth - 1);
-    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-      const octomap::OcTreeKey k = it.getIndexKey();
-      const std::int32_t size = std::int32_t{1} << (depth - static_cast<int>(it.getDepth()));
+    const std::int64_t half_range = std::int64_t{1} << (depth - 1);
+    // Emits box [lo, lo + size)³ clipped to the ROI's voxel range (rays never leave it).
+    auto emit = [&](const std::array<std::int64_t, 3>& lo, std::int64_t size, double p) {
       Box b;
-      bool inside = true;
       for (int a = 0; a < 3; ++a) {
-        b.lo[a] = static_cast<std::int32_t>(std::int64_t{k[a]} - offset);
-        b.hi[a] = b.lo[a] + size;
-        inside = inside && b.hi[a] > rlo[a] && b.lo[a] <= rhi[a];
+        const std::int64_t l = std::max(lo[a], rlo[a]), h = std::min(lo[a] + size, rhi[a] + 1);
+        if (l >= h) return;
+        b.lo[a] = static_cast<std::int32_t>(l);
+        b.hi[a] = static_cast<std::int32_t>(h);
       }
-      if (!inside) continue;
-      ++leaves;
       boxes.push_back(b);
-      prob.push_back(it->getOccupancy());
-    }
+      prob.push_back(p);
+    };
+    // One pass over the tree: known leaves become boxes of their probability, and missing children
+    // (never observed) become unknown boxes (P_o = 0.5), so the boxes partition the ROI and every
+    // point of a ray lies in exactly one box.
+    std::function<void(const octomap::OcTreeNode*, std::array<std::int64_t, 3>, std::int64_t)> visit =
+        [&](const octomap::OcTreeNode* node, std::array<std::int64_t, 3> lo, std::int64_t size) {
+          for (int a = 0; a < 3; ++a)
+            if (lo[a] > rhi[a] || lo[a] + size <= rlo[a]) return;  // outside the ROI
+          if (!node) {
+            emit(lo, size, 0.5);
+            return;
+          }
+          if (!tree.nodeHasChildren(node)) {
+            ++leaves;
+            emit(lo, size, node->getOccupancy());
+            return;
+          }
+          const std::int64_t h = size / 2;
+          for (unsigned i = 0; i < 8; ++i) {
+            const std::array<std::int64_t, 3> c = {lo[0] + ((i & 1) ? h : 0), lo[1] + ((i & 2) ? h : 0), lo[2] + ((i & 4) ? h : 0)};
+            visit(tree.nodeChildExists(node, i) ? tree.getNodeChild(node, i) : nullptr, c, h);
+          }
+        };
+    visit(tree.getRoot(), {-half_range, -half_range, -half_range}, 2 * half_range);
     // Two rounds of x, y, z merging: a second round picks up slabs that became equal in the first.
     for (int round = 0; round < 2; ++round)
       for (int a = 0; a < 3; ++a) mergeAlong(a, boxes, prob);
@@ -312,19 +351,19 @@ void Scorer::Impl::build(const OccupancyMap& map) {
   stats.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-unsigned Scorer::Impl::query(QueryContext& ctx) const {
-  ctx.best = kNoBox;
-  ctx.best_hit = ctx.best_te = ctx.best_tx = kInf;
-  if (boxes.empty()) return kNoBox;
+void Scorer::Impl::query(QueryContext& ctx) const {
+  QueryLane& lane = ctx.lanes[0];
+  lane.reset();
+  if (boxes.empty()) return;
   RTCRayHit rh;
-  rh.ray.org_x = static_cast<float>(ctx.ray.o[0]);
-  rh.ray.org_y = static_cast<float>(ctx.ray.o[1]);
-  rh.ray.org_z = static_cast<float>(ctx.ray.o[2]);
-  rh.ray.dir_x = static_cast<float>(ctx.ray.d[0]);
-  rh.ray.dir_y = static_cast<float>(ctx.ray.d[1]);
-  rh.ray.dir_z = static_cast<float>(ctx.ray.d[2]);
-  rh.ray.tnear = static_cast<float>(std::max(0.0, ctx.t_cur - 1e-4 - 1e-6 * std::abs(ctx.t_cur)));
-  rh.ray.tfar = static_cast<float>(ctx.t_end + 1e-4 + 1e-6 * std::abs(ctx.t_end));
+  rh.ray.org_x = static_cast<float>(lane.ray.o[0]);
+  rh.ray.org_y = static_cast<float>(lane.ray.o[1]);
+  rh.ray.org_z = static_cast<float>(lane.ray.o[2]);
+  rh.ray.dir_x = static_cast<float>(lane.ray.d[0]);
+  rh.ray.dir_y = static_cast<float>(lane.ray.d[1]);
+  rh.ray.dir_z = static_cast<float>(lane.ray.d[2]);
+  rh.ray.tnear = static_cast<float>(std::max(0.0, lane.t_cur - 1e-4 - 1e-6 * std::abs(lane.t_cur)));
+  rh.ray.tfar = static_cast<float>(lane.t_end + 1e-4 + 1e-6 * std::abs(lane.t_end));
   rh.ray.time = 0.0f;
   rh.ray.mask = 0xFFFFFFFFu;
   rh.ray.id = 0;
@@ -333,7 +372,31 @@ unsigned Scorer::Impl::query(QueryContext& ctx) const {
   rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(scene, &ctx.base, &rh);
-  return ctx.best;
+}
+
+void Scorer::Impl::query8(QueryContext& ctx, const int* valid) const {
+  for (unsigned i = 0; i < kPacket; ++i) ctx.lanes[i].reset();
+  if (boxes.empty()) return;
+  alignas(32) RTCRayHit8 rh;
+  for (unsigned i = 0; i < kPacket; ++i) {
+    const QueryLane& lane = ctx.lanes[i];
+    rh.ray.org_x[i] = static_cast<float>(lane.ray.o[0]);
+    rh.ray.org_y[i] = static_cast<float>(lane.ray.o[1]);
+    rh.ray.org_z[i] = static_cast<float>(lane.ray.o[2]);
+    rh.ray.dir_x[i] = static_cast<float>(lane.ray.d[0]);
+    rh.ray.dir_y[i] = static_cast<float>(lane.ray.d[1]);
+    rh.ray.dir_z[i] = static_cast<float>(lane.ray.d[2]);
+    rh.ray.tnear[i] = static_cast<float>(std::max(0.0, lane.t_cur - 1e-4 - 1e-6 * std::abs(lane.t_cur)));
+    rh.ray.tfar[i] = valid[i] ? static_cast<float>(lane.t_end + 1e-4 + 1e-6 * std::abs(lane.t_end)) : -1.0f;
+    rh.ray.time[i] = 0.0f;
+    rh.ray.mask[i] = 0xFFFFFFFFu;
+    rh.ray.id[i] = i;
+    rh.ray.flags[i] = 0;
+    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+  }
+  rtcIntersect8(valid, scene, &ctx.base, &rh);
 }
 
 void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t r1, double& gain,
@@ -344,99 +407,160 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
   const double h_unknown = kernels::entropy(0.5);
   QueryContext ctx;
   rtcInitIntersectContext(&ctx.base);
-  ctx.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // consecutive rays of one candidate
+  ctx.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // neighbouring rays of one candidate
   ctx.boxes = boxes.data();
   ctx.res = res;
+
+  // Per group of kPacket rays: segment set-up, then the first box of every ray (one packet query
+  // for the rays the previous ray's first box does not serve), then each ray walked on.
+  struct Lane {
+    bool live = false;
+    VoxelIndex first{}, last{};
+    RayD ray{};
+    double t_cur = 0.0, t_end = 0.0;
+    unsigned id = kNoBox;
+    double te = 0.0, tx = 0.0;
+  };
   std::array<unsigned, kCacheSize> cache{}, current{};
   std::size_t cache_n = 0;
   double total = 0.0;
   std::size_t total_voxels = 0;
-  for (std::size_t r = r0; r < r1; ++r) {
-    const Eigen::Vector3d d = kernels::worldDirection(pattern, r, cy, sy);
-    double t0, t1;
-    std::size_t current_n = 0;
-    if (!kernels::clipSegment(c.origin, d, range, *roi, t0, t1)) {
-      cache_n = 0;
-      continue;
+  for (std::size_t g0 = r0; g0 < r1; g0 += kPacket) {
+    Lane lanes[kPacket];
+    alignas(32) int valid[kPacket] = {0, 0, 0, 0, 0, 0, 0, 0};
+    unsigned unresolved = 0;
+    const unsigned prev_first = cache_n > 0 ? cache[0] : kNoBox;
+    for (unsigned i = 0; i < kPacket && g0 + i < r1; ++i) {
+      Lane& L = lanes[i];
+      const Eigen::Vector3d d = kernels::worldDirection(pattern, g0 + i, cy, sy);
+      double t0, t1;
+      if (!kernels::clipSegment(c.origin, d, range, *roi, t0, t1)) continue;
+      L.live = true;
+      for (int a = 0; a < 3; ++a) {
+        L.ray.o[a] = c.origin[a];
+        L.ray.d[a] = d[a];
+        L.ray.inv[a] = d[a] != 0.0 ? 1.0 / d[a] : kInf;
+      }
+      kernels::segmentEndVoxels(c.origin, d, t0, t1, res, L.first, L.last);
+      // The voxels on the ray are those the sub-segment [t0 + δ, t1 − δ] passes through (SPEC §2's
+      // start/end rule): a sliver of a voxel within δ of either end does not count.
+      L.t_cur = t0 + delta;
+      L.t_end = t1 - delta;
+      if (!(L.t_cur < L.t_end)) {  // a segment shorter than 2δ: the one voxel at its middle
+        L.t_cur = 0.5 * (t0 + t1);
+        L.t_end = std::nextafter(L.t_cur, kInf);
+      }
+      double a, b;
+      if (prev_first != kNoBox && slab(boxes[prev_first], L.ray, res, a, b) && a <= L.t_cur && L.t_cur < b && a < L.t_end) {
+        L.id = prev_first;  // unique box containing the start point (boxes are disjoint)
+        L.te = a;
+        L.tx = b;
+      } else {
+        valid[i] = -1;
+        ctx.lanes[i].ray = L.ray;
+        ctx.lanes[i].t_cur = L.t_cur;
+        ctx.lanes[i].t_end = L.t_end;
+        ++unresolved;
+      }
     }
-    RayD& ray = ctx.ray;
-    for (int a = 0; a < 3; ++a) {
-      ray.o[a] = c.origin[a];
-      ray.d[a] = d[a];
-      ray.inv[a] = d[a] != 0.0 ? 1.0 / d[a] : kInf;
-    }
-    VoxelIndex first, last;
-    kernels::segmentEndVoxels(c.origin, d, t0, t1, res, first, last);
-    kernels::RayGainAccumulator acc(params);
-    // The voxels on the ray are those the sub-segment [t0 + δ, t1 − δ] passes through (SPEC §2's
-    // start/end rule): a sliver of a voxel within δ of either end does not count.
-    double t_cur = t0 + delta, t_end = t1 - delta;
-    if (!(t_cur < t_end)) {  // a segment shorter than 2δ: the one voxel at its middle
-      t_cur = 0.5 * (t0 + t1);
-      t_end = std::nextafter(t_cur, kInf);
-    }
-    VoxelIndex prev{};
-    bool have_prev = false, reached_end = false;
-    std::int64_t ray_voxels = 0;
-    std::size_t hint = 0;
-    for (;;) {
-      // Coherence cache: a box the previous ray crossed that contains the current point is the
-      // unique closest box (see the design note), so no query is needed.
-      unsigned id = kNoBox;
-      double te = 0.0, tx = 0.0;
-      for (std::size_t j = 0; j < cache_n; ++j) {
-        const std::size_t k = (hint + j) % cache_n;
-        double a, b;
-        if (slab(boxes[cache[k]], ray, res, a, b) && a <= t_cur && t_cur < b && a < t_end) {
-          id = cache[k];
-          te = a;
-          tx = b;
-          hint = k + 1;
-          break;
+    if (unresolved > 1) {
+      query8(ctx, valid);
+      for (unsigned i = 0; i < kPacket; ++i)
+        if (valid[i]) {
+          lanes[i].id = ctx.lanes[i].best;
+          lanes[i].te = ctx.lanes[i].best_te;
+          lanes[i].tx = ctx.lanes[i].best_tx;
         }
-      }
-      if (id == kNoBox) {
-        ctx.t_cur = t_cur;
-        ctx.t_end = t_end;
-        id = query(ctx);
+    } else if (unresolved == 1) {
+      for (unsigned i = 0; i < kPacket; ++i)
+        if (valid[i]) {
+          ctx.lanes[0] = ctx.lanes[i];
+          query(ctx);
+          lanes[i].id = ctx.lanes[0].best;
+          lanes[i].te = ctx.lanes[0].best_te;
+          lanes[i].tx = ctx.lanes[0].best_tx;
+        }
+    }
+
+    for (unsigned i = 0; i < kPacket; ++i) {
+      Lane& L = lanes[i];
+      if (!L.live) continue;
+      const RayD& ray = L.ray;
+      kernels::RayGainAccumulator acc(params);
+      double t_cur = L.t_cur;
+      const double t_end = L.t_end;
+      VoxelIndex prev{};
+      bool have_prev = false, reached_end = false;
+      std::int64_t ray_voxels = 0;
+      std::size_t hint = 1, current_n = 0;
+      unsigned id = L.id;
+      double te = L.te, tx = L.tx;
+      for (bool first_step = true;; first_step = false) {
+        if (!first_step) {
+          // Coherence cache: the previous ray's chain of boxes, followed in step. A box that
+          // contains the current point is the unique closest box (see the design note): try the
+          // box after the last match, one further (this ray skipped one), the last match again.
+          id = kNoBox;
+          for (const std::size_t k : {hint, hint + 1, hint - 1}) {
+            if (k >= cache_n) continue;  // hint - 1 wraps to a huge value when hint == 0
+            double a, b;
+            if (slab(boxes[cache[k]], ray, res, a, b) && a <= t_cur && t_cur < b && a < t_end) {
+              id = cache[k];
+              te = a;
+              tx = b;
+              hint = k + 1;
+              break;
+            }
+          }
+          if (id == kNoBox) {
+            QueryLane& q = ctx.lanes[0];
+            q.ray = ray;
+            q.t_cur = t_cur;
+            q.t_end = t_end;
+            query(ctx);
+            id = q.best;
+            te = q.best_te;
+            tx = q.best_tx;
+          }
+        }
         if (id == kNoBox) break;
-        te = ctx.best_te;
-        tx = ctx.best_tx;
-      }
-      if (current_n < kCacheSize) current[current_n++] = id;
-      const Box& box = boxes[id];
-      const double t_in = std::max(te, t_cur);
-      const VoxelIndex bf = clampToBox(voxelAt(ray, t_in + delta, res), box);
-      const VoxelIndex bl = clampToBox(voxelAt(ray, std::min(tx, t_end + delta) - delta, res), box);
-      const std::int64_t gap = have_prev ? kernels::voxelsBetween(prev, bf) - 2 : kernels::voxelsBetween(first, bf) - 1;
-      if (gap > 0) {
-        ray_voxels += gap;
-        if (!acc.add(0.5, h_unknown, gap)) {
+        if (current_n < kCacheSize) current[current_n++] = id;
+        const Box& box = boxes[id];
+        const double t_in = std::max(te, t_cur);
+        const VoxelIndex bf = clampToBox(voxelAt(ray, t_in + delta, res), box);
+        const VoxelIndex bl = clampToBox(voxelAt(ray, std::min(tx, t_end + delta) - delta, res), box);
+        const std::int64_t gap =
+            have_prev ? kernels::voxelsBetween(prev, bf) - 2 : kernels::voxelsBetween(L.first, bf) - 1;
+        if (gap > 0) {  // only where the boxes do not partition space (numerical corner cases)
+          ray_voxels += gap;
+          if (!acc.add(0.5, h_unknown, gap)) {
+            reached_end = true;
+            break;
+          }
+        }
+        const std::int64_t k = kernels::voxelsBetween(bf, bl);
+        ray_voxels += k;
+        if (!acc.add(prob[id], ent[id], k) || tx >= t_end) {
           reached_end = true;
           break;
         }
+        prev = bl;
+        have_prev = true;
+        t_cur = tx;
       }
-      const std::int64_t k = kernels::voxelsBetween(bf, bl);
-      ray_voxels += k;
-      if (!acc.add(prob[id], ent[id], k) || tx >= t_end) {
-        reached_end = true;
-        break;
+      if (!reached_end) {  // unknown space up to the segment's end
+        const std::int64_t k =
+            have_prev ? kernels::voxelsBetween(prev, L.last) - 1 : kernels::voxelsBetween(L.first, L.last);
+        if (k > 0) {
+          ray_voxels += k;
+          acc.add(0.5, h_unknown, k);
+        }
       }
-      prev = bl;
-      have_prev = true;
-      t_cur = tx;
+      total += acc.gain();
+      total_voxels += static_cast<std::size_t>(ray_voxels);
+      cache = current;
+      cache_n = current_n;
     }
-    if (!reached_end) {  // unknown space up to the segment's end
-      const std::int64_t k = have_prev ? kernels::voxelsBetween(prev, last) - 1 : kernels::voxelsBetween(first, last);
-      if (k > 0) {
-        ray_voxels += k;
-        acc.add(0.5, h_unknown, k);
-      }
-    }
-    total += acc.gain();
-    total_voxels += static_cast<std::size_t>(ray_voxels);
-    cache = current;
-    cache_n = current_n;
   }
   gain = total;
   voxels = total_voxels;

@@ -69,8 +69,20 @@ class RayGainAccumulator {
     const bool unknown = p >= low_ && p <= high_;
     const double q = 1.0 - p;
     // Voxels i = 0..k-1 of the run have visibility V q^i; those below the cutoff add nothing.
-    const std::int64_t m = countAboveCutoff(q, k);
-    const double part = m > 0 ? integrateRun(visibility_, p, h, m).gain : 0.0;
+    double part, after;
+    if (k == 1) {  // the common case of a walk: no pow, no log
+      part = visibility_ >= cutoff_ ? visibility_ * h : 0.0;
+      after = visibility_ * q;
+    } else {
+      const double qk1 = std::pow(q, static_cast<double>(k - 1));
+      after = visibility_ * qk1 * q;
+      if (visibility_ * qk1 >= cutoff_) {  // the whole run is above the cutoff (closed form, one pow)
+        part = p > 0.0 ? visibility_ * h * (1.0 - qk1 * q) / p : 0.0;
+      } else {
+        const std::int64_t m = countAboveCutoff(q, k);
+        part = m > 0 ? integrateRun(visibility_, p, h, m).gain : 0.0;
+      }
+    }
     if (kind_ == GainKind::OcclusionAware) {
       gain_ += part;
     } else if (unknown) {
@@ -80,7 +92,7 @@ class RayGainAccumulator {
       pending_ = 0.0;  // a known voxel outside the band breaks the run of unknown voxels
       in_unknown_run_ = false;
     }
-    visibility_ = (k == 1) ? visibility_ * q : visibility_ * std::pow(q, static_cast<double>(k));
+    visibility_ = after;
     if (visibility_ < cutoff_) {
       // OA: nothing more can be added. RSE: the run already walked still counts if the ray goes on
       // to end on an occupied voxel, so stop only once that run is empty.

@@ -1,0 +1,319 @@
+// Information-gain scoring throughput (SPEC §2) on a realistic workload: a partly explored 5 cm
+// map of a building-sized box (20 × 10 × 6 m on flat ground, scanned from one side and one end
+// only, built with OctoMap's insertPointCloud) and 150 candidates around it with the default
+// 39 600-ray pattern. Three kernels in the same binary and run, each checked against the reference
+// before it is timed:
+//   Reference  — the per-voxel OctoMap walk (kernels/reference_walk), the truth and the baseline;
+//   DenseGrid  — Amanatides–Woo over a dense uint16 grid of the ROI (probability-table indices);
+//   Production — vantage::Scorer (Embree over merged octree leaves, closed-form runs).
+// Plus the Embree scene build (Scorer::setMap) that runs after every map update.
+#include <benchmark/benchmark.h>
+#include <octomap/OcTree.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <unordered_map>
+#include <vector>
+
+#include "vantage/vantage.hpp"
+#include "vantage/kernels/reference_walk.hpp"
+#include "vantage/kernels/voxel_walk.hpp"
+
+namespace {
+
+using namespace vantage;
+constexpr int kThreads = 2;
+constexpr std::size_t kCandidates = 150;
+constexpr std::size_t kReferenceCandidates = 12;  // the reference is ~50x slower: time a subset, report rates
+
+// ---- workload ---------------------------------------------------------------------------------
+
+const Aabb kBuilding{{0.0, 0.0, 0.0}, {20.0, 10.0, 6.0}};
+
+// Distance along o + t d to the first surface (ground z = 0 or the building's box), or -1.
+double castScene(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_range) {
+  double best = -1.0;
+  if (d.z() < 0.0) best = -o.z() / d.z();
+  double t0, t1;
+  if (kernels::clipSegment(o, d, max_range, kBuilding, t0, t1) && (best < 0.0 || t0 < best)) best = t0;
+  return (best >= 0.0 && best <= max_range) ? best : -1.0;
+}
+
+struct Workload {
+  OccupancyMap map{0.05};
+  Aabb roi;
+  std::vector<CandidateView> candidates;
+};
+
+const Workload& workload() {
+  static const Workload w = [] {
+    Workload out;
+    out.roi = kBuilding.inflated(1.0);  // SPEC §1 step 3: object box plus a 1 m margin
+    out.roi.min.z() = -0.5;
+    out.map.setRoi(out.roi);
+    // Scans from the south side and the east end only: the north and west stay unexplored.
+    const std::vector<Eigen::Vector3d> scans = {{3.0, -4.0, 0.7}, {10.0, -5.0, 0.7}, {17.0, -4.0, 0.7}, {24.0, 5.0, 0.7}};
+    kernels::RayPatternOptions po;
+    po.angular_step_deg = 0.2;  // ~1 M rays a scan: the density of SPEC §1's 1.15 M-ray sweep
+    const kernels::RayPattern lidar(po);
+    std::mt19937 rng(11);
+    std::normal_distribution<double> noise(0.0, 0.03);  // VLP-16 range noise (SPEC §1 step 1)
+    for (const auto& s : scans) {
+      octomap::Pointcloud cloud;
+      for (std::size_t r = 0; r < lidar.size(); ++r) {
+        const Eigen::Vector3d d(lidar.dx()[r], lidar.dy()[r], lidar.dz()[r]);
+        const double t = castScene(s, d, 30.0);
+        if (t < 0.0) continue;  // void ray: no map update (SPEC §1 step 3)
+        const Eigen::Vector3d p = s + (t + noise(rng)) * d;
+        cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+      }
+      out.map.tree().insertPointCloud(cloud, octomap::point3d(static_cast<float>(s.x()), static_cast<float>(s.y()),
+                                                              static_cast<float>(s.z())));
+    }
+    // Candidates where an RRT would put them: on explored ground 1.5–6 m from the building.
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    while (out.candidates.size() < kCandidates) {
+      const bool south = u(rng) < 0.6;
+      const double x = south ? -2.0 + 24.0 * u(rng) : 21.5 + 4.5 * u(rng);
+      const double y = south ? -1.5 - 4.5 * u(rng) : -2.0 + 14.0 * u(rng);
+      out.candidates.push_back({Eigen::Vector3d(x, y, 0.7), 6.283185307179586 * u(rng)});
+    }
+    return out;
+  }();
+  return w;
+}
+
+ScoreOptions optionsFor(GainKind kind) {
+  ScoreOptions o;
+  o.gain = kind;
+  o.roi = workload().roi;
+  o.threads = kThreads;
+  return o;
+}
+
+kernels::GainParams paramsFor(GainKind kind) {
+  kernels::GainParams p;
+  p.kind = kind;
+  return p;
+}
+
+// ---- baselines --------------------------------------------------------------------------------
+
+struct Totals {
+  std::vector<double> gain;
+  std::size_t voxels = 0;
+};
+
+template <class Walk>
+Totals parallelOverCandidates(std::size_t n, Walk&& walk) {
+  Totals t;
+  t.gain.assign(n, 0.0);
+  std::vector<std::size_t> voxels(n, 0);
+  ThreadArena arena(kThreads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      enableFlushDenormals();
+      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        const kernels::WalkResult w = walk(i);
+        t.gain[i] = w.gain;
+        voxels[i] = w.voxels;
+      }
+    }, tbb::simple_partitioner());
+  });
+  for (auto v : voxels) t.voxels += v;
+  return t;
+}
+
+Totals runReference(GainKind kind, std::size_t n) {
+  const auto& w = workload();
+  const kernels::RayPattern pattern;
+  const auto params = paramsFor(kind);
+  return parallelOverCandidates(n, [&](std::size_t i) {
+    return kernels::referenceCandidateGain(w.map.tree(), pattern, w.candidates[i].origin, w.candidates[i].yaw, w.roi, params);
+  });
+}
+
+// Dense grid of the ROI: one uint16 per voxel, an index into a table of distinct probabilities
+// (0: unknown). The same DDA and accumulator as the reference, with an array load per voxel.
+class DenseGrid {
+ public:
+  explicit DenseGrid(const OccupancyMap& map, const Aabb& roi) : res_(map.resolution()) {
+    lo_ = kernels::voxelOf(roi.min, res_);
+    const kernels::VoxelIndex hi = kernels::voxelOf(roi.max, res_);
+    for (int a = 0; a < 3; ++a) n_[a] = hi[a] - lo_[a] + 1;
+    cells_.assign(static_cast<std::size_t>(n_[0] * n_[1] * n_[2]), 0);
+    prob_ = {0.5};
+    ent_ = {kernels::entropy(0.5)};
+    std::unordered_map<double, std::uint16_t> ids;
+    const auto& tree = map.tree();
+    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+      const double p = it->getOccupancy();
+      auto [pos, fresh] = ids.emplace(p, static_cast<std::uint16_t>(prob_.size()));
+      if (fresh) {
+        if (prob_.size() == 65535) std::abort();
+        prob_.push_back(p);
+        ent_.push_back(kernels::entropy(p));
+      }
+      const octomap::OcTreeKey k = it.getIndexKey();
+      const std::int64_t size = std::int64_t{1} << (16 - it.getDepth());
+      for (std::int64_t x = 0; x < size; ++x)
+        for (std::int64_t y = 0; y < size; ++y)
+          for (std::int64_t z = 0; z < size; ++z) {
+            const std::int64_t i = k[0] - 32768 + x - lo_[0], j = k[1] - 32768 + y - lo_[1], l = k[2] - 32768 + z - lo_[2];
+            if (i < 0 || j < 0 || l < 0 || i >= n_[0] || j >= n_[1] || l >= n_[2]) continue;
+            cells_[static_cast<std::size_t>((l * n_[1] + j) * n_[0] + i)] = pos->second;
+          }
+    }
+  }
+
+  [[nodiscard]] kernels::WalkResult candidate(const kernels::RayPattern& pattern, const CandidateView& c, const Aabb& roi,
+                                              const kernels::GainParams& params) const {
+    kernels::WalkResult out;
+    const double cy = std::cos(c.yaw), sy = std::sin(c.yaw);
+    for (std::size_t r = 0; r < pattern.size(); ++r) {
+      const Eigen::Vector3d d = kernels::worldDirection(pattern, r, cy, sy);
+      double t0, t1;
+      if (!kernels::clipSegment(c.origin, d, pattern.options().max_range, roi, t0, t1)) continue;
+      kernels::VoxelIndex first, last;
+      kernels::segmentEndVoxels(c.origin, d, t0, t1, res_, first, last);
+      kernels::RayGainAccumulator acc(params);
+      out.voxels += static_cast<std::size_t>(kernels::walkVoxels(c.origin, d, res_, first, last, [&](const kernels::VoxelIndex& v) {
+        const std::int64_t i = v[0] - lo_[0], j = v[1] - lo_[1], l = v[2] - lo_[2];
+        const bool in = i >= 0 && j >= 0 && l >= 0 && i < n_[0] && j < n_[1] && l < n_[2];
+        const std::uint16_t id = in ? cells_[static_cast<std::size_t>((l * n_[1] + j) * n_[0] + i)] : 0;
+        return acc.add(prob_[id], ent_[id], 1);
+      }));
+      out.gain += acc.gain();
+    }
+    return out;
+  }
+
+  [[nodiscard]] std::size_t bytes() const { return cells_.size() * sizeof(std::uint16_t); }
+
+ private:
+  double res_;
+  kernels::VoxelIndex lo_{};
+  std::int64_t n_[3] = {0, 0, 0};
+  std::vector<std::uint16_t> cells_;
+  std::vector<double> prob_, ent_;
+};
+
+const DenseGrid& denseGrid() {
+  static const DenseGrid g(workload().map, workload().roi);
+  return g;
+}
+
+Totals runDense(GainKind kind, std::size_t n) {
+  const auto& w = workload();
+  const kernels::RayPattern pattern;
+  const auto params = paramsFor(kind);
+  const DenseGrid& g = denseGrid();
+  return parallelOverCandidates(n, [&](std::size_t i) { return g.candidate(pattern, w.candidates[i], w.roi, params); });
+}
+
+// ---- checks -----------------------------------------------------------------------------------
+
+const std::vector<double>& referenceGains(GainKind kind) {
+  static std::vector<double> oa, rse;
+  auto& v = kind == GainKind::OcclusionAware ? oa : rse;
+  if (v.empty()) v = runReference(kind, kReferenceCandidates).gain;
+  return v;
+}
+
+void checkAgainstReference(const char* what, GainKind kind, const std::vector<double>& gains) {
+  const auto& ref = referenceGains(kind);
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    const double rel = std::abs(gains[i] - ref[i]) / std::max(std::abs(ref[i]), 1e-300);
+    if (rel > 1e-5 || !std::isfinite(gains[i])) {
+      std::fprintf(stderr, "%s (%s) candidate %zu: %.17g vs reference %.17g\n", what, kernels::gainKindName(kind), i,
+                   gains[i], ref[i]);
+      std::abort();
+    }
+  }
+}
+
+GainKind kindOf(const benchmark::State& state) {
+  return state.range(0) == 0 ? GainKind::OcclusionAware : GainKind::RearSideEntropy;
+}
+
+void setCounters(benchmark::State& state, std::size_t candidates, std::size_t voxels) {
+  const double rays = 39600.0 * static_cast<double>(candidates);
+  state.counters["rays/s"] = benchmark::Counter(rays * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["voxels/s"] =
+      benchmark::Counter(static_cast<double>(voxels) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  // ms per 150 candidates, from the rate (the reference runs a subset).
+  state.counters["ms/150cand"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * static_cast<double>(candidates) / 150.0 / 1000.0,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+// ---- benchmarks -------------------------------------------------------------------------------
+
+void BM_Scoring_Reference(benchmark::State& state) {
+  const GainKind kind = kindOf(state);
+  (void)referenceGains(kind);  // the truth; the other kernels are checked against it
+  std::size_t voxels = 0;
+  for (auto _ : state) {
+    const Totals t = runReference(kind, kReferenceCandidates);
+    voxels = t.voxels;
+    benchmark::DoNotOptimize(t.gain.data());
+  }
+  setCounters(state, kReferenceCandidates, voxels);
+}
+BENCHMARK(BM_Scoring_Reference)->ArgName("rse")->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+
+void BM_Scoring_DenseGrid(benchmark::State& state) {
+  const GainKind kind = kindOf(state);
+  checkAgainstReference("dense grid", kind, runDense(kind, kReferenceCandidates).gain);
+  std::size_t voxels = 0;
+  for (auto _ : state) {
+    const Totals t = runDense(kind, kCandidates);
+    voxels = t.voxels;
+    benchmark::DoNotOptimize(t.gain.data());
+  }
+  setCounters(state, kCandidates, voxels);
+  state.counters["grid_MB"] = static_cast<double>(denseGrid().bytes()) / 1e6;
+}
+BENCHMARK(BM_Scoring_DenseGrid)->ArgName("rse")->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+void BM_Scoring_Production(benchmark::State& state) {
+  const GainKind kind = kindOf(state);
+  Scorer scorer(optionsFor(kind));
+  scorer.setMap(workload().map);
+  const auto& w = workload();
+  {
+    const std::vector<CandidateView> subset(w.candidates.begin(), w.candidates.begin() + kReferenceCandidates);
+    std::vector<double> g;
+    for (const auto& s : scorer.score(subset)) g.push_back(s.gain);
+    checkAgainstReference("production", kind, g);
+  }
+  std::size_t voxels = 0;
+  for (auto _ : state) {
+    const auto scores = scorer.score(w.candidates);
+    voxels = 0;
+    for (const auto& s : scores) voxels += s.voxels;
+    benchmark::DoNotOptimize(scores.data());
+  }
+  setCounters(state, kCandidates, voxels);
+  state.counters["leaves"] = static_cast<double>(scorer.sceneStats().leaves);
+  state.counters["boxes"] = static_cast<double>(scorer.sceneStats().boxes);
+}
+BENCHMARK(BM_Scoring_Production)->ArgName("rse")->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+void BM_Scoring_SceneBuild(benchmark::State& state) {
+  Scorer scorer(optionsFor(GainKind::OcclusionAware));
+  scorer.setMap(workload().map);
+  for (auto _ : state) scorer.setMap(workload().map);
+  state.counters["leaves"] = static_cast<double>(scorer.sceneStats().leaves);
+  state.counters["boxes"] = static_cast<double>(scorer.sceneStats().boxes);
+}
+BENCHMARK(BM_Scoring_SceneBuild)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
