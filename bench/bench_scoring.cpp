@@ -27,7 +27,7 @@
 namespace {
 
 using namespace vantage;
-constexpr int kThreads = 2;
+int g_threads = 2;  // set per benchmark from its `threads` argument
 constexpr std::size_t kCandidates = 150;
 constexpr std::size_t kReferenceCandidates = 12;  // the reference is ~50x slower: time a subset, report rates
 
@@ -92,7 +92,7 @@ ScoreOptions optionsFor(GainKind kind) {
   ScoreOptions o;
   o.gain = kind;
   o.roi = workload().roi;
-  o.threads = kThreads;
+  o.threads = g_threads;
   return o;
 }
 
@@ -114,7 +114,7 @@ Totals parallelOverCandidates(std::size_t n, Walk&& walk) {
   Totals t;
   t.gain.assign(n, 0.0);
   std::vector<std::size_t> voxels(n, 0);
-  ThreadArena arena(kThreads);
+  ThreadArena arena(g_threads);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
       enableFlushDenormals();
@@ -238,6 +238,7 @@ void checkAgainstReference(const char* what, GainKind kind, const std::vector<do
 }
 
 GainKind kindOf(const benchmark::State& state) {
+  g_threads = static_cast<int>(state.range(1));
   return state.range(0) == 0 ? GainKind::OcclusionAware : GainKind::RearSideEntropy;
 }
 
@@ -265,7 +266,7 @@ void BM_Scoring_Reference(benchmark::State& state) {
   }
   setCounters(state, kReferenceCandidates, voxels);
 }
-BENCHMARK(BM_Scoring_Reference)->ArgName("rse")->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_Scoring_Reference)->ArgNames({"rse", "threads"})->ArgsProduct({{0, 1}, {1, 2}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
 
 void BM_Scoring_DenseGrid(benchmark::State& state) {
   const GainKind kind = kindOf(state);
@@ -279,7 +280,7 @@ void BM_Scoring_DenseGrid(benchmark::State& state) {
   setCounters(state, kCandidates, voxels);
   state.counters["grid_MB"] = static_cast<double>(denseGrid().bytes()) / 1e6;
 }
-BENCHMARK(BM_Scoring_DenseGrid)->ArgName("rse")->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Scoring_DenseGrid)->ArgNames({"rse", "threads"})->ArgsProduct({{0, 1}, {1, 2}})->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_Scoring_Production(benchmark::State& state) {
   const GainKind kind = kindOf(state);
@@ -303,16 +304,17 @@ void BM_Scoring_Production(benchmark::State& state) {
   state.counters["leaves"] = static_cast<double>(scorer.sceneStats().leaves);
   state.counters["boxes"] = static_cast<double>(scorer.sceneStats().boxes);
 }
-BENCHMARK(BM_Scoring_Production)->ArgName("rse")->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Scoring_Production)->ArgNames({"rse", "threads"})->ArgsProduct({{0, 1}, {1, 2}})->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_Scoring_SceneBuild(benchmark::State& state) {
+  g_threads = static_cast<int>(state.range(0));
   Scorer scorer(optionsFor(GainKind::OcclusionAware));
   scorer.setMap(workload().map);
   for (auto _ : state) scorer.setMap(workload().map);
   state.counters["leaves"] = static_cast<double>(scorer.sceneStats().leaves);
   state.counters["boxes"] = static_cast<double>(scorer.sceneStats().boxes);
 }
-BENCHMARK(BM_Scoring_SceneBuild)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Scoring_SceneBuild)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

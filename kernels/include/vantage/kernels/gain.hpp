@@ -52,7 +52,10 @@ class RayGainAccumulator {
   /// Consumes k voxels of probability p (entropy h = entropy(p), passed in so a kernel can cache it).
   /// Returns false when nothing later on this ray can change the result: the occupied endpoint was
   /// reached, or the visibility cutoff applies (SPEC §2, "Visibility cutoff").
-  bool add(double p, double h, std::int64_t k) noexcept {
+  bool add(double p, double h, std::int64_t k) noexcept { return add(p, h, k, k > 1 ? std::log1p(-p) : 0.0); }
+
+  /// As add(p, h, k) with log_q = ln(1 − p) supplied (a kernel caches it per box: exp is cheaper than pow).
+  bool add(double p, double h, std::int64_t k, double log_q) noexcept {
     if (k <= 0) return !done_;
     if (p > occ_) {  // the ray's endpoint: the first voxel of this run, included in V_r
       if (visibility_ >= cutoff_) {
@@ -74,7 +77,7 @@ class RayGainAccumulator {
       part = visibility_ >= cutoff_ ? visibility_ * h : 0.0;
       after = visibility_ * q;
     } else {
-      const double qk1 = std::pow(q, static_cast<double>(k - 1));
+      const double qk1 = std::exp(static_cast<double>(k - 1) * log_q);
       after = visibility_ * qk1 * q;
       if (visibility_ * qk1 >= cutoff_) {  // the whole run is above the cutoff (closed form, one pow)
         part = p > 0.0 ? visibility_ * h * (1.0 - qk1 * q) / p : 0.0;
