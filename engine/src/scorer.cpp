@@ -135,14 +135,22 @@ constexpr unsigned kPacket = 8;  // rtcIntersect8: first boxes of 8 neighbouring
 struct QueryContext {
   RTCIntersectContext base;  // must be first
   const Box* boxes = nullptr;
+  const unsigned* ids = nullptr;  // set while querying a subset scene (see GeometryData)
   double res = 0.0;
   QueryLane lanes[kPacket];
 };
 
+// What a user geometry's callbacks see: the boxes, and for a subset scene the box of each primitive.
+struct GeometryData {
+  const Box* boxes = nullptr;
+  double res = 0.0;
+  const unsigned* ids = nullptr;  // primitive -> box; nullptr: primitive i is box i
+};
+
 void boundsCallback(const RTCBoundsFunctionArguments* args) {
-  const auto* data = static_cast<const std::pair<const Box*, double>*>(args->geometryUserPtr);
-  const Box& b = data->first[args->primID];
-  const double res = data->second;
+  const auto* data = static_cast<const GeometryData*>(args->geometryUserPtr);
+  const Box& b = data->boxes[data->ids ? data->ids[args->primID] : args->primID];
+  const double res = data->res;
   RTCBounds* o = args->bounds_o;
   auto lower = [](double x) { return static_cast<float>(x - 1e-4 - 1e-6 * std::abs(x)); };  // pad: float traversal only proposes
   auto upper = [](double x) { return static_cast<float>(x + 1e-4 + 1e-6 * std::abs(x)); };
@@ -159,7 +167,7 @@ void boundsCallback(const RTCBoundsFunctionArguments* args) {
 // te < t_end; ties go to the smaller te, then the smaller box id, so the answer is unique.
 void intersectCallback(const RTCIntersectFunctionNArguments* args) {
   auto* ctx = reinterpret_cast<QueryContext*>(args->context);
-  const unsigned id = args->primID;
+  const unsigned id = ctx->ids ? ctx->ids[args->primID] : args->primID;
   const Box& box = ctx->boxes[id];
   for (unsigned i = 0; i < args->N; ++i) {
     if (!args->valid[i]) continue;
@@ -247,15 +255,17 @@ struct Scorer::Impl {
   double res = 0.0;
   std::vector<Box> boxes;
   std::vector<double> prob, ent, log_q;  // per box: P_o, H(P_o), ln(1 − P_o)
-  std::pair<const Box*, double> geometry_data{nullptr, 0.0};
+  GeometryData geometry_data, solid_data;
+  std::vector<unsigned> solid_ids;  // boxes outside the unknown band or occupied: what ends an unknown run
   RTCDevice device = nullptr;
-  RTCScene scene = nullptr;
+  RTCScene scene = nullptr, solid_scene = nullptr;
   bool has_map = false;
   SceneStats stats;
 
   explicit Impl(const ScoreOptions& o) : options(o), pattern(o.rays) { configure(o); }
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
+    if (solid_scene) rtcReleaseScene(solid_scene);
     if (device) rtcReleaseDevice(device);
   }
 
@@ -275,7 +285,8 @@ struct Scorer::Impl {
   void scoreRange(const CandidateView* cands, std::size_t n, CandidateScore* out) const;
   void rayBlock(const CandidateView& c, std::size_t r0, std::size_t r1, double& gain, std::size_t& voxels) const;
   void query(QueryContext& ctx) const;
-  void runQuery1(QueryContext& ctx, bool limited) const;
+  void runQuery1(QueryContext& ctx, bool limited, RTCScene sc) const;
+  void querySolid(QueryContext& ctx) const;
   void query8(QueryContext& ctx, const int* valid) const;
 };
 
@@ -339,29 +350,46 @@ void Scorer::Impl::build(const OccupancyMap& map) {
     }
   }
 
-  if (scene) {
-    rtcReleaseScene(scene);
-    scene = nullptr;
-  }
+  for (RTCScene* sc : {&scene, &solid_scene})
+    if (*sc) {
+      rtcReleaseScene(*sc);
+      *sc = nullptr;
+    }
   if (!device) {
     device = rtcNewDevice(nullptr);  // never "threads=N": that installs a process-wide TBB limit
     if (!device) throw std::runtime_error("cannot create the Embree device");
   }
-  scene = rtcNewScene(device);
-  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);  // LOW builds 13% faster but scores 8% slower (measured)
-  if (!boxes.empty()) {
-    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
-    geometry_data = {boxes.data(), res};
-    rtcSetGeometryUserPrimitiveCount(geom, static_cast<unsigned>(boxes.size()));
-    rtcSetGeometryUserData(geom, &geometry_data);
-    rtcSetGeometryBoundsFunction(geom, boundsCallback, &geometry_data);
-    rtcSetGeometryIntersectFunction(geom, intersectCallback);
-    rtcCommitGeometry(geom);
-    rtcAttachGeometry(scene, geom);
-    rtcReleaseGeometry(geom);
-  }
+  // The solid subset: boxes that end a run of unknown voxels (occupied, or known outside the
+  // band). Rear Side Entropy uses it to jump over an unknown run once its voxels are below the
+  // visibility cutoff: one query instead of a walk through every unknown box to the run's end.
+  solid_ids.clear();
+  for (unsigned i = 0; i < boxes.size(); ++i)
+    if (prob[i] > params.occupied_threshold || prob[i] < params.unknown_low || prob[i] > params.unknown_high)
+      solid_ids.push_back(i);
+  geometry_data = {boxes.data(), res, nullptr};
+  solid_data = {boxes.data(), res, solid_ids.data()};
+  auto makeScene = [&](GeometryData* data, std::size_t count) {
+    RTCScene sc = rtcNewScene(device);
+    rtcSetSceneBuildQuality(sc, RTC_BUILD_QUALITY_MEDIUM);  // LOW builds 13% faster but scores 8% slower (measured)
+    if (count > 0) {
+      RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+      rtcSetGeometryUserPrimitiveCount(geom, static_cast<unsigned>(count));
+      rtcSetGeometryUserData(geom, data);
+      rtcSetGeometryBoundsFunction(geom, boundsCallback, data);
+      rtcSetGeometryIntersectFunction(geom, intersectCallback);
+      rtcCommitGeometry(geom);
+      rtcAttachGeometry(sc, geom);
+      rtcReleaseGeometry(geom);
+    }
+    return sc;
+  };
+  scene = makeScene(&geometry_data, boxes.size());
+  solid_scene = makeScene(&solid_data, solid_ids.size());
   ThreadArena arena(options.threads);
-  arena.execute([&] { rtcCommitScene(scene); });  // Embree's parallel build runs in our arena
+  arena.execute([&] {  // Embree's parallel build runs in our arena
+    rtcCommitScene(scene);
+    rtcCommitScene(solid_scene);
+  });
   if (rtcGetDeviceError(device) != RTC_ERROR_NONE) throw std::runtime_error("Embree failed to build the scene");
   has_map = true;
   stats.leaves = leaves;
@@ -377,12 +405,21 @@ void Scorer::Impl::query(QueryContext& ctx) const {
   lane.reset();
   if (boxes.empty()) return;
   for (const bool limited : {true, false}) {
-    runQuery1(ctx, limited);
+    runQuery1(ctx, limited, scene);
     if (lane.best != kNoBox) return;
   }
 }
 
-void Scorer::Impl::runQuery1(QueryContext& ctx, bool limited) const {
+// First solid box (see build()) from t_cur on, over the full range.
+void Scorer::Impl::querySolid(QueryContext& ctx) const {
+  ctx.lanes[0].reset();
+  if (solid_ids.empty()) return;
+  ctx.ids = solid_ids.data();
+  runQuery1(ctx, false, solid_scene);
+  ctx.ids = nullptr;
+}
+
+void Scorer::Impl::runQuery1(QueryContext& ctx, bool limited, RTCScene sc) const {
   QueryLane& lane = ctx.lanes[0];
   RTCRayHit rh;
   rh.ray.org_x = static_cast<float>(lane.ray.o[0]);
@@ -401,7 +438,7 @@ void Scorer::Impl::runQuery1(QueryContext& ctx, bool limited) const {
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(scene, &ctx.base, &rh);
+  rtcIntersect1(sc, &ctx.base, &rh);
 }
 
 void Scorer::Impl::query8(QueryContext& ctx, const int* valid) const {
@@ -534,6 +571,18 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
       unsigned id = L.id;
       double te = L.te, tx = L.tx;
       for (bool first_step = true;; first_step = false) {
+        if (!first_step && acc.belowCutoffInUnknownRun()) {
+          // RSE: nothing more adds, but the run counts if it ends on an occupied voxel: jump to
+          // the first solid box; the band voxels before it are part of the run.
+          QueryLane& q = ctx.lanes[0];
+          q.ray = ray;
+          q.t_cur = t_cur;
+          q.t_end = t_end;
+          querySolid(ctx);
+          if (q.best != kNoBox) acc.add(prob[q.best], ent[q.best], 1, log_q[q.best]);
+          reached_end = true;  // a void ray (no solid box) gives nothing either
+          break;
+        }
         if (!first_step) {
           // Coherence cache: the previous ray's chain of boxes, followed in step. A box that
           // contains the current point is the unique closest box (see the design note): try the
@@ -656,7 +705,9 @@ void Scorer::setOptions(const ScoreOptions& options) {
   const bool same_roi = options.roi.has_value() == impl_->options.roi.has_value() &&
                         (!options.roi || (options.roi->min == impl_->options.roi->min && options.roi->max == impl_->options.roi->max));
   impl_->options = options;
-  if (!same_roi) impl_->has_map = false;  // the scene was clipped to the old ROI: setMap() again
+  const bool same_band = options.unknown_low == impl_->options.unknown_low && options.unknown_high == impl_->options.unknown_high;
+  // The scene was clipped to the old ROI and its solid subset chosen with the old band.
+  if (!same_roi || !same_band) impl_->has_map = false;
 }
 
 const ScoreOptions& Scorer::options() const noexcept { return impl_->options; }

@@ -66,7 +66,8 @@ class Scorer {
 
   /// (Re)builds the scene from the map's leaves inside the ROI. Call after every map update.
   void setMap(const OccupancyMap& map);
-  /// Changes the options; the scene is kept when the ROI is unchanged (e.g. a new gain kind).
+  /// Changes the options; the scene is kept when the ROI and the unknown band are unchanged (e.g. a
+  /// new gain kind or cutoff); otherwise setMap() must be called again before score().
   void setOptions(const ScoreOptions& options);
   [[nodiscard]] const ScoreOptions& options() const noexcept;
 

@@ -115,6 +115,12 @@ class RayGainAccumulator {
   [[nodiscard]] double gain() const noexcept { return gain_; }
   [[nodiscard]] double visibility() const noexcept { return visibility_; }
   [[nodiscard]] bool done() const noexcept { return done_; }
+  /// RSE only: the visibility is below the cutoff inside a non-empty unknown run, so the only thing
+  /// that can still change the result is how the run ends (occupied: it counts; else it does not).
+  /// A kernel may then jump to the first voxel outside the band and add just that one.
+  [[nodiscard]] bool belowCutoffInUnknownRun() const noexcept {
+    return kind_ == GainKind::RearSideEntropy && !done_ && visibility_ < cutoff_ && pending_ > 0.0;
+  }
   [[nodiscard]] bool endedOnOccupied() const noexcept { return ended_on_occupied_; }
 
  private:
