@@ -1,29 +1,33 @@
 // Production information-gain kernel (SPEC §2): Embree over the octree's leaves.
 //
-// Design. Every octree leaf inside the ROI is a homogeneous axis-aligned box of voxels (one P_o).
-// setMap() merges face-adjacent leaves of bit-identical probability and equal cross-section into
-// larger boxes (three sort-and-sweep passes, x then y then z), and hands the boxes to Embree as
-// one user geometry. A ray is then a sequence of boxes separated by gaps of unknown space, and
-// each box and each gap is integrated in closed form by the shared RayGainAccumulator: the number
-// of voxels the segment crosses inside a box (or a gap) is exact from the integer cell indices of
-// its two ends (1 + Σ|Δi|, what an Amanatides–Woo walk would step through), so a ray costs
-// O(boxes crossed), not O(voxels crossed).
+// Geometry. One pass over the OcTree turns every leaf inside the ROI into an axis-aligned box of
+// voxels with one P_o, and every missing child (space never observed) into an unknown box
+// (P_o = 0.5), so the boxes partition the ROI. Face-adjacent boxes of bit-identical probability and
+// equal cross-section are merged (sort-and-sweep along x, y, z: 525k -> 119k boxes on the benchmark
+// map). The boxes are an Embree user geometry whose intersect callback decides in double
+// precision; a second scene holds only the "solid" boxes (occupied, or known outside the unknown
+// band) that end a run of unknown voxels.
+//
+// Integration. A ray is the chain of boxes it crosses. Each box is one closed-form run of the
+// shared RayGainAccumulator: the number of voxels the segment crosses inside it is exact from the
+// integer cells of its two ends (1 + Σ|Δi|, what an Amanatides–Woo walk steps through), so a ray
+// costs O(boxes crossed), not O(voxels crossed). SPEC §2's δ rule is applied by walking the
+// sub-segment [t0 + δ, t1 − δ].
 //
 // Why it is fast:
-//  * Closed-form runs: a merged free box or a long unknown gap is one step, not tens of voxels.
-//  * Early exit: the accumulator stops the ray at the occupied endpoint or once the visibility
-//    cutoff makes the rest worthless (with RSE: and the unknown run is broken).
-//  * Coherence cache: neighbouring rays of one candidate (consecutive azimuths) cross nearly the
-//    same boxes. The box that contains the ray's current point is unique (boxes are disjoint), so
-//    when one of the boxes the previous ray crossed contains it, it *is* the closest-box answer and
-//    no Embree query is needed: a slab test (~10 ns) replaces a BVH traversal (~150 ns). Embree is
-//    queried only when the point lies in an unknown gap or in a box the previous ray missed.
-//  * Queries are exact: Embree's float traversal only proposes boxes (bounds padded); the
-//    intersect callback decides in double precision with a fixed tie rule, so the answer does not
-//    depend on the BVH, the thread count or float rounding.
-//  * Work is split into (candidate, ray block) tasks with a fixed partition; per-task sums are
-//    written to slots and added in a fixed order, so results are bitwise identical for any
-//    thread count (SPEC §5).
+//  * Closed-form runs: a merged free box or a big unknown cube is one step, not tens of voxels.
+//  * Early exit: the accumulator stops the ray at the occupied endpoint or at the cutoff.
+//  * No query in the common case: boxes are disjoint, so the box that contains the ray's current
+//    point is *the* answer and a slab test confirms it. Rays are walked in pattern order and follow
+//    the previous ray's chain of boxes (neighbouring azimuths cross nearly the same boxes).
+//  * Cheap queries otherwise: since the box containing the point exists, the Embree range is
+//    limited to a hair around it, which prunes almost the whole BVH; the first boxes of 8
+//    neighbouring rays go as one rtcIntersect8 packet.
+//  * Rear Side Entropy: below the cutoff inside an unknown run nothing adds any more; only how the
+//    run ends matters, and one query on the solid scene answers that instead of a walk.
+//  * Exact and deterministic: Embree only proposes boxes (float bounds padded), the callback picks
+//    with a fixed tie rule, work is split into fixed (candidate, ray block) tasks whose sums are
+//    added in a fixed order: bitwise identical for any thread count (SPEC §5).
 #include "vantage/engine/scorer.hpp"
 
 #include <embree3/rtcore.h>

@@ -4,6 +4,8 @@
 #include <algorithm>
 
 #include "test_util.hpp"
+#include "vantage/engine/occupancy_map.hpp"
+#include <octomap/OcTree.h>
 
 using vantage::test::runCli;
 
@@ -39,12 +41,34 @@ TEST_CASE("vantage score writes one round-trip CSV row per candidate", "[integra
   CHECK(std::stod(fields.substr(fields.find(",1.2,") + 5)) > 10.0);
 }
 
+// A small scanned scene (two walls and a floor, two scans, log-odds kept in .ot) so that the
+// eight runs below take well under a second each.
+std::string smallMapPath() {
+  const auto path = vantage::test::scratchDir("score-small-map") / "walls.ot";
+  vantage::OccupancyMap map(0.1);
+  for (const auto& origin : {octomap::point3d(2.0f, 1.0f, 0.7f), octomap::point3d(6.0f, 3.0f, 0.7f)}) {
+    octomap::Pointcloud cloud;
+    for (float u = -8.0f; u <= 8.0f; u += 0.05f)
+      for (float z = 0.0f; z <= 3.0f; z += 0.05f) {
+        cloud.push_back(u, 8.0f, z);  // wall at y = 8
+        cloud.push_back(12.0f, u, z); // wall at x = 12
+      }
+    for (float x = -4.0f; x <= 12.0f; x += 0.1f)
+      for (float y = -4.0f; y <= 8.0f; y += 0.1f) cloud.push_back(x, y, 0.0f);  // floor
+    map.tree().insertPointCloud(cloud, origin, 15.0);
+  }
+  map.save(path.string());
+  return "\"" + path.string() + "\"";
+}
+
 TEST_CASE("vantage score output is identical for 1, 2 and 4 threads and run to run", "[determinism]") {
-  const auto cands = writeCandidates("score-determinism", "c.csv", kCandidates);
+  const auto cands = writeCandidates("score-determinism", "c.csv",
+                                     "x,y,z,yaw\n0,0,0.7,0\n5,2,1.0,1.2\n9,5,0.5,3\n-2,4,1.1,-0.5\n10.5,7.25,0.9,2.2\n3,6,1.4,0.1\n");
+  const std::string map = smallMapPath();
   for (const std::string gain : {"oa", "rse"}) {
     std::string first;
     for (const std::string threads : {"1", "2", "4", "2"}) {
-      const auto r = runCli("score --map " + mapPath() + " --candidates " + cands + " --step 4 --gain " + gain +
+      const auto r = runCli("score --map " + map + " --candidates " + cands + " --step 2 --gain " + gain +
                                 " --threads " + threads,
                             "score-det");
       INFO("gain " << gain << " threads " << threads << ": " << r.err);
@@ -53,12 +77,14 @@ TEST_CASE("vantage score output is identical for 1, 2 and 4 threads and run to r
       CHECK(r.out == first);
     }
     CHECK(lines(first) == 7);
+    CHECK_THAT(first, Catch::Contains(",9900\n"));  // 2° step: 55 × 180 rays
+    if (gain == "oa") CHECK(first.find(",0,0,9900\n") == std::string::npos);  // OA sees something from every candidate
   }
   // --out writes the same bytes as stdout.
   const auto dir = vantage::test::scratchDir("score-out");
   const auto out = dir / "scores.csv";
-  const auto a = runCli("score --map " + mapPath() + " --candidates " + cands + " --step 4 --out \"" + out.string() + "\"", "score-out");
-  const auto b = runCli("score --map " + mapPath() + " --candidates " + cands + " --step 4", "score-out2");
+  const auto a = runCli("score --map " + map + " --candidates " + cands + " --step 4 --out \"" + out.string() + "\"", "score-out");
+  const auto b = runCli("score --map " + map + " --candidates " + cands + " --step 4", "score-out2");
   REQUIRE(a.status == 0);
   CHECK(a.out.empty());
   CHECK(vantage::test::readFile(out) == b.out);
