@@ -494,7 +494,10 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
     unsigned id = kNoBox;
     double te = 0.0, tx = 0.0;
   };
-  std::array<unsigned, kCacheSize> cache{}, current{};
+  // Double buffer of box chains: the previous ray's (read) and this ray's (written), swapped per ray.
+  std::array<unsigned, kCacheSize> chains[2];
+  unsigned* cache = chains[0].data();
+  unsigned* current = chains[1].data();
   std::size_t cache_n = 0;
   double total = 0.0;
   std::size_t total_voxels = 0;
@@ -588,12 +591,12 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
           break;
         }
         if (!first_step) {
-          // Coherence cache: the previous ray's chain of boxes, followed in step. A box that
-          // contains the current point is the unique closest box (see the design note): try the
-          // box after the last match, one further (this ray skipped one), the last match again.
+          // Coherence cache: the previous ray's chain of boxes, followed in step from the box after
+          // the last match. A box that contains the current point is the unique closest box (see
+          // the design note).
           id = kNoBox;
-          for (const std::size_t k : {hint, hint + 1, hint - 1, hint + 2}) {
-            if (k >= cache_n) continue;  // hint - 1 wraps to a huge value when hint == 0
+          for (std::size_t j = 0; j < cache_n; ++j) {
+            const std::size_t k = (hint + j) % cache_n;  // from the hint on, wrapping
             double a, b;
             if (slab(boxes[cache[k]], ray, res, a, b) && a <= t_cur && t_cur < b && a < t_end) {
               id = cache[k];
@@ -650,7 +653,7 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
       }
       total += acc.gain();
       total_voxels += static_cast<std::size_t>(ray_voxels);
-      cache = current;
+      std::swap(cache, current);
       cache_n = current_n;
     }
   }
