@@ -19,3 +19,8 @@ vantage_set_warnings(bench_mapping)
 add_executable(bench_lidar bench_lidar.cpp)
 target_link_libraries(bench_lidar PRIVATE vantage::vantage benchmark::benchmark)
 vantage_set_warnings(bench_lidar)
+
+# --- information-gain scoring ---
+add_executable(bench_scoring bench_scoring.cpp)
+target_link_libraries(bench_scoring PRIVATE vantage::vantage benchmark::benchmark)
+vantage_set_warnings(bench_scoring)

@@ -15,3 +15,6 @@ target_sources(vantage_cli PRIVATE cmd_scene.cpp)
 
 # --- mission (simulate, experiments) ---
 target_sources(vantage_cli PRIVATE cmd_simulate.cpp)
+
+# --- information-gain scoring ---
+target_sources(vantage_cli PRIVATE cmd_score.cpp)

@@ -27,6 +27,8 @@ Command addSceneCommand(CLI::App& root);
 // mission
 Command addSimulateCommand(CLI::App& root);
 Command addExperimentsCommand(CLI::App& root);
+// scoring
+Command addScoreCommand(CLI::App& root);
 
 /// Exit status for bad usage or bad input (a wrong flag, a missing file, malformed data).
 inline constexpr int kUsageError = 2;
