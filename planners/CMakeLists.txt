@@ -3,6 +3,8 @@
 vantage_add_layer(planners
   SOURCES
     src/costs.cpp
+    src/elevation_map.cpp
+    src/traversability.cpp
   PUBLIC_DEPS
     vantage::kernels
   PRIVATE_DEPS

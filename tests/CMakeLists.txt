@@ -26,6 +26,9 @@ add_executable(vantage_tests
 
 
 # --- planners: elevation, traversability, RRT/RRT*, costs ---
+target_sources(vantage_tests PRIVATE
+  planners/test_traversability.cpp
+)
 
 
 
