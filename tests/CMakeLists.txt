@@ -28,6 +28,7 @@ add_executable(vantage_tests
 # --- planners: elevation, traversability, RRT/RRT*, costs ---
 target_sources(vantage_tests PRIVATE
   planners/test_traversability.cpp
+  planners/test_terrain_planner.cpp
 )
 
 
