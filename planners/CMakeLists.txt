@@ -4,6 +4,7 @@ vantage_add_layer(planners
   SOURCES
     src/costs.cpp
     src/elevation_map.cpp
+    src/nbv_selector.cpp
     src/terrain_planner.cpp
     src/traversability.cpp
   PUBLIC_DEPS

@@ -29,7 +29,7 @@ add_executable(vantage_tests
 target_sources(vantage_tests PRIVATE
   planners/test_traversability.cpp
   planners/test_terrain_planner.cpp
-)
+  planners/test_nbv_selector.cpp)
 
 
 

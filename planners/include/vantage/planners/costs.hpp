@@ -3,8 +3,11 @@
 // its deterministic tie-break, and the termination test.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include "vantage/kernels/geometry.hpp"
@@ -46,6 +49,31 @@ struct TerminationRule {
   double absolute = 0.0;  ///< u_thres in gain units (nats); 0 disables
   double relative = 0.0;  ///< fraction of the first decision's U_best; 0 disables
   [[nodiscard]] bool shouldStop(double u_best, double first_u_best) const noexcept;
+};
+
+/// Horizontal (x, y) distance from a query to the nearest of a fixed point set, exact up to a cut-off:
+/// what Eq. 8 needs for d_visited and d_object, since f(d; d_thres) is 0 beyond d_thres. Points are
+/// bucketed on a square grid of side `cutoff`, so a query reads 3 × 3 buckets.
+/// \note Threading guarantees: immutable after construction; distance() may be called concurrently.
+class HorizontalNearest {
+ public:
+  /// Throws vantage::InputError for a non-positive or non-finite cut-off. Non-finite points are skipped.
+  HorizontalNearest(const std::vector<Eigen::Vector2d>& points, double cutoff);
+  /// Occupied voxel centres (or any 3-D points): z is ignored.
+  [[nodiscard]] static HorizontalNearest fromPoints(const PointCloud& points, double cutoff);
+  /// Visited scan poses: the yaw is ignored.
+  [[nodiscard]] static HorizontalNearest fromPoses(const std::vector<Pose2>& poses, double cutoff);
+
+  /// Distance to the nearest point when it is closer than the cut-off, else +infinity.
+  [[nodiscard]] double distance(double x, double y) const noexcept;
+  [[nodiscard]] std::size_t size() const noexcept { return count_; }
+  [[nodiscard]] double cutoff() const noexcept { return cutoff_; }
+
+ private:
+  [[nodiscard]] std::int64_t bucket(double v) const noexcept;
+  double cutoff_;
+  std::size_t count_ = 0;
+  std::unordered_map<std::uint64_t, std::vector<Eigen::Vector2d>> buckets_;
 };
 
 }  // namespace vantage::planners
