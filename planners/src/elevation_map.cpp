@@ -21,12 +21,26 @@ struct Bin {
   std::uint32_t count;
   float zmin;
   float zmax;
+  std::int32_t next;  // next bin of the same column in the tile's pool, −1 at the end
 };
 
-using Column = std::vector<Bin>;  // sorted by iz; ground columns hold one or two bins
-
+/// 32 × 32 columns. A column's first bin lives in the tile itself (count 0: empty column), further
+/// bins in a linked list in the tile's pool: most columns hold one bin, so a return costs one access
+/// to contiguous memory and no allocation.
 struct Tile {
-  std::array<Column, kTileSide * kTileSide> columns;
+  std::array<Bin, kTileSide * kTileSide> first;
+  /// Per column: the bin index of the current floor (lowest bin with enough points) and the highest
+  /// bin index that can still count, floor((floor zmin + clearance) / bin_height). The floor only
+  /// moves down and its zmin only decreases, so the ceiling never rises: a return in a bin above it
+  /// can never count and is not stored (this bounds a facade column to ~clearance / bin_height bins).
+  std::array<std::int32_t, kTileSide * kTileSide> floor_iz;
+  std::array<std::int32_t, kTileSide * kTileSide> ceiling_iz;
+  std::vector<Bin> pool;
+  Tile() {
+    first.fill(Bin{0, 0u, 0.0f, 0.0f, -1});
+    floor_iz.fill(std::numeric_limits<std::int32_t>::max());
+    ceiling_iz.fill(std::numeric_limits<std::int32_t>::max());
+  }
 };
 
 std::uint64_t tileKey(std::int64_t tx, std::int64_t ty) noexcept {
@@ -34,29 +48,73 @@ std::uint64_t tileKey(std::int64_t tx, std::int64_t ty) noexcept {
          static_cast<std::uint64_t>(static_cast<std::uint32_t>(ty));
 }
 
-void addToColumn(Column& column, std::int32_t iz, float z) {
-  auto it = std::lower_bound(column.begin(), column.end(), iz, [](const Bin& b, std::int32_t k) { return b.iz < k; });
-  if (it != column.end() && it->iz == iz) {
-    ++it->count;
-    it->zmin = std::min(it->zmin, z);
-    it->zmax = std::max(it->zmax, z);
-  } else {
-    column.insert(it, Bin{iz, 1u, z, z});
+struct BinRule {
+  std::uint32_t floor_points;
+  double clearance;
+  double bin_height;
+};
+
+void updateFloor(Tile& tile, std::size_t column, const Bin& bin, const BinRule& rule) {
+  if (bin.count < rule.floor_points || bin.iz > tile.floor_iz[column]) return;
+  tile.floor_iz[column] = bin.iz;
+  tile.ceiling_iz[column] = static_cast<std::int32_t>(std::floor((static_cast<double>(bin.zmin) + rule.clearance) / rule.bin_height));
+}
+
+void addToColumn(Tile& tile, std::size_t column, std::int32_t iz, float z, const BinRule& rule) {
+  if (iz > tile.ceiling_iz[column]) return;  // above anything that can count (see Tile)
+  Bin* bin = &tile.first[column];
+  if (bin->count == 0) {
+    *bin = Bin{iz, 1u, z, z, -1};
+    updateFloor(tile, column, *bin, rule);
+    return;
+  }
+  while (true) {
+    if (bin->iz == iz) {
+      ++bin->count;
+      bin->zmin = std::min(bin->zmin, z);
+      bin->zmax = std::max(bin->zmax, z);
+      updateFloor(tile, column, *bin, rule);
+      return;
+    }
+    if (bin->next < 0) break;
+    bin = &tile.pool[static_cast<std::size_t>(bin->next)];
+  }
+  // Append to the list; `bin` may be invalidated by the pool's growth, so link by index first.
+  const auto index = static_cast<std::int32_t>(tile.pool.size());
+  bin->next = index;
+  tile.pool.push_back(Bin{iz, 1u, z, z, -1});
+  updateFloor(tile, column, tile.pool.back(), rule);
+}
+
+/// Visits the bins of a column.
+template <class F>
+void forEachBin(const Tile& tile, std::size_t column, const F& f) {
+  const Bin* bin = &tile.first[column];
+  if (bin->count == 0) return;
+  while (true) {
+    f(*bin);
+    if (bin->next < 0) return;
+    bin = &tile.pool[static_cast<std::size_t>(bin->next)];
   }
 }
 
-float columnHeight(const Column& column, const ElevationMapOptions& o) noexcept {
-  if (column.empty()) return std::numeric_limits<float>::quiet_NaN();
-  std::size_t floor_bin = 0;
-  for (std::size_t b = 0; b < column.size(); ++b) {
-    if (column[b].count >= static_cast<std::uint32_t>(std::max(1, o.min_floor_points))) {
-      floor_bin = b;
-      break;
-    }
-  }
-  const double ceiling = static_cast<double>(column[floor_bin].zmin) + o.clearance;
-  float h = column[floor_bin].zmax;
-  for (std::size_t b = floor_bin + 1; b < column.size() && column[b].zmin <= ceiling; ++b) h = std::max(h, column[b].zmax);
+/// The height rule (see ElevationMap). count/min/max of a bin do not depend on the order points
+/// arrived in, and bins are searched by iz, not by list position, so neither does the result.
+float columnHeight(const Tile& tile, std::size_t column, const ElevationMapOptions& o) noexcept {
+  const std::uint32_t need = static_cast<std::uint32_t>(std::max(1, o.min_floor_points));
+  const Bin* lowest = nullptr;
+  const Bin* floor = nullptr;
+  forEachBin(tile, column, [&](const Bin& bin) {
+    if (!lowest || bin.iz < lowest->iz) lowest = &bin;
+    if (bin.count >= need && (!floor || bin.iz < floor->iz)) floor = &bin;
+  });
+  if (!lowest) return std::numeric_limits<float>::quiet_NaN();
+  if (!floor) floor = lowest;
+  const double ceiling = static_cast<double>(floor->zmin) + o.clearance;
+  float h = floor->zmax;
+  forEachBin(tile, column, [&](const Bin& bin) {
+    if (bin.iz > floor->iz && bin.zmin <= ceiling) h = std::max(h, bin.zmax);
+  });
   return h;
 }
 
@@ -77,21 +135,25 @@ struct ElevationMap::Store {
     last_tile = slot.get();
     return *slot;
   }
-  [[nodiscard]] const Column* find(std::int64_t ix, std::int64_t iy) const {
+  /// The tile holding column (ix, iy) and the column's index in it; nullptr when no tile.
+  [[nodiscard]] const Tile* find(std::int64_t ix, std::int64_t iy, std::size_t& column) const {
     const auto it = tiles.find(tileKey(ix >> kTileBits, iy >> kTileBits));  // arithmetic shift floors negatives
     if (it == tiles.end()) return nullptr;
-    return &it->second->columns[static_cast<std::size_t>(((iy & kTileMask) << kTileBits) | (ix & kTileMask))];
+    column = static_cast<std::size_t>(((iy & kTileMask) << kTileBits) | (ix & kTileMask));
+    return it->second.get();
   }
 };
 
 ElevationMap::ElevationMap(ElevationMapOptions options) : options_(options), store_(std::make_unique<Store>()) {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (!positive(options_.length) || !positive(options_.cell) || !positive(options_.bin_height) ||
-      !(std::isfinite(options_.clearance) && options_.clearance >= 0.0))
+      !(std::isfinite(options_.clearance) && options_.clearance >= 0.0) || !(std::isfinite(options_.max_gap) && options_.max_gap >= 0.0) ||
+      !(options_.max_distance > 0.0))
     throw InputError("ElevationMap: length, cell and bin_height must be positive and finite, clearance >= 0");
   if (options_.length / options_.cell > 20000.0) throw InputError("ElevationMap: window of more than 20000 cells a side");
   size_ = static_cast<int>(std::ceil(options_.length / options_.cell - 1e-9));
   window_.assign(static_cast<std::size_t>(size_) * size_, std::numeric_limits<float>::quiet_NaN());
+  filled_.assign(window_.size(), 0);
   recenter(0.0, 0.0);
 }
 
@@ -106,14 +168,26 @@ std::int64_t ElevationMap::latticeIndex(double v) const noexcept {
 void ElevationMap::insertPoint(double x, double y, double z) {
   const std::int64_t ix = latticeIndex(x), iy = latticeIndex(y);
   Tile& tile = store_->tile(ix >> kTileBits, iy >> kTileBits);
-  Column& column = tile.columns[static_cast<std::size_t>(((iy & kTileMask) << kTileBits) | (ix & kTileMask))];
-  addToColumn(column, static_cast<std::int32_t>(std::floor(z / options_.bin_height)), static_cast<float>(z));
+  const BinRule rule{static_cast<std::uint32_t>(std::max(1, options_.min_floor_points)), options_.clearance, options_.bin_height};
+  addToColumn(tile, static_cast<std::size_t>(((iy & kTileMask) << kTileBits) | (ix & kTileMask)),
+              static_cast<std::int32_t>(std::floor(z / options_.bin_height)), static_cast<float>(z), rule);
   ++point_count_;
 }
 
 void ElevationMap::insert(const PointCloud& points) {
   for (const auto& p : points) {
     if (!p.allFinite() || std::abs(p.x()) > 1e6f || std::abs(p.y()) > 1e6f || std::abs(p.z()) > 1e6f) continue;
+    insertPoint(p.x(), p.y(), p.z());
+  }
+}
+
+void ElevationMap::insert(const PointCloud& points, const Eigen::Vector3d& sensor) {
+  if (!sensor.allFinite()) throw InputError("ElevationMap::insert: non-finite sensor origin");
+  const double r2 = options_.max_distance * options_.max_distance;
+  for (const auto& p : points) {
+    if (!p.allFinite() || std::abs(p.z()) > 1e6f) continue;
+    const double dx = p.x() - sensor.x(), dy = p.y() - sensor.y();
+    if (dx * dx + dy * dy > r2) continue;
     insertPoint(p.x(), p.y(), p.z());
   }
 }
@@ -140,18 +214,81 @@ void ElevationMap::recenter(double x, double y) {
   origin_iy_ = latticeIndex(y) - size_ / 2;
   for (int j = 0; j < size_; ++j) {
     for (int i = 0; i < size_; ++i) {
-      const Column* column = store_->find(origin_ix_ + i, origin_iy_ + j);
+      std::size_t column = 0;
+      const Tile* tile = store_->find(origin_ix_ + i, origin_iy_ + j, column);
       window_[static_cast<std::size_t>(j) * size_ + i] =
-          column ? columnHeight(*column, options_) : std::numeric_limits<float>::quiet_NaN();
+          tile ? columnHeight(*tile, column, options_) : std::numeric_limits<float>::quiet_NaN();
+    }
+  }
+  fillSmallHoles();
+}
+
+void ElevationMap::fillSmallHoles() {
+  std::fill(filled_.begin(), filled_.end(), std::uint8_t{0});
+  const int max_cells = static_cast<int>(std::floor(options_.max_gap / options_.cell + 1e-9));
+  if (max_cells <= 0) return;
+  const int s = size_;
+  const auto at = [s](int i, int j) { return static_cast<std::size_t>(j) * s + i; };
+  std::vector<std::uint8_t> seen(window_.size(), 0);
+  std::vector<std::pair<int, int>> component, stack;
+  std::vector<std::pair<int, int>> rim;
+  // Row-major scan and depth-first labelling: the same components in the same order every run.
+  for (int j0 = 0; j0 < s; ++j0) {
+    for (int i0 = 0; i0 < s; ++i0) {
+      if (seen[at(i0, j0)] || !std::isnan(window_[at(i0, j0)])) continue;
+      component.clear();
+      stack.assign(1, {i0, j0});
+      seen[at(i0, j0)] = 1;
+      int imin = i0, imax = i0, jmin = j0, jmax = j0;
+      bool border = false;
+      while (!stack.empty()) {
+        const auto [i, j] = stack.back();
+        stack.pop_back();
+        component.emplace_back(i, j);
+        imin = std::min(imin, i);
+        imax = std::max(imax, i);
+        jmin = std::min(jmin, j);
+        jmax = std::max(jmax, j);
+        border = border || i == 0 || j == 0 || i == s - 1 || j == s - 1;
+        const std::array<std::pair<int, int>, 4> next{{{i - 1, j}, {i + 1, j}, {i, j - 1}, {i, j + 1}}};
+        for (const auto& [a, b] : next) {
+          if (a < 0 || b < 0 || a >= s || b >= s || seen[at(a, b)] || !std::isnan(window_[at(a, b)])) continue;
+          seen[at(a, b)] = 1;
+          stack.emplace_back(a, b);
+        }
+      }
+      if (border || imax - imin + 1 > max_cells || jmax - jmin + 1 > max_cells) continue;
+      rim.clear();
+      for (int j = std::max(0, jmin - 1); j <= std::min(s - 1, jmax + 1); ++j)
+        for (int i = std::max(0, imin - 1); i <= std::min(s - 1, imax + 1); ++i) {
+          if (std::isnan(window_[at(i, j)]) || filled_[at(i, j)]) continue;
+          bool adjacent = false;  // 8-adjacent to a cell of this hole
+          for (const auto& [a, b] : component) adjacent = adjacent || (std::abs(a - i) <= 1 && std::abs(b - j) <= 1);
+          if (adjacent) rim.emplace_back(i, j);
+        }
+      if (rim.empty()) continue;
+      for (const auto& [i, j] : component) {
+        double wsum = 0.0, hsum = 0.0;
+        for (const auto& [a, b] : rim) {
+          const double w = 1.0 / static_cast<double>((a - i) * (a - i) + (b - j) * (b - j));
+          wsum += w;
+          hsum += w * window_[at(a, b)];
+        }
+        window_[at(i, j)] = static_cast<float>(hsum / wsum);
+        filled_[at(i, j)] = 1;
+      }
     }
   }
 }
 
 std::optional<double> ElevationMap::height(double x, double y) const {
   if (!std::isfinite(x) || !std::isfinite(y)) return std::nullopt;
-  const Column* column = store_->find(latticeIndex(x), latticeIndex(y));
-  if (!column || column->empty()) return std::nullopt;
-  return static_cast<double>(columnHeight(*column, options_));
+  std::size_t column = 0;
+  const Tile* tile = store_->find(latticeIndex(x), latticeIndex(y), column);
+  if (!tile) return std::nullopt;
+  const float h = columnHeight(*tile, column, options_);
+  if (std::isnan(h)) return std::nullopt;
+  return static_cast<double>(h);
 }
 
 Eigen::Vector2d ElevationMap::cellCentre(int i, int j) const noexcept {

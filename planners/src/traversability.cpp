@@ -106,8 +106,6 @@ TraversabilityMap::TraversabilityMap(const ElevationMap& map, TraversabilityOpti
   // Pass 1: plane fit (slope, roughness) and the first step window (max − min height).
   std::vector<float> step_height(n, kNaN);
   forEachRow(size_, options_.threads, [&](int j) {
-    std::vector<Eigen::Vector3d> pts;
-    pts.reserve(surface.size());
     for (int i = 0; i < s; ++i) {
       const std::size_t c = index(i, j);
       if (std::isnan(h[c])) continue;
@@ -122,32 +120,30 @@ TraversabilityMap::TraversabilityMap(const ElevationMap& map, TraversabilityOpti
       }
       step_height[c] = hmax - hmin;
 
-      pts.clear();
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      // One pass of moments; coordinates relative to the cell keep them well conditioned.
+      int k = 0;
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      Eigen::Matrix3d moments = Eigen::Matrix3d::Zero();
       for (const auto& o : surface) {
         const int a = i + o.di, b = j + o.dj;
         if (!inside(a, b)) continue;
         const float v = h[index(a, b)];
         if (std::isnan(v)) continue;
-        // Relative to the cell so the fit is well conditioned far from the map origin.
-        pts.emplace_back(o.di * cell_, o.dj * cell_, static_cast<double>(v) - h[c]);
-        mean += pts.back();
+        const Eigen::Vector3d p(o.di * cell_, o.dj * cell_, static_cast<double>(v) - h[c]);
+        sum += p;
+        moments.noalias() += p * p.transpose();
+        ++k;
       }
-      if (pts.size() < 3) continue;  // no plane: the cell stays unknown
-      mean /= static_cast<double>(pts.size());
-      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-      for (const auto& p : pts) cov += (p - mean) * (p - mean).transpose();
+      if (k < 3) continue;  // no plane: the cell stays unknown
+      const Eigen::Vector3d mean = sum / k;
+      const Eigen::Matrix3d scatter = moments - k * mean * mean.transpose();
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-      eig.computeDirect(cov);  // closed form for 3 × 3: no iteration, same result every run
+      eig.computeDirect(scatter);  // closed form for 3 × 3: no iteration, same result every run
       Eigen::Vector3d normal = eig.eigenvectors().col(0);
       if (normal.z() < 0.0) normal = -normal;
       slope_[c] = static_cast<float>(std::acos(std::clamp(normal.z(), -1.0, 1.0)));
-      double sum = 0.0;
-      for (const auto& p : pts) {
-        const double d = normal.dot(p - mean);
-        sum += d * d;
-      }
-      rough_[c] = static_cast<float>(std::sqrt(sum / static_cast<double>(pts.size() - 1)));
+      // Σ d² about the fitted plane is the scatter's smallest eigenvalue.
+      rough_[c] = static_cast<float>(std::sqrt(std::max(0.0, eig.eigenvalues()(0)) / (k - 1)));
     }
   });
 

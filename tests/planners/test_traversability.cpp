@@ -3,7 +3,10 @@
 // cells, overhangs), and the footprint test against its brute-force reference.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "planners/terrain_fixtures.hpp"
@@ -77,6 +80,71 @@ TEST_CASE("elevation map: max-below-clearance height rule, unknown cells, re-cen
   CHECK(*map.height(0.02, 0.02) == Approx(0.01f));
   CHECK_THROWS_AS(ElevationMap(ElevationMapOptions{0.0}), InputError);
   CHECK_THROWS_AS(map.recenter(kNaN, 0.0), InputError);
+}
+
+TEST_CASE("elevation heights equal the height rule applied to all raw points of a column", "[property]") {
+  // Random columns with ground, strays below it, walls, overhangs and skirts, inserted in random order:
+  // the store's compression (bins, returns above the ceiling dropped) must not change any height.
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  PointCloud cloud;
+  for (int c = 0; c < 400; ++c) {
+    const double x = (c % 20) * 0.05 + 0.025 + 3.0, y = (c / 20) * 0.05 + 0.025 - 2.0;
+    const double ground = 0.5 * u(rng) - 0.25;
+    const int kind = c % 5;
+    const int n = 1 + static_cast<int>(u(rng) * 30);
+    for (int k = 0; k < n; ++k) {
+      double z = ground + 0.03 * (u(rng) - 0.5);
+      if (kind == 1 && u(rng) < 0.5) z = ground + 4.0 * u(rng);                  // wall
+      if (kind == 2 && u(rng) < 0.3) z = ground + 1.2 + 0.5 * u(rng);            // overhang
+      if (kind == 3 && u(rng) < 0.3) z = ground + 0.3 + 0.8 * u(rng);            // skirt / clutter
+      if (kind == 4 && k == 0) z = ground - 1.0 - u(rng);                        // a stray below ground
+      cloud.emplace_back(static_cast<float>(x + 0.04 * (u(rng) - 0.5)), static_cast<float>(y + 0.04 * (u(rng) - 0.5)), static_cast<float>(z));
+    }
+  }
+  std::shuffle(cloud.begin(), cloud.end(), rng);
+  ElevationMap map;
+  map.insert(cloud);
+  const ElevationMapOptions o;
+  int checked = 0;
+  for (int c = 0; c < 400; ++c) {
+    const double x = (c % 20) * 0.05 + 0.025 + 3.0, y = (c / 20) * 0.05 + 0.025 - 2.0;
+    // Reference: bins from every raw point of the column.
+    std::map<int, std::array<double, 3>> bins;  // iz -> count, zmin, zmax
+    for (const auto& p : cloud) {
+      if (std::floor(p.x() / o.cell) != std::floor(x / o.cell) || std::floor(p.y() / o.cell) != std::floor(y / o.cell)) continue;
+      const int iz = static_cast<int>(std::floor(static_cast<double>(p.z()) / o.bin_height));
+      auto it = bins.find(iz);
+      if (it == bins.end()) bins[iz] = {1.0, p.z(), p.z()};
+      else it->second = {it->second[0] + 1.0, std::min<double>(it->second[1], p.z()), std::max<double>(it->second[2], p.z())};
+    }
+    REQUIRE(!bins.empty());
+    auto floor = bins.begin();
+    for (auto it = bins.begin(); it != bins.end(); ++it)
+      if (it->second[0] >= o.min_floor_points) { floor = it; break; }
+    double h = floor->second[2];
+    for (auto it = std::next(floor); it != bins.end(); ++it)
+      if (it->second[1] <= static_cast<float>(floor->second[1]) + o.clearance) h = std::max(h, it->second[2]);
+    REQUIRE(map.height(x, y).has_value());
+    CHECK(*map.height(x, y) == Approx(h).margin(1e-6));
+    ++checked;
+  }
+  CHECK(checked == 400);
+}
+
+TEST_CASE("elevation map keeps only returns within max_distance of the sensor", "[unit]") {
+  ElevationMapOptions o;
+  o.max_distance = 5.0;
+  ElevationMap map(o);
+  vantage::Sweep sweep;
+  sweep.origin = {1.0, 1.0, 0.7};
+  sweep.points = {{1.0f, 5.9f, 0.0f}, {1.0f, 6.1f, 0.0f}, {5.0f, 4.0f, 2.0f}};
+  map.insert(sweep);
+  CHECK(map.pointCount() == 2);
+  CHECK(map.height(1.0, 5.9).has_value());
+  CHECK_FALSE(map.height(1.0, 6.1).has_value());
+  CHECK(*map.height(5.0, 4.0) == Approx(2.0));  // 5 m away horizontally: kept, whatever its height
+  CHECK_THROWS_AS(map.insert(sweep.points, Eigen::Vector3d(kNaN, 0.0, 0.0)), InputError);
 }
 
 TEST_CASE("traversability: flat noisy ground is safe everywhere inside the window", "[unit]") {
@@ -195,6 +263,35 @@ TEST_CASE("traversability: overhangs above the clearance are walked under, a low
   CHECK(t.isPoseValid(2.0, 0.0));
   CHECK(*map.height(-2.0, 0.0) == Approx(0.5).margin(1e-6));
   CHECK_FALSE(t.safeAt(-1.0, 0.0));  // the skirt's edge is a 0.5 m step
+}
+
+TEST_CASE("elevation map fills pinholes up to max_gap from their rim and nothing larger", "[unit]") {
+  // Ground at 0.1 m with a 0.15 m pinhole at (1, 1), a 0.5 m hole at (-2, 0) and a step under a pinhole.
+  const auto cloud = sampleTerrain([](double x, double y) {
+    if (std::abs(x - 1.0) < 0.075 && std::abs(y - 1.0) < 0.075) return kNaN;
+    if (std::abs(x + 2.0) < 0.25 && std::abs(y) < 0.25) return kNaN;
+    return 0.1;
+  }, 6.5, 4, 0.0);
+  const auto map = buildMap(cloud);
+  int i = 0, j = 0;
+  REQUIRE(map.cellOf(1.0, 1.0, i, j));
+  CHECK(map.windowFilled(i, j));
+  CHECK(map.windowHeight(i, j) == Approx(0.1f));
+  CHECK_FALSE(map.height(1.0, 1.0).has_value());  // the store itself has no data there
+  REQUIRE(map.cellOf(-2.0, 0.0, i, j));
+  CHECK_FALSE(map.windowFilled(i, j));
+  CHECK(std::isnan(map.windowHeight(i, j)));
+  const TraversabilityMap t(map);
+  CHECK(t.isPoseValid(1.0, 1.0));
+  CHECK_FALSE(t.isPoseValid(-2.0, 0.0));
+  ElevationMapOptions none;
+  none.max_gap = 0.0;
+  ElevationMap raw(none);
+  raw.insert(cloud);
+  raw.recenter(0.0, 0.0);
+  REQUIRE(raw.cellOf(1.0, 1.0, i, j));
+  CHECK(std::isnan(raw.windowHeight(i, j)));
+  CHECK_FALSE(TraversabilityMap(raw).isPoseValid(1.0, 1.0));
 }
 
 TEST_CASE("traversability: unknown cells are never traversable", "[unit]") {

@@ -33,6 +33,17 @@ struct ElevationMapOptions {
   /// A bin needs this many points to define the floor of its column (a single stray return below the
   /// ground must not become the floor); a column whose bins all hold fewer uses its lowest bin.
   int min_floor_points = 2;
+  /// Holes in the window no wider than this in x and in y (connected unknown cells, not touching the
+  /// window's border) are filled from their rim, m; 0 disables. traversability_estimation's
+  /// `max_gap_width` (config/robot.yaml: 0.3 m), the gap a legged robot steps over. A roll sweep leaves
+  /// such pinholes between returns a few metres out, and one unknown cell makes a footprint invalid;
+  /// a stairwell or the void past a deck edge is far larger and stays unknown.
+  double max_gap = 0.30;
+  /// Returns farther than this from the sweep's sensor (horizontally) are not stored, m. Beyond ~10 m
+  /// the VLP-16's rings on the ground are metres apart (2° beams from 0.70 m), so far returns give no
+  /// usable 5 cm cells but would fill the store; 20 m is the 12 m window's half diagonal (8.5 m) plus
+  /// the longest edge of a tree (3.4 m) and a margin, and takes in a facade across the road.
+  double max_distance = 20.0;
 };
 
 /// A 2.5-D grid of heights around the robot, built from points in the map frame.
@@ -51,7 +62,10 @@ struct ElevationMapOptions {
 /// seen give the overhang's height (conservative: a high step). A column with no point is unknown.
 ///
 /// **Window.** recenter() snaps a `length` × `length` window to the cell lattice around the robot and
-/// rebuilds the window's height grid from the store; the window is what traversability reads.
+/// rebuilds the window's height grid from the store; the window is what traversability reads. Then
+/// every 4-connected hole of unknown cells that fits in `max_gap` × `max_gap` and does not touch the
+/// border gets, per cell, the inverse-square-distance weighted mean of the hole's rim (the known cells
+/// 8-adjacent to it); windowFilled() tells those cells apart. height() reads the store only.
 ///
 /// \note Threading guarantees: const member functions may be called concurrently; insert(),
 /// addGroundDisc() and recenter() need exclusive access.
@@ -65,12 +79,19 @@ class ElevationMap {
 
   [[nodiscard]] const ElevationMapOptions& options() const noexcept { return options_; }
 
-  /// Adds the returns of one sweep (map frame) to the store. Non-finite points are skipped.
-  /// Does not rebuild the window: call recenter().
+  /// Adds the returns of one sweep (map frame) taken from `sensor` to the store, except those farther
+  /// than `max_distance` from it horizontally. Non-finite points are skipped. Does not rebuild the
+  /// window: call recenter(). Throws vantage::InputError for a non-finite sensor position.
+  void insert(const PointCloud& points, const Eigen::Vector3d& sensor);
+  /// Same with the sweep's origin and returns.
+  void insert(const Sweep& sweep) { insert(sweep.points, sweep.origin); }
+  /// Adds points with no distance limit (synthetic terrains, fixtures).
   void insert(const PointCloud& points);
   /// Adds the ground the robot stands on: one point at height z at every cell centre within `radius` of
   /// (x, y). The LiDAR cannot see the ground right under the robot (SPEC §1 step 1: at 0.70 m and −55°
-  /// at most, nothing closer than ~0.5 m), yet the robot knows it stands there.
+  /// at most, nothing closer than ~0.5 m; along the roll axis nothing closer than 2.6 m), yet the robot
+  /// knows it stands there. Use at least footprint + filter windows (~0.8 m with the defaults) at each
+  /// scan pose, or the standing pose is valid but cut off from the seen ground (bench_planning).
   void addGroundDisc(double x, double y, double z, double radius);
   /// Moves the window so that it is centred on the cell containing (x, y) and rebuilds it from the store.
   /// Throws vantage::InputError for non-finite input.
@@ -98,6 +119,8 @@ class ElevationMap {
   /// Height of window cell (i, j); NaN when unknown. Row-major, i fastest: heights()[j * size() + i].
   [[nodiscard]] float windowHeight(int i, int j) const noexcept { return window_[static_cast<std::size_t>(j) * size_ + i]; }
   [[nodiscard]] const std::vector<float>& windowHeights() const noexcept { return window_; }
+  /// Whether window cell (i, j) was an unknown cell filled as part of a small hole.
+  [[nodiscard]] bool windowFilled(int i, int j) const noexcept { return filled_[static_cast<std::size_t>(j) * size_ + i] != 0; }
   /// Number of window cells with a height.
   [[nodiscard]] std::size_t knownCells() const noexcept;
 
@@ -105,6 +128,7 @@ class ElevationMap {
   struct Store;
   [[nodiscard]] std::int64_t latticeIndex(double v) const noexcept;
   void insertPoint(double x, double y, double z);
+  void fillSmallHoles();
 
   ElevationMapOptions options_;
   std::unique_ptr<Store> store_;
@@ -113,6 +137,7 @@ class ElevationMap {
   std::int64_t origin_ix_ = 0;
   std::int64_t origin_iy_ = 0;
   std::vector<float> window_;
+  std::vector<std::uint8_t> filled_;
 };
 
 }  // namespace vantage::planners
