@@ -7,3 +7,8 @@ endif()
 add_executable(bench_kernels bench_kernels.cpp)
 target_link_libraries(bench_kernels PRIVATE vantage::vantage benchmark::benchmark)
 vantage_set_warnings(bench_kernels)
+
+# --- planners: elevation, traversability, RRT/RRT*, costs ---
+add_executable(bench_planning bench_planning.cpp)
+target_link_libraries(bench_planning PRIVATE vantage::vantage benchmark::benchmark)
+vantage_set_warnings(bench_planning)

@@ -1,0 +1,302 @@
+// One planning step (SPEC §4 "the whole planning step" minus scoring): elevation update from a sweep,
+// traversability, RRT with 150 candidates, RRT* to one of them. The sweep is a VLP-16 roll scan
+// (SPEC §1 step 1: 16 beams, 0.2° azimuth, 40 revolutions over a +40°…−40° roll, ±3 cm range noise)
+// of a synthetic facade site: ground, a 0.15 m kerb and a 35 × 10 × 4 m building block (the paper's
+// facade test site size). Baselines in the same run: one pass over the cloud (the floor under any
+// elevation update) and the cell-by-cell footprint test the fast one replaces.
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "vantage/planners/elevation_map.hpp"
+#include "vantage/planners/terrain_planner.hpp"
+#include "vantage/planners/traversability.hpp"
+
+namespace {
+
+using vantage::Pose2;
+using vantage::PointCloud;
+using namespace vantage::planners;
+
+constexpr double kPi = 3.14159265358979323846;
+
+// ---- scene -----------------------------------------------------------------------------------
+// The one place that knows the scene: when the simulated facade world is available, build the sweep
+// from it here (same origin convention: sensor 0.70 m above the robot's ground) and keep the rest.
+struct Box {
+  Eigen::Vector3d lo, hi;
+};
+struct Scene {
+  std::vector<Box> boxes;  // solids on the ground plane z = 0
+  Pose2 robot;
+};
+
+Scene syntheticFacadeSite() {
+  Scene s;
+  s.boxes.push_back({{-17.5, 4.0, 0.0}, {17.5, 14.0, 4.0}});    // building block 35 × 10 × 4 m
+  s.boxes.push_back({{-40.0, 2.5, 0.0}, {40.0, 4.0, 0.15}});    // pavement: its edge at y = 2.5 is a 0.15 m kerb
+  s.robot = {0.0, 0.0, 0.0};                                    // on the road, facing along the facade
+  return s;
+}
+
+double rayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Box& b) {
+  double t0 = 0.0, t1 = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d[k]) < 1e-12) {
+      if (o[k] < b.lo[k] || o[k] > b.hi[k]) return std::numeric_limits<double>::infinity();
+      continue;
+    }
+    double a = (b.lo[k] - o[k]) / d[k], c = (b.hi[k] - o[k]) / d[k];
+    if (a > c) std::swap(a, c);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, c);
+    if (t0 > t1) return std::numeric_limits<double>::infinity();
+  }
+  return t0;
+}
+
+/// VLP-16 roll sweep of the scene from the robot's pose (SPEC §1 step 1).
+PointCloud rollSweep(const Scene& scene) {
+  const Eigen::Vector3d origin(scene.robot.x, scene.robot.y, 0.70);
+  std::mt19937 rng(2020);
+  std::uniform_real_distribution<double> noise(-0.03, 0.03);
+  PointCloud cloud;
+  cloud.reserve(1200000);
+  const int revolutions = 40, firings = 1800;
+  for (int rev = 0; rev < revolutions; ++rev) {
+    for (int f = 0; f < firings; ++f) {
+      const double progress = (rev * firings + f) / static_cast<double>(revolutions * firings);
+      const double roll = (40.0 - 80.0 * progress) * kPi / 180.0;
+      const double az = scene.robot.yaw + f * 0.2 * kPi / 180.0;
+      const Eigen::Matrix3d r = (Eigen::AngleAxisd(scene.robot.yaw, Eigen::Vector3d::UnitZ()) *
+                                 Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()) *
+                                 Eigen::AngleAxisd(-scene.robot.yaw, Eigen::Vector3d::UnitZ())).toRotationMatrix();
+      for (int beam = 0; beam < 16; ++beam) {
+        const double el = (-15.0 + 2.0 * beam) * kPi / 180.0;
+        const Eigen::Vector3d d = r * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+        double t = d.z() < 0.0 ? -origin.z() / d.z() : std::numeric_limits<double>::infinity();
+        for (const auto& b : scene.boxes) t = std::min(t, rayBox(origin, d, b));
+        if (!(t <= 100.0)) continue;  // void ray
+        t += noise(rng);
+        cloud.emplace_back((origin + t * d).cast<float>());
+      }
+    }
+  }
+  return cloud;
+}
+
+const Scene& scene() {
+  static const Scene s = syntheticFacadeSite();
+  return s;
+}
+Eigen::Vector3d sensorOrigin() { return {scene().robot.x, scene().robot.y, 0.70}; }
+const PointCloud& sweep() {
+  static const PointCloud c = rollSweep(scene());
+  return c;
+}
+
+// ---- the planning step ----------------------------------------------------------------------
+// The ground the robot stands and turns on, which the LiDAR cannot see (ElevationMap::addGroundDisc):
+// footprint 0.45 m + plane-fit window 0.15 m + step windows 0.075 m, rounded up. With 0.6 m the
+// standing pose is valid but an island: the roll sweep is blind up to 2.6 m ahead and behind and only
+// reaches the ground ~0.5 m out to the sides, and the tree stopped at 71 nodes.
+constexpr double kStanceRadius = 0.8;
+
+struct StepResult {
+  std::size_t known_cells = 0, safe_cells = 0;
+  ScanCandidates candidates;
+  PlannedPath path;
+};
+
+StepResult planningStep(int threads) {
+  const Pose2 robot = scene().robot;
+  ElevationMap map;
+  map.insert(sweep(), sensorOrigin());
+  map.addGroundDisc(robot.x, robot.y, 0.0, kStanceRadius);
+  map.recenter(robot.x, robot.y);
+  TraversabilityOptions to;
+  to.threads = threads;
+  const TraversabilityMap trav(map, to);
+  StepResult r;
+  r.known_cells = map.knownCells();
+  r.safe_cells = trav.safeCells();
+  const PlannerOptions po;
+  r.candidates = growCandidates(trav, robot, po, deriveSeed(1, 0, 0));
+  if (r.candidates.size() > 0) {
+    const std::size_t goal = r.candidates.size() - 1;
+    const auto hint = r.candidates.branch(goal);
+    r.path = planPath(trav, robot, r.candidates.poses[goal], po, deriveSeed(1, 0, 1), &hint);
+  }
+  return r;
+}
+
+void fail(const char* what) {
+  std::fprintf(stderr, "result check failed: %s\n", what);
+  std::abort();
+}
+
+/// Checks a step's result before it is timed: exactly 150 valid candidates, a valid path to the goal
+/// node no longer than the branch, and no valid pose on the kerb line or against the facade.
+void checkStep(const StepResult& r, int threads) {
+  const Pose2 robot = scene().robot;
+  ElevationMap map;
+  map.insert(sweep(), sensorOrigin());
+  map.addGroundDisc(robot.x, robot.y, 0.0, kStanceRadius);
+  map.recenter(robot.x, robot.y);
+  TraversabilityOptions to;
+  to.threads = threads;
+  const TraversabilityMap trav(map, to);
+  if (r.candidates.status != ScanCandidates::Status::kComplete || r.candidates.size() != 150) {
+    std::fprintf(stderr, "status %d, %zu nodes, %zu known, %zu safe cells, start valid %d, points %zu\n", static_cast<int>(r.candidates.status), r.candidates.size(), r.known_cells, r.safe_cells, trav.isPoseValid(robot.x, robot.y), sweep().size());
+    fail("150 candidates");
+  }
+  for (const auto& c : r.candidates.poses)
+    if (!trav.isPoseValidBruteForce(c.x, c.y)) fail("candidate validity");
+  if (r.path.status != PlannedPath::Status::kFound) fail("path found");
+  for (const auto& s : r.path.states)
+    if (!trav.isPoseValidBruteForce(s.x, s.y)) fail("path state validity");
+  if (r.path.length > r.candidates.branchLength(r.candidates.size() - 1) + 1e-9) fail("path no longer than the branch");
+  if (r.safe_cells == 0 || r.safe_cells >= r.known_cells) fail("window has safe and unsafe cells");
+  for (double x = -5.5; x <= 5.5; x += 0.05)
+    if (trav.isPoseValid(x, 2.5) || trav.isPoseValid(x, 4.0)) fail("no valid pose on the kerb or against the facade");
+}
+
+void BM_PlanningStep(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  const StepResult ref = planningStep(threads);
+  checkStep(ref, threads);
+  const StepResult again = planningStep(threads == 1 ? 2 : 1);  // thread count must not matter
+  for (std::size_t k = 0; k < ref.candidates.size(); ++k)
+    if (ref.candidates.poses[k].x != again.candidates.poses[k].x || ref.candidates.poses[k].y != again.candidates.poses[k].y)
+      fail("candidates independent of the thread count");
+  for (auto _ : state) {
+    auto r = planningStep(threads);
+    benchmark::DoNotOptimize(r.path.length);
+  }
+  state.counters["points"] = static_cast<double>(sweep().size());
+  state.counters["points/s"] = benchmark::Counter(static_cast<double>(sweep().size()) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["path_m"] = ref.path.length;
+}
+BENCHMARK(BM_PlanningStep)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// ---- the parts ----------------------------------------------------------------------------------
+void BM_Baseline_CloudPass(benchmark::State& state) {
+  // Reads every point once: no elevation update can be faster.
+  for (auto _ : state) {
+    double s = 0.0;
+    for (const auto& p : sweep()) s += p.z();
+    benchmark::DoNotOptimize(s);
+  }
+  state.counters["points/s"] = benchmark::Counter(static_cast<double>(sweep().size()) * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Baseline_CloudPass)->Unit(benchmark::kMillisecond);
+
+void BM_ElevationUpdate(benchmark::State& state) {
+  {
+    ElevationMap check;
+    check.insert(sweep(), sensorOrigin());
+    check.recenter(0.0, 0.0);
+    std::size_t near = 0;
+    for (const auto& p : sweep()) near += std::hypot(p.x() - sensorOrigin().x(), p.y() - sensorOrigin().y()) <= check.options().max_distance;
+    if (check.pointCount() != near) fail("every return within max_distance stored");
+    int pavement = 0;  // measured window cells over the pavement's top (y in [2.6, 3.9]) are 0.15 m high
+    for (int j = 0; j < check.size(); ++j)
+      for (int i = 0; i < check.size(); ++i) {
+        const auto c = check.cellCentre(i, j);
+        if (c.y() < 2.6 || c.y() > 3.9 || std::isnan(check.windowHeight(i, j)) || check.windowFilled(i, j)) continue;
+        if (std::abs(check.windowHeight(i, j) - 0.15) > 0.05) fail("elevation of the pavement");  // ±3 cm range noise + max rule
+        ++pavement;
+      }
+    if (pavement < 1000) fail("pavement seen");
+  }
+  for (auto _ : state) {
+    ElevationMap map;
+    map.insert(sweep(), sensorOrigin());
+    map.recenter(0.0, 0.0);
+    benchmark::DoNotOptimize(map.knownCells());
+  }
+  state.counters["points/s"] = benchmark::Counter(static_cast<double>(sweep().size()) * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ElevationUpdate)->Unit(benchmark::kMillisecond);
+
+const ElevationMap& stepMap() {
+  static const ElevationMap m = [] {
+    ElevationMap map;
+    map.insert(sweep(), sensorOrigin());
+    map.addGroundDisc(0.0, 0.0, 0.0, kStanceRadius);
+    map.recenter(0.0, 0.0);
+    return map;
+  }();
+  return m;
+}
+
+void BM_Traversability(benchmark::State& state) {
+  TraversabilityOptions o;
+  o.threads = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    const TraversabilityMap t(stepMap(), o);
+    benchmark::DoNotOptimize(t.safeCells());
+  }
+  state.counters["cells/s"] = benchmark::Counter(static_cast<double>(stepMap().size()) * stepMap().size() * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Traversability)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+const TraversabilityMap& stepTraversability() {
+  static const TraversabilityMap t(stepMap());
+  return t;
+}
+
+std::vector<std::array<double, 2>> queryPoints() {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-6.0, 6.0);
+  std::vector<std::array<double, 2>> q(20000);
+  for (auto& p : q) p = {u(rng), u(rng)};
+  return q;
+}
+
+template <bool kFast>
+void footprintChecks(benchmark::State& state) {
+  const auto& t = stepTraversability();
+  const auto q = queryPoints();
+  for (const auto& p : q)
+    if (t.isPoseValid(p[0], p[1]) != t.isPoseValidBruteForce(p[0], p[1])) fail("footprint test equals the reference");
+  for (auto _ : state) {
+    int valid = 0;
+    for (const auto& p : q) valid += kFast ? t.isPoseValid(p[0], p[1]) : t.isPoseValidBruteForce(p[0], p[1]);
+    benchmark::DoNotOptimize(valid);
+  }
+  state.counters["checks/s"] = benchmark::Counter(static_cast<double>(q.size()) * state.iterations(), benchmark::Counter::kIsRate);
+}
+void BM_Baseline_FootprintBruteForce(benchmark::State& state) { footprintChecks<false>(state); }
+void BM_FootprintFast(benchmark::State& state) { footprintChecks<true>(state); }
+BENCHMARK(BM_Baseline_FootprintBruteForce)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FootprintFast)->Unit(benchmark::kMicrosecond);
+
+void BM_Candidates(benchmark::State& state) {
+  const PlannerOptions o;
+  if (growCandidates(stepTraversability(), scene().robot, o, 7u).size() != 150) fail("150 candidates");
+  for (auto _ : state) benchmark::DoNotOptimize(growCandidates(stepTraversability(), scene().robot, o, 7u).size());
+}
+BENCHMARK(BM_Candidates)->Unit(benchmark::kMillisecond);
+
+void BM_PathRRTstar(benchmark::State& state) {
+  const PlannerOptions o;
+  const auto c = growCandidates(stepTraversability(), scene().robot, o, 7u);
+  const Pose2 goal = c.poses.back();
+  if (planPath(stepTraversability(), scene().robot, goal, o, 8u).status != PlannedPath::Status::kFound) fail("RRT* path");
+  for (auto _ : state) benchmark::DoNotOptimize(planPath(stepTraversability(), scene().robot, goal, o, 8u).length);
+  state.counters["iterations"] = o.path_iterations;
+}
+BENCHMARK(BM_PathRRTstar)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
