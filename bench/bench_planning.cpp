@@ -118,7 +118,9 @@ struct StepResult {
 
 StepResult planningStep(int threads) {
   const Pose2 robot = scene().robot;
-  ElevationMap map;
+  ElevationMapOptions eo;
+  eo.threads = threads;
+  ElevationMap map(eo);
   map.insert(sweep(), sensorOrigin());
   map.addGroundDisc(robot.x, robot.y, 0.0, kStanceRadius);
   map.recenter(robot.x, robot.y);
@@ -217,15 +219,17 @@ void BM_ElevationUpdate(benchmark::State& state) {
       }
     if (pavement < 1000) fail("pavement seen");
   }
+  ElevationMapOptions eo;
+  eo.threads = static_cast<int>(state.range(0));
   for (auto _ : state) {
-    ElevationMap map;
+    ElevationMap map(eo);
     map.insert(sweep(), sensorOrigin());
     map.recenter(0.0, 0.0);
     benchmark::DoNotOptimize(map.knownCells());
   }
   state.counters["points/s"] = benchmark::Counter(static_cast<double>(sweep().size()) * state.iterations(), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_ElevationUpdate)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ElevationUpdate)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 const ElevationMap& stepMap() {
   static const ElevationMap m = [] {

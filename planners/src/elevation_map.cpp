@@ -7,6 +7,11 @@
 #include <limits>
 #include <unordered_map>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+
 #include "vantage/kernels/error.hpp"
 
 namespace vantage::planners {
@@ -118,9 +123,7 @@ float columnHeight(const Tile& tile, std::size_t column, const ElevationMapOptio
   return h;
 }
 
-}  // namespace
-
-struct ElevationMap::Store {
+struct StoreImpl {
   std::unordered_map<std::uint64_t, std::unique_ptr<Tile>> tiles;
   // Cache of the last tile touched: consecutive returns of a sweep mostly fall in the same tile.
   std::uint64_t last_key = ~0ull;
@@ -144,11 +147,82 @@ struct ElevationMap::Store {
   }
 };
 
+std::size_t columnOf(std::int64_t ix, std::int64_t iy) noexcept {
+  return static_cast<std::size_t>(((iy & kTileMask) << kTileBits) | (ix & kTileMask));
+}
+
+/// Inserts the points `keep` accepts. With several threads, each part owns the tiles of every
+/// parts-th stripe of tiles along x and walks the whole cloud in order, so every column sees its returns
+/// in the same order as a serial insert: the store is identical for any thread count. (A sweep's
+/// returns reach columns at random, so the insert is bound by memory latency, which parts overlap.)
+template <class Keep>
+std::uint64_t insertPoints(StoreImpl& store, const ElevationMapOptions& o, const PointCloud& points, const Keep& keep) {
+  const BinRule rule{static_cast<std::uint32_t>(std::max(1, o.min_floor_points)), o.clearance, o.bin_height};
+  const double inv = 1.0 / o.cell;
+  const auto bin = [&](float z) { return static_cast<std::int32_t>(std::floor(static_cast<double>(z) / o.bin_height)); };
+  const int threads = o.threads > 0 ? o.threads : static_cast<int>(tbb::this_task_arena::max_concurrency());
+  const int parts = (threads > 1 && points.size() >= 65536) ? std::min(threads, 64) : 1;
+  if (parts == 1) {
+    std::uint64_t count = 0;
+    for (const auto& p : points) {
+      if (!keep(p)) continue;
+      const auto ix = static_cast<std::int64_t>(std::floor(p.x() * inv)), iy = static_cast<std::int64_t>(std::floor(p.y() * inv));
+      addToColumn(store.tile(ix >> kTileBits, iy >> kTileBits), columnOf(ix, iy), bin(p.z()), p.z(), rule);
+      ++count;
+    }
+    return count;
+  }
+  std::vector<std::unordered_map<std::uint64_t, std::unique_ptr<Tile>>> fresh(static_cast<std::size_t>(parts));
+  std::vector<std::uint64_t> counts(static_cast<std::size_t>(parts), 0);
+  tbb::task_arena arena(parts);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, parts, 1), [&](const tbb::blocked_range<int>& r) {
+      for (int part = r.begin(); part < r.end(); ++part) {
+        auto& mine = fresh[static_cast<std::size_t>(part)];
+        std::uint64_t last_key = ~0ull, count = 0;
+        Tile* last = nullptr;
+        for (const auto& p : points) {
+          if (!keep(p)) continue;
+          const auto ix = static_cast<std::int64_t>(std::floor(p.x() * inv)), iy = static_cast<std::int64_t>(std::floor(p.y() * inv));
+          const std::int64_t tx = ix >> kTileBits, ty = iy >> kTileBits;
+          if (((tx % parts) + parts) % parts != part) continue;
+          const std::uint64_t key = tileKey(tx, ty);
+          if (key != last_key) {
+            const auto it = store.tiles.find(key);  // read only while parts run
+            if (it != store.tiles.end()) {
+              last = it->second.get();
+            } else {
+              auto& slot = mine[key];
+              if (!slot) slot = std::make_unique<Tile>();
+              last = slot.get();
+            }
+            last_key = key;
+          }
+          addToColumn(*last, columnOf(ix, iy), bin(p.z()), p.z(), rule);
+          ++count;
+        }
+        counts[static_cast<std::size_t>(part)] = count;
+      }
+    }, tbb::simple_partitioner());
+  });
+  for (auto& mine : fresh)
+    for (auto& [key, tile] : mine) store.tiles.emplace(key, std::move(tile));  // disjoint keys
+  store.last_key = ~0ull;
+  store.last_tile = nullptr;
+  std::uint64_t total = 0;
+  for (const auto c : counts) total += c;
+  return total;
+}
+
+}  // namespace
+
+struct ElevationMap::Store : StoreImpl {};
+
 ElevationMap::ElevationMap(ElevationMapOptions options) : options_(options), store_(std::make_unique<Store>()) {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (!positive(options_.length) || !positive(options_.cell) || !positive(options_.bin_height) ||
       !(std::isfinite(options_.clearance) && options_.clearance >= 0.0) || !(std::isfinite(options_.max_gap) && options_.max_gap >= 0.0) ||
-      !(options_.max_distance > 0.0))
+      !(options_.max_distance > 0.0) || options_.threads < 0 || options_.threads > 1024)
     throw InputError("ElevationMap: length, cell and bin_height must be positive and finite, clearance >= 0");
   if (options_.length / options_.cell > 20000.0) throw InputError("ElevationMap: window of more than 20000 cells a side");
   size_ = static_cast<int>(std::ceil(options_.length / options_.cell - 1e-9));
@@ -175,21 +249,20 @@ void ElevationMap::insertPoint(double x, double y, double z) {
 }
 
 void ElevationMap::insert(const PointCloud& points) {
-  for (const auto& p : points) {
-    if (!p.allFinite() || std::abs(p.x()) > 1e6f || std::abs(p.y()) > 1e6f || std::abs(p.z()) > 1e6f) continue;
-    insertPoint(p.x(), p.y(), p.z());
-  }
+  point_count_ += insertPoints(*store_, options_, points, [](const Eigen::Vector3f& p) {
+    return p.allFinite() && std::abs(p.x()) <= 1e6f && std::abs(p.y()) <= 1e6f && std::abs(p.z()) <= 1e6f;
+  });
 }
 
 void ElevationMap::insert(const PointCloud& points, const Eigen::Vector3d& sensor) {
   if (!sensor.allFinite()) throw InputError("ElevationMap::insert: non-finite sensor origin");
   const double r2 = options_.max_distance * options_.max_distance;
-  for (const auto& p : points) {
-    if (!p.allFinite() || std::abs(p.z()) > 1e6f) continue;
-    const double dx = p.x() - sensor.x(), dy = p.y() - sensor.y();
-    if (dx * dx + dy * dy > r2) continue;
-    insertPoint(p.x(), p.y(), p.z());
-  }
+  const double sx = sensor.x(), sy = sensor.y();
+  point_count_ += insertPoints(*store_, options_, points, [=](const Eigen::Vector3f& p) {
+    if (!p.allFinite() || std::abs(p.z()) > 1e6f) return false;
+    const double dx = p.x() - sx, dy = p.y() - sy;
+    return dx * dx + dy * dy <= r2;
+  });
 }
 
 void ElevationMap::addGroundDisc(double x, double y, double z, double radius) {

@@ -343,6 +343,34 @@ TEST_CASE("footprint test by row prefix sums equals the cell-by-cell reference",
   }
 }
 
+TEST_CASE("elevation store is identical for 1 and 2 insert threads", "[determinism]") {
+  auto cloud = sampleTerrain([](double x, double y) { return 0.2 * std::sin(x) + (y > 2.0 ? 0.25 : 0.0); }, 9.0, 2);
+  vantage::test::addPost(cloud, 2.0, 1.0, 0.05, 0.0, 3.0);
+  vantage::test::addSlab(cloud, -3.0, -1.0, -2.0, 0.0, 1.4);
+  std::shuffle(cloud.begin(), cloud.end(), std::mt19937(4));
+  REQUIRE(cloud.size() > 65536);  // large enough for the parallel path
+  ElevationMapOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  ElevationMap a(one), b(two);
+  a.insert(cloud, Eigen::Vector3d(0.5, 0.5, 0.7));
+  b.insert(cloud, Eigen::Vector3d(0.5, 0.5, 0.7));
+  a.recenter(0.3, 0.2);
+  b.recenter(0.3, 0.2);
+  CHECK(a.pointCount() == b.pointCount());
+  int differ = 0;
+  for (std::size_t k = 0; k < a.windowHeights().size(); ++k) {
+    const float ha = a.windowHeights()[k], hb = b.windowHeights()[k];
+    differ += (std::isnan(ha) && std::isnan(hb)) || ha == hb ? 0 : 1;
+  }
+  for (const auto& p : cloud) {
+    const auto ha = a.height(p.x(), p.y()), hb = b.height(p.x(), p.y());
+    differ += (ha.has_value() == hb.has_value() && (!ha || *ha == *hb)) ? 0 : 1;
+  }
+  CHECK(differ == 0);
+  CHECK(a.knownCells() > 50000);
+}
+
 TEST_CASE("traversability is bitwise identical for 1 and 2 threads", "[determinism]") {
   auto cloud = sampleTerrain([](double x, double y) { return 0.1 * std::sin(x) * std::cos(2 * y) + (x > 1.0 ? 0.2 : 0.0); });
   vantage::test::addPost(cloud, 2.0, 1.0, 0.05, 0.0, 1.1);

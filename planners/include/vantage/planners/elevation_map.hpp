@@ -44,6 +44,8 @@ struct ElevationMapOptions {
   /// usable 5 cm cells but would fill the store; 20 m is the 12 m window's half diagonal (8.5 m) plus
   /// the longest edge of a tree (3.4 m) and a margin, and takes in a facade across the road.
   double max_distance = 20.0;
+  /// Threads for insert() (0 = all hardware threads). The store is identical for any count.
+  int threads = 1;
 };
 
 /// A 2.5-D grid of heights around the robot, built from points in the map frame.
@@ -68,7 +70,8 @@ struct ElevationMapOptions {
 /// 8-adjacent to it); windowFilled() tells those cells apart. height() reads the store only.
 ///
 /// \note Threading guarantees: const member functions may be called concurrently; insert(),
-/// addGroundDisc() and recenter() need exclusive access.
+/// addGroundDisc() and recenter() need exclusive access. insert() runs inside its own tbb::task_arena
+/// of `threads` threads and gives the same store for any thread count.
 class ElevationMap {
  public:
   /// Throws vantage::InputError for non-positive or non-finite sizes.
