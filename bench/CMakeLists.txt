@@ -24,3 +24,8 @@ vantage_set_warnings(bench_lidar)
 add_executable(bench_scoring bench_scoring.cpp)
 target_link_libraries(bench_scoring PRIVATE vantage::vantage benchmark::benchmark)
 vantage_set_warnings(bench_scoring)
+
+# --- planners: elevation, traversability, RRT/RRT*, costs ---
+add_executable(bench_planning bench_planning.cpp)
+target_link_libraries(bench_planning PRIVATE vantage::vantage benchmark::benchmark)
+vantage_set_warnings(bench_planning)

@@ -42,6 +42,10 @@ target_link_libraries(vantage_tests PRIVATE BZip2::BZip2)
 
 
 # --- planners: elevation, traversability, RRT/RRT*, costs ---
+target_sources(vantage_tests PRIVATE
+  planners/test_traversability.cpp
+  planners/test_terrain_planner.cpp
+  planners/test_nbv_selector.cpp)
 
 
 
