@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <random>
 #include <unordered_map>
 #include <vector>
@@ -29,7 +30,8 @@ namespace {
 using namespace vantage;
 int g_threads = 2;  // set per benchmark from its `threads` argument
 constexpr std::size_t kCandidates = 150;
-constexpr std::size_t kReferenceCandidates = 12;  // the reference is ~50x slower: time a subset, report rates
+constexpr std::size_t kSubsetStride = 12;  // the reference times every 12th candidate (13 of 150) and reports rates
+int g_margin = 1;                          // ROI margin in metres, set per benchmark from its `roi_margin` argument
 
 // ---- workload ---------------------------------------------------------------------------------
 
@@ -50,10 +52,12 @@ struct Workload {
   std::vector<CandidateView> candidates;
 };
 
-const Workload& workload() {
-  static const Workload w = [] {
+Workload makeWorkload(int margin) {
+  {
     Workload out;
-    out.roi = kBuilding.inflated(1.0);  // SPEC §1 step 3: object box plus a 1 m margin
+    // SPEC §1 step 3: object box plus a margin (default 1 m: the candidates stand outside the ROI;
+    // 6 m: they stand inside it, as with a generous ROI or an indoor object).
+    out.roi = kBuilding.inflated(static_cast<double>(margin));
     out.roi.min.z() = -0.5;
     out.map.setRoi(out.roi);
     // Scans from the south side and the east end only: the north and west stay unexplored.
@@ -84,8 +88,20 @@ const Workload& workload() {
       out.candidates.push_back({Eigen::Vector3d(x, y, 0.7), 6.283185307179586 * u(rng)});
     }
     return out;
-  }();
-  return w;
+  }
+}
+
+const Workload& workload() {
+  static std::map<int, Workload> cache;
+  auto it = cache.find(g_margin);
+  if (it == cache.end()) it = cache.emplace(g_margin, makeWorkload(g_margin)).first;
+  return it->second;
+}
+
+std::vector<CandidateView> subset(const std::vector<CandidateView>& all) {
+  std::vector<CandidateView> out;
+  for (std::size_t i = 0; i < all.size(); i += kSubsetStride) out.push_back(all[i]);
+  return out;
 }
 
 ScoreOptions optionsFor(GainKind kind) {
@@ -129,12 +145,12 @@ Totals parallelOverCandidates(std::size_t n, Walk&& walk) {
   return t;
 }
 
-Totals runReference(GainKind kind, std::size_t n) {
+Totals runReference(GainKind kind, const std::vector<CandidateView>& cands) {
   const auto& w = workload();
   const kernels::RayPattern pattern;
   const auto params = paramsFor(kind);
-  return parallelOverCandidates(n, [&](std::size_t i) {
-    return kernels::referenceCandidateGain(w.map.tree(), pattern, w.candidates[i].origin, w.candidates[i].yaw, w.roi, params);
+  return parallelOverCandidates(cands.size(), [&](std::size_t i) {
+    return kernels::referenceCandidateGain(w.map.tree(), pattern, cands[i].origin, cands[i].yaw, w.roi, params);
   });
 }
 
@@ -204,24 +220,26 @@ class DenseGrid {
 };
 
 const DenseGrid& denseGrid() {
-  static const DenseGrid g(workload().map, workload().roi);
-  return g;
+  static std::map<int, DenseGrid> cache;
+  auto it = cache.find(g_margin);
+  if (it == cache.end()) it = cache.emplace(g_margin, DenseGrid(workload().map, workload().roi)).first;
+  return it->second;
 }
 
-Totals runDense(GainKind kind, std::size_t n) {
+Totals runDense(GainKind kind, const std::vector<CandidateView>& cands) {
   const auto& w = workload();
   const kernels::RayPattern pattern;
   const auto params = paramsFor(kind);
   const DenseGrid& g = denseGrid();
-  return parallelOverCandidates(n, [&](std::size_t i) { return g.candidate(pattern, w.candidates[i], w.roi, params); });
+  return parallelOverCandidates(cands.size(), [&](std::size_t i) { return g.candidate(pattern, cands[i], w.roi, params); });
 }
 
 // ---- checks -----------------------------------------------------------------------------------
 
 const std::vector<double>& referenceGains(GainKind kind) {
-  static std::vector<double> oa, rse;
-  auto& v = kind == GainKind::OcclusionAware ? oa : rse;
-  if (v.empty()) v = runReference(kind, kReferenceCandidates).gain;
+  static std::map<std::pair<int, int>, std::vector<double>> cache;
+  auto& v = cache[{g_margin, static_cast<int>(kind)}];
+  if (v.empty()) v = runReference(kind, subset(workload().candidates)).gain;
   return v;
 }
 
@@ -239,6 +257,7 @@ void checkAgainstReference(const char* what, GainKind kind, const std::vector<do
 
 GainKind kindOf(const benchmark::State& state) {
   g_threads = static_cast<int>(state.range(1));
+  g_margin = static_cast<int>(state.range(2));
   return state.range(0) == 0 ? GainKind::OcclusionAware : GainKind::RearSideEntropy;
 }
 
@@ -258,29 +277,30 @@ void setCounters(benchmark::State& state, std::size_t candidates, std::size_t vo
 void BM_Scoring_Reference(benchmark::State& state) {
   const GainKind kind = kindOf(state);
   (void)referenceGains(kind);  // the truth; the other kernels are checked against it
+  const auto cands = subset(workload().candidates);
   std::size_t voxels = 0;
   for (auto _ : state) {
-    const Totals t = runReference(kind, kReferenceCandidates);
+    const Totals t = runReference(kind, cands);
     voxels = t.voxels;
     benchmark::DoNotOptimize(t.gain.data());
   }
-  setCounters(state, kReferenceCandidates, voxels);
+  setCounters(state, cands.size(), voxels);
 }
-BENCHMARK(BM_Scoring_Reference)->ArgNames({"rse", "threads"})->ArgsProduct({{0, 1}, {1, 2}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_Scoring_Reference)->ArgNames({"rse", "threads", "roi_margin"})->ArgsProduct({{0, 1}, {1, 2}, {1, 6}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
 
 void BM_Scoring_DenseGrid(benchmark::State& state) {
   const GainKind kind = kindOf(state);
-  checkAgainstReference("dense grid", kind, runDense(kind, kReferenceCandidates).gain);
+  checkAgainstReference("dense grid", kind, runDense(kind, subset(workload().candidates)).gain);
   std::size_t voxels = 0;
   for (auto _ : state) {
-    const Totals t = runDense(kind, kCandidates);
+    const Totals t = runDense(kind, workload().candidates);
     voxels = t.voxels;
     benchmark::DoNotOptimize(t.gain.data());
   }
   setCounters(state, kCandidates, voxels);
   state.counters["grid_MB"] = static_cast<double>(denseGrid().bytes()) / 1e6;
 }
-BENCHMARK(BM_Scoring_DenseGrid)->ArgNames({"rse", "threads"})->ArgsProduct({{0, 1}, {1, 2}})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Scoring_DenseGrid)->ArgNames({"rse", "threads", "roi_margin"})->ArgsProduct({{0, 1}, {1, 2}, {1, 6}})->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_Scoring_Production(benchmark::State& state) {
   const GainKind kind = kindOf(state);
@@ -288,9 +308,8 @@ void BM_Scoring_Production(benchmark::State& state) {
   scorer.setMap(workload().map);
   const auto& w = workload();
   {
-    const std::vector<CandidateView> subset(w.candidates.begin(), w.candidates.begin() + kReferenceCandidates);
     std::vector<double> g;
-    for (const auto& s : scorer.score(subset)) g.push_back(s.gain);
+    for (const auto& s : scorer.score(subset(w.candidates))) g.push_back(s.gain);
     checkAgainstReference("production", kind, g);
   }
   std::size_t voxels = 0;
@@ -304,17 +323,18 @@ void BM_Scoring_Production(benchmark::State& state) {
   state.counters["leaves"] = static_cast<double>(scorer.sceneStats().leaves);
   state.counters["boxes"] = static_cast<double>(scorer.sceneStats().boxes);
 }
-BENCHMARK(BM_Scoring_Production)->ArgNames({"rse", "threads"})->ArgsProduct({{0, 1}, {1, 2}})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Scoring_Production)->ArgNames({"rse", "threads", "roi_margin"})->ArgsProduct({{0, 1}, {1, 2}, {1, 6}})->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_Scoring_SceneBuild(benchmark::State& state) {
   g_threads = static_cast<int>(state.range(0));
+  g_margin = static_cast<int>(state.range(1));
   Scorer scorer(optionsFor(GainKind::OcclusionAware));
   scorer.setMap(workload().map);
   for (auto _ : state) scorer.setMap(workload().map);
   state.counters["leaves"] = static_cast<double>(scorer.sceneStats().leaves);
   state.counters["boxes"] = static_cast<double>(scorer.sceneStats().boxes);
 }
-BENCHMARK(BM_Scoring_SceneBuild)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Scoring_SceneBuild)->ArgNames({"threads", "roi_margin"})->ArgsProduct({{1, 2}, {1, 6}})->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
