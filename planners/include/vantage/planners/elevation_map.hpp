@@ -52,7 +52,9 @@ struct ElevationMapOptions {
 ///
 /// **Store.** Every inserted point is kept, compressed, in a world-fixed store of columns on the cell
 /// lattice (column (i, j) covers [i·cell, (i+1)·cell) × [j·cell, (j+1)·cell)); each column keeps vertical
-/// bins of `bin_height` with the count, lowest and highest z of their points. The store is world-fixed
+/// bins of `bin_height` with the count, lowest and highest z of their points (returns in bins above the
+/// column's current ceiling are dropped: the floor only moves down, so they can never count). Returns
+/// farther than `max_distance` from the sweep's sensor are not stored. The store is world-fixed
 /// rather than a rolling window so that nothing is lost or resampled when the robot walks away and
 /// comes back, and a re-centre is only a re-read of the store (no re-projection of old sweeps).
 ///
