@@ -31,8 +31,8 @@ struct PlannerOptions {
   double yaw_weight = 0.0;
   /// RRT* iterations (its stopping rule; never wall time). 500, measured on the planner tests' course
   /// (kerb strip, stairwell, stanchion; 10 goals across the 12 m window): after simplification the paths
-  /// total 40.42 m at 500 iterations, 40.25 m at 1000 and 40.18 m at 2000 (0.6 % more for a quarter of
-  /// the time; RRT*'s cost per iteration grows with the tree).
+  /// total 40.42 m at 500 iterations, 40.25 m at 1000 and 40.18 m at 2000 (0.6 % longer in about a
+  /// seventh of the time, 41 vs 301 ms a path there; RRT*'s cost per iteration grows with the tree).
   unsigned path_iterations = 500;
   /// RRT*'s rewiring factor (OMPL's setRewireFactor; its default is 1.1). RRT* rewires among the
   /// k = factor · 2^(d+1) e (1 + 1/d) · log n nearest nodes with d = 3 for SE(2), ~60 log n, which makes
