@@ -8,10 +8,10 @@ vantage_set_warnings(vantage_cli)
 # Subcommands are added per area with target_sources(vantage_cli PRIVATE cmd_<name>.cpp) below.
 
 # --- mapping (map, coverage) ---
-target_sources(vantage_cli PRIVATE cmd_map.cpp)
+target_sources(vantage_cli PRIVATE cmd_map.cpp cmd_coverage.cpp)
 
 # --- world (scene, scan) ---
-target_sources(vantage_cli PRIVATE cmd_scene.cpp)
+target_sources(vantage_cli PRIVATE cmd_scene.cpp cmd_scan.cpp)
 
 # --- mission (simulate, experiments) ---
 target_sources(vantage_cli PRIVATE cmd_simulate.cpp)

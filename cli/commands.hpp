@@ -20,9 +20,11 @@ struct Command {
 Command addInfoCommand(CLI::App& root);
 // mapping
 Command addMapCommand(CLI::App& root);
+Command addCoverageCommand(CLI::App& root);
 
 // world
 Command addSceneCommand(CLI::App& root);
+Command addScanCommand(CLI::App& root);
 
 // mission
 Command addSimulateCommand(CLI::App& root);

@@ -30,9 +30,11 @@ int main(int argc, char** argv) {
 
   // world (scene, scan)
   commands.push_back(addSceneCommand(app));
+  commands.push_back(addScanCommand(app));
 
   // mapping (map, coverage)
   commands.push_back(addMapCommand(app));
+  commands.push_back(addCoverageCommand(app));
 
   // mission (simulate, experiments)
   commands.push_back(addSimulateCommand(app));

@@ -26,7 +26,8 @@ target_sources(vantage_tests PRIVATE
 target_sources(vantage_tests PRIVATE
   io/test_mesh_io.cpp
   engine/test_scene.cpp
-  engine/test_lidar.cpp)
+  engine/test_lidar.cpp
+  cli/test_scan_coverage.cpp)
 
 
 

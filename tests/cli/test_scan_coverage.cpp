@@ -1,0 +1,139 @@
+// `vantage scan` and `vantage coverage`: one simulated scan of the car scene end to end (sweep,
+// processed sweep, summary, .ot/.bt map) and its coverage; one-line errors with status 2.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "test_util.hpp"
+#include "vantage/engine/occupancy_map.hpp"
+#include "vantage/io/point_cloud_io.hpp"
+
+using vantage::test::runCli;
+
+namespace {
+
+void checkOneLineError(const std::string& args, const std::string& tag) {
+  const auto r = runCli(args, tag);
+  INFO(args << " -> status " << r.status << ": " << r.err);
+  CHECK(r.status == 2);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  CHECK_THAT(r.err, Catch::StartsWith("vantage: error: "));
+}
+
+}  // namespace
+
+TEST_CASE("vantage scan writes a car sweep, its processed sweep and map, and coverage scores it", "[integration]") {
+  const auto dir = vantage::test::scratchDir("cli-scan") / "out";  // created by the command
+  // 4 m from the car's right side (y = -0.9), facing it: one side of the car is seen.
+  const auto r = runCli("scan --scene car --pose 0,-4.9,1.5707963267948966 --seed 7 --threads 2 --out \"" +
+                            dir.string() + "\"",
+                        "scan-car");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  for (const char* f : {"sweep.ply", "processed.ply", "scan.json", "map.ot", "map.bt"})
+    REQUIRE(std::filesystem::is_regular_file(dir / f));
+
+  const auto j = nlohmann::json::parse(vantage::test::readFile(dir / "scan.json"));
+  CHECK(j["scene"] == "car");
+  CHECK(j["seed"] == 7);
+  CHECK(j["pose"]["y"].get<double>() == Approx(-4.9));
+  const std::int64_t rays = j["rays"], returns = j["returns"], voids = j["void_rays"], processed = j["processed_points"];
+  CHECK(rays == 1152000);
+  CHECK(returns + voids == rays);
+  CHECK(returns > 0);
+  CHECK(voids > 0);  // upward beams see nothing in the car scene
+  CHECK(processed > 0);
+  CHECK(processed < returns);
+  const auto origin = j["sensor_origin"];
+  CHECK(origin[0].get<double>() == Approx(0.0).margin(1e-12));
+  CHECK(origin[1].get<double>() == Approx(-4.9));
+  CHECK(origin[2].get<double>() == Approx(0.70));  // flat ground at z = 0
+  // Car box 4.5 × 1.8 × 1.5 m around the origin, inflated by the 1 m margin.
+  CHECK(j["roi"]["min"][0].get<double>() == Approx(-3.25).margin(0.05));
+  CHECK(j["roi"]["max"][1].get<double>() == Approx(1.9).margin(0.05));
+
+  // The files hold what the summary counts.
+  CHECK(vantage::io::readPointCloud((dir / "sweep.ply").string()).size() == static_cast<std::size_t>(returns));
+  const auto cloud = vantage::io::readPointCloud((dir / "processed.ply").string());
+  CHECK(cloud.size() == static_cast<std::size_t>(processed));
+
+  const auto map = vantage::OccupancyMap::load((dir / "map.ot").string());
+  CHECK(map.resolution() == Approx(0.05));
+  CHECK(map.occupiedLeafCount() == j["map"]["occupied_leaves"].get<std::size_t>());
+  // The car's facing side (y = -0.97 at this height). Straight ahead the roll scan keeps the beams'
+  // elevations, so the check uses a height a beam reaches at 4 m (+3°), at a voxel centre.
+  CHECK(map.probability({0.025, -0.975, 0.925}) > 0.5);
+  CHECK(map.probability({0.0, -1.5, -0.025}) > 0.5);  // the ground between robot and car
+  CHECK(map.probability({0.0, -1.5, 0.7}) < 0.5);     // free air in front of the car
+  CHECK_FALSE(map.isKnown({0.0, 0.0, 0.7}));         // inside the car: never reached
+  CHECK_FALSE(map.isKnown({0.0, -3.5, 0.7}));        // outside the ROI: never updated
+  const auto bt = vantage::OccupancyMap::load((dir / "map.bt").string());
+  CHECK(bt.leafCount() == map.leafCount());
+  CHECK(bt.occupiedLeafCount() == map.occupiedLeafCount());
+
+  const auto c = runCli("coverage --scene car --cloud \"" + (dir / "processed.ply").string() + "\"", "coverage-car");
+  INFO(c.err);
+  REQUIRE(c.status == 0);
+  const double cp = std::stod(c.out);
+  CHECK(cp > 0.05);
+  CHECK(cp < 0.7);
+  const auto cj = runCli("coverage --scene car --json --cloud \"" + (dir / "processed.ply").string() + "\"",
+                         "coverage-car-json");
+  REQUIRE(cj.status == 0);
+  const auto k = nlohmann::json::parse(cj.out);
+  CHECK(k["coverage"].get<double>() == cp);
+  CHECK(k["ground_truth"].get<std::size_t>() > 10000);
+  CHECK(k["coverage"].get<double>() ==
+        Approx(static_cast<double>(k["observed"].get<std::size_t>()) / k["ground_truth"].get<double>()));
+}
+
+TEST_CASE("vantage scan and coverage reject bad input in one line with status 2", "[integration]") {
+  const auto dir = vantage::test::scratchDir("cli-scan-bad");
+  vantage::test::writeFile(dir / "file", "not a directory\n");
+  vantage::test::writeFile(dir / "empty.ply", "");
+  vantage::test::writeFile(dir / "ok.txt", "0 -0.9 0.7\n");
+  const std::string out = " --out \"" + (dir / "out").string() + "\"";
+  for (const std::string& args : std::vector<std::string>{
+           "scan --scene nosuchscene --pose 0,-4,0" + out,
+           "scan --scene car --pose 1,2" + out,
+           "scan --scene car --pose a,b,c" + out,
+           "scan --scene car --pose nan,0,0" + out,
+           "scan --scene car --pose 0,0,inf" + out,
+           "scan --scene facade --pose 100,0,0" + out,  // off the facade's terrain (no plane): no ground
+           "scan --scene car --pose 0,-4,0 --out \"" + (dir / "file" / "sub").string() + "\"",
+           "scan --scene car --pose 0,-4,0",
+           "coverage --scene nosuchscene --cloud \"" + (dir / "ok.txt").string() + "\"",
+           "coverage --scene car --cloud \"" + (dir / "missing.ply").string() + "\"",
+           "coverage --scene car --cloud \"" + (dir / "empty.ply").string() + "\"",
+           "coverage --scene car",
+       })
+    checkOneLineError(args, "scan-bad");
+  CHECK_FALSE(std::filesystem::exists(dir / "out"));  // nothing written before the input was checked
+
+  const auto ok = runCli("coverage --scene car --cloud \"" + (dir / "ok.txt").string() + "\"", "coverage-one");
+  REQUIRE(ok.status == 0);
+  const double cp = std::stod(ok.out);
+  CHECK(cp > 0.0);     // one point on the car's side observes the samples around it
+  CHECK(cp < 0.001);
+}
+
+TEST_CASE("vantage scan writes the same files for 1 and 2 threads", "[determinism]") {
+  const auto dir = vantage::test::scratchDir("cli-scan-threads");
+  for (const char* t : {"1", "2"}) {
+    const auto r = runCli(std::string("scan --scene car --pose -4.5,1,-0.3 --seed 3 --threads ") + t + " --out \"" +
+                              (dir / t).string() + "\"",
+                          std::string("scan-threads-") + t);
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+  }
+  for (const char* f : {"sweep.ply", "processed.ply", "map.ot", "map.bt"}) {
+    INFO(f);
+    const std::string one = vantage::test::readFile(dir / "1" / f);
+    CHECK(one.size() > 1000);
+    CHECK(one == vantage::test::readFile(dir / "2" / f));
+  }
+}
