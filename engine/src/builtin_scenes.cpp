@@ -38,7 +38,15 @@ constexpr double kPi = 3.14159265358979323846;
 /// A saloon-sized car, 4.5 × 1.8 × 1.5 m, length along x, on flat ground.
 Scene carScene() {
   TriangleMesh car;
-  addBox(car, {-2.25, -0.9, 0.35}, {2.25, 0.9, 1.0});  // body
+  // Body: a box whose top is open under the cabin (that face would lie inside the solid, and coverage
+  // samples on it could never be observed).
+  const double x0 = -2.25, x1 = 2.25, y0 = -0.9, y1 = 0.9, z0 = 0.35, z1 = 1.0;
+  addQuad(car, {x0, y0, z0}, {x0, y1, z0}, {x1, y1, z0}, {x1, y0, z0});  // underside
+  addQuad(car, {x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1});
+  addQuad(car, {x1, y1, z0}, {x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1});
+  addQuad(car, {x0, y1, z0}, {x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1});
+  addQuad(car, {x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1});
+  detail::addSlabTop(car, Rect{x0, y0, x1, y1}, {Rect{-1.5, -0.85, 1.0, 0.85}}, z1);  // bonnet, boot, sills
   addLoft(car, {{-1.5, -0.85, 1.0}, {1.0, -0.85, 1.0}, {1.0, 0.85, 1.0}, {-1.5, 0.85, 1.0}},
           {{-1.2, -0.72, 1.5}, {0.45, -0.72, 1.5}, {0.45, 0.72, 1.5}, {-1.2, 0.72, 1.5}}, false,
           true);  // cabin
@@ -74,13 +82,17 @@ Scene houseScene() {
 /// a colonnade of pillars 2.5 m in front, kerbs along the forecourt and a 0.15 m step down in the
 /// ground 7 m in front of the building.
 Scene facadeScene() {
-  TriangleMesh b;
+  // The object of interest is the front facade, as at the paper's site: its wall with the window
+  // recesses, the front of the parapet and the colonnade. The rest of the building (back, ends, roof,
+  // parapet) is surroundings: the LiDAR sees it and the robot must walk round it, but coverage and the
+  // ROI are the facade's. Pillars have no bottom face (it stands on the ground and is not surface).
+  TriangleMesh front, b;
   const double x0 = -17.5, x1 = 17.5, depth = 10.0, height = 3.7, inset = 0.25;  // + 0.3 m parapet = 4 m
   // Windows: 12 a floor-height band on the front and back, recessed 0.25 m into the wall.
   std::vector<double> wx;
   for (int i = 0; i < 12; ++i) wx.push_back(x0 + 1.5 + i * (32.0 / 11.0));
   const double wz0 = 1.0, wz1 = 2.6, hw = 0.6;
-  auto facadeWithWindows = [&](double y, double dir) {
+  auto facadeWithWindows = [&](TriangleMesh& b, double y, double dir) {
     // dir = -1: the face looks towards -y (front); +1 towards +y (back).
     std::vector<double> xs{x0};
     for (double c : wx) {
@@ -114,18 +126,24 @@ Scene facadeScene() {
       }
     }
   };
-  facadeWithWindows(0.0, -1.0);
-  facadeWithWindows(depth, 1.0);
+  facadeWithWindows(front, 0.0, -1.0);
+  facadeWithWindows(b, depth, 1.0);
   addQuad(b, {x0, depth, 0.0}, {x0, 0.0, 0.0}, {x0, 0.0, height}, {x0, depth, height});  // west end
   addQuad(b, {x1, 0.0, 0.0}, {x1, depth, 0.0}, {x1, depth, height}, {x1, 0.0, height});  // east end
   addPolygon(b, detail::rectZ(x0, 0.0, x1, depth, height));                              // flat roof
   for (const auto& r : {Rect{x0, 0.0, x1, 0.3}, Rect{x0, depth - 0.3, x1, depth},
                         Rect{x0, 0.3, x0 + 0.3, depth - 0.3}, Rect{x1 - 0.3, 0.3, x1, depth - 0.3}})
     addBox(b, {r.x0, r.y0, height}, {r.x1, r.y1, height + 0.3});  // parapet
+  addQuad(front, {x0, 0.0, height}, {x1, 0.0, height}, {x1, 0.0, height + 0.3}, {x0, 0.0, height + 0.3});
   // Colonnade: square pillars 0.4 m, 4 m tall, every 5 m, 2.5 m in front of the wall.
   for (int i = 0; i < 7; ++i) {
     const double c = -15.0 + 5.0 * i;
-    addBox(b, {c - 0.2, -2.7, 0.0}, {c + 0.2, -2.3, height});
+    const double a = c - 0.2, e = c + 0.2, y0 = -2.7, y1 = -2.3;
+    addQuad(front, {a, y0, 0.0}, {e, y0, 0.0}, {e, y0, height}, {a, y0, height});
+    addQuad(front, {e, y0, 0.0}, {e, y1, 0.0}, {e, y1, height}, {e, y0, height});
+    addQuad(front, {e, y1, 0.0}, {a, y1, 0.0}, {a, y1, height}, {e, y1, height});
+    addQuad(front, {a, y1, 0.0}, {a, y0, 0.0}, {a, y0, height}, {a, y1, height});
+    addPolygon(front, detail::rectZ(a, y0, e, y1, height));
   }
 
   // Ground: z = 0 from the step at y = -7 to beyond the back, z = -0.15 in front of the step.
@@ -139,8 +157,8 @@ Scene facadeScene() {
   addBox(kerbs, {-21.2, -7.0, 0.0}, {-21.0, 14.0, 0.12});
   addBox(kerbs, {21.0, -7.0, 0.0}, {21.2, 14.0, 0.12});
   addBox(kerbs, {-21.2, 14.0, 0.0}, {21.2, 14.2, 0.12});
-  std::vector<ScenePart> parts{{"kerbs", std::move(kerbs), true}};
-  return Scene("facade", std::move(b), std::move(parts), std::nullopt, std::move(terrain), 1.0,
+  std::vector<ScenePart> parts{{"building", std::move(b), false}, {"kerbs", std::move(kerbs), true}};
+  return Scene("facade", std::move(front), std::move(parts), std::nullopt, std::move(terrain), 1.0,
                {0.0, -5.0, kPi / 2});
 }
 

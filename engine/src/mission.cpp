@@ -27,6 +27,24 @@ constexpr std::uint64_t kStreamCandidates = 0;
 constexpr std::uint64_t kStreamPath = 1;
 constexpr std::uint64_t kStreamRandomPlanner = 2;
 
+/// The valid pose nearest to `pose` within `radius` (cell-centre offsets on the map's grid, searched
+/// ring by ring in a fixed order, so the answer is deterministic), keeping the heading.
+std::optional<Pose2> nearestValidPose(const planners::TraversabilityMap& map, const Pose2& pose, double radius) {
+  const double cell = map.cell();
+  const int n = static_cast<int>(std::ceil(radius / cell));
+  std::optional<Pose2> best;
+  double best_d2 = radius * radius;
+  for (int j = -n; j <= n; ++j)
+    for (int i = -n; i <= n; ++i) {
+      const double dx = i * cell, dy = j * cell, d2 = dx * dx + dy * dy;
+      if (d2 > best_d2 || (best && d2 == best_d2)) continue;
+      if (!map.isPoseValid(pose.x + dx, pose.y + dy)) continue;
+      best = Pose2{pose.x + dx, pose.y + dy, pose.yaw};
+      best_d2 = d2;
+    }
+  return best;
+}
+
 }  // namespace
 
 PlannerKind parsePlannerKind(const std::string& name) {
@@ -66,6 +84,7 @@ struct Mission::Impl {
         elevation(o.elevation),
         selector(o.cost, o.termination) {
     if (!roi.valid()) throw InputError("mission ROI must be a finite box with min <= max");
+    if (!(o.stance_radius >= 0.0)) throw InputError("elevation.stance_radius must be >= 0");
     if (o.max_scans < 1) throw InputError("mission.max_scans must be at least 1");
     if (!(o.sensor_height > 0.0)) throw InputError("mission.sensor_height must be positive");
     if (o.planner == PlannerKind::kCircle && o.circle_scans < 1) throw InputError("mission.circle.scans must be >= 1");
@@ -173,14 +192,20 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   const auto t_plan = std::chrono::steady_clock::now();
   const double ground_z = sweep.origin.z() - options.sensor_height;
   elevation.insert(sweep.points);
-  elevation.addGroundDisc(pose.x, pose.y, ground_z, options.traversability.footprint_radius);
+  elevation.addGroundDisc(pose.x, pose.y, ground_z, options.stance_radius);
   elevation.recenter(pose.x, pose.y);
   planners::TraversabilityOptions trav_options = options.traversability;
   trav_options.threads = options.threads;
   traversability.emplace(elevation, trav_options);
 
-  // Candidates (step 6).
-  const auto candidates = planners::growCandidates(*traversability, pose, options.planning,
+  // Candidates (step 6). The robot stands where it stands, but its map may call that pose invalid
+  // once a closer look shows a nearby step inside the filter windows; it then plans from the nearest
+  // valid pose within `recovery_radius` (a short sidestep that starts the walked path).
+  Pose2 root = pose;
+  if (!traversability->isPoseValid(pose.x, pose.y)) {
+    if (const auto r = nearestValidPose(*traversability, pose, options.recovery_radius)) root = *r;
+  }
+  const auto candidates = planners::growCandidates(*traversability, root, options.planning,
                                                    planners::deriveSeed(options.seed, static_cast<std::uint64_t>(scans), kStreamCandidates));
   if (candidates.size() == 0) {
     step.outcome = MissionStep::Outcome::kNoCandidates;
@@ -200,7 +225,8 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   const auto scores = scorer.score(views);
   std::vector<double> gains(scores.size());
   for (std::size_t k = 0; k < scores.size(); ++k) gains[k] = scores[k].gain;
-  const auto decision = selector.decide(candidates.poses, gains, pose, visited, objectVoxels(ground_z));
+  const auto objv = objectVoxels(ground_z);
+  const auto decision = selector.decide(candidates.poses, gains, pose, visited, objv);
   std::size_t chosen = decision.best.value_or(0);
   bool converged = decision.terminate;
   if (options.planner != PlannerKind::kNbv) {
@@ -227,8 +253,12 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
 
   // Path (step 9): RRT* to the chosen candidate, never longer than its RRT branch.
   const auto branch = candidates.branch(chosen);
-  const auto path = planners::planPath(*traversability, pose, candidates.poses[chosen], options.planning,
-                                       planners::deriveSeed(options.seed, static_cast<std::uint64_t>(scans), kStreamPath), &branch);
+  auto path = planners::planPath(*traversability, root, candidates.poses[chosen], options.planning,
+                                 planners::deriveSeed(options.seed, static_cast<std::uint64_t>(scans), kStreamPath), &branch);
+  if (path.status == planners::PlannedPath::Status::kFound && (root.x != pose.x || root.y != pose.y)) {
+    path.states.insert(path.states.begin(), pose);
+    path.length += std::hypot(root.x - pose.x, root.y - pose.y);
+  }
   rec.t_planning_s = secondsSince(t_plan);
   if (path.status != planners::PlannedPath::Status::kFound) {
     step.outcome = MissionStep::Outcome::kNoPath;

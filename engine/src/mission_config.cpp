@@ -90,6 +90,7 @@ Table makeTable(MissionConfig& c) {
 
   t.real("elevation.length", m.elevation.length, "side of the robot-centred elevation map, m (SPEC §1 step 4: 12)");
   t.real("elevation.cell", m.elevation.cell, "elevation cell, m (SPEC §1 step 4: 0.05–0.10)");
+  t.real("elevation.stance_radius", m.stance_radius, "known ground around each scan pose, m (unseen by the LiDAR)");
   t.real("elevation.clearance", m.elevation.clearance, "overhangs higher than this above the floor are ignored, m");
 
   auto& tr = m.traversability;
@@ -104,6 +105,7 @@ Table makeTable(MissionConfig& c) {
   t.integer("rrt.candidates", p.candidates, "RRT nodes = scan candidates (SPEC §1 step 6: 150)", 1);
   t.integer("rrt.max_iterations", p.candidate_max_iterations, "RRT iteration cap", 1);
   t.real("rrt.range", p.range, "longest tree edge, m; 0 = OMPL's default");
+  t.real("rrt.recovery_radius", m.recovery_radius, "plan from the nearest valid pose this close when the standing pose is invalid, m");
   t.integer("rrt.path_iterations", p.path_iterations, "RRT* iterations (SPEC §5: never wall time)", 1);
 
   t.real("cost.position.visited_threshold", m.cost.visited_threshold, "d_thres to visited poses, m (SPEC §3: 2.0)");

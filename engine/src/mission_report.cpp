@@ -191,7 +191,6 @@ std::string missionMetricsJson(const MissionResult& r) {
   j["gain"] = r.gain;
   j["planner"] = r.planner;
   j["seed"] = r.seed;
-  j["threads"] = r.threads;
   j["coverage"] = r.coverage;
   j["distance_m"] = r.distance_m;
   j["scans"] = r.scans.size();

@@ -88,7 +88,19 @@ void OccupancyMap::save(const std::string& path) const {
   const std::string ext = extensionOf(path);
   bool ok = false;
   if (ext == ".bt") {
-    ok = tree_->writeBinaryConst(path);
+    // OcTree::writeBinaryConst writes this header and then the data, but also prints " done." on
+    // stderr; writing the same bytes here keeps a library's output clean.
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    if (out) {
+      out << "# Octomap OcTree binary file\n# (feel free to add / change comments, but leave the first line as it "
+             "is!)\n#\n";
+      out << "id " << tree_->getTreeType() << std::endl;
+      out << "size " << tree_->size() << std::endl;
+      out << "res " << tree_->getResolution() << std::endl;
+      out << "data" << std::endl;
+      tree_->writeBinaryData(out);
+      ok = out.good();
+    }
   } else if (ext == ".ot") {
     ok = tree_->write(path);
   } else {

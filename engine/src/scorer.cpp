@@ -34,6 +34,9 @@
 #include <octomap/OcTree.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+#include <cstdio>
+#include <cstdlib>
 #include <tbb/partitioner.h>
 
 #include <algorithm>
@@ -220,13 +223,18 @@ void mergeAlong(int a, std::vector<Box>& boxes, std::vector<double>& prob) {
     std::uint32_t index;
   };
   std::vector<Key> keys(boxes.size());
-  for (std::uint32_t i = 0; i < keys.size(); ++i) {
-    const Box& x = boxes[i];
-    std::uint64_t bits;
-    std::memcpy(&bits, &prob[i], sizeof bits);
-    keys[i] = {bits, x.lo[b], x.hi[b], x.lo[c], x.hi[c], x.lo[a], i};
-  }
-  std::sort(keys.begin(), keys.end(), [](const Key& x, const Key& y) {
+  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(keys.size()), 1u << 14),
+                    [&](const tbb::blocked_range<std::uint32_t>& r) {
+                      for (std::uint32_t i = r.begin(); i < r.end(); ++i) {
+                        const Box& x = boxes[i];
+                        std::uint64_t bits;
+                        std::memcpy(&bits, &prob[i], sizeof bits);
+                        keys[i] = {bits, x.lo[b], x.hi[b], x.lo[c], x.hi[c], x.lo[a], i};
+                      }
+                    });
+  // No two boxes of a partition share a key (same lower face on a and same extents on b and c would
+  // be the same box), so the order is total and the parallel sort's result is unique.
+  tbb::parallel_sort(keys.begin(), keys.end(), [](const Key& x, const Key& y) {
     return std::tie(x.p, x.lb, x.hb, x.lc, x.hc, x.la) < std::tie(y.p, y.lb, y.hb, y.lc, y.hc, y.la);
   });
   std::vector<Box> out;
@@ -345,7 +353,10 @@ void Scorer::Impl::build(const OccupancyMap& map) {
     visit(tree.getRoot(), {-half_range, -half_range, -half_range}, 2 * half_range);
     // One round of x, y, z merging: 525k -> 119k boxes on the benchmark map, 3x faster scoring;
     // a second round only merges another 0.02% (measured).
-    for (int a = 0; a < 3; ++a) mergeAlong(a, boxes, prob);
+    ThreadArena merge_arena(options.threads);
+    merge_arena.execute([&] {
+      for (int a = 0; a < 3; ++a) mergeAlong(a, boxes, prob);
+    });
     ent.resize(prob.size());
     log_q.resize(prob.size());
     for (std::size_t i = 0; i < prob.size(); ++i) {

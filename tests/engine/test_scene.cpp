@@ -110,7 +110,7 @@ TEST_CASE("built-in scenes have the paper's sizes and a free, flat start", "[int
   };
   for (const Want& w :
        {Want{"car", {4.5, 1.8, 1.5}, 1e-6}, Want{"house", {10.6, 9.1, 5.7}, 1e-5},
-        Want{"facade", {35.0, 12.7, 4.0}, 1e-5}, Want{"helicopter", {8.0, 3.0, 3.0}, 1e-5},
+        Want{"facade", {35.0, 2.95, 4.0}, 1e-5}, Want{"helicopter", {8.0, 3.0, 3.0}, 1e-5},
         Want{"suv", {5.020, 2.604, 2.157}, 2e-3}, Want{"house1", {16.49, 12.931, 7.687}, 2e-3},
         Want{"water_tower", {6.239, 6.239, 23.33}, 2e-3}}) {
     INFO(w.name);

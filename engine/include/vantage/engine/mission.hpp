@@ -43,6 +43,15 @@ struct MissionOptions {
   double object_min_height = 0.30;    ///< `cost.position.object_min_height`, m: occupied voxels this far above the
                                       ///< robot's ground count as the object for d_object (the ground inside the
                                       ///< ROI is occupied too and must not repel every candidate)
+  /// `elevation.stance_radius`, m: ground the robot knows it stands on, added to the elevation map at each
+  /// scan pose at the feet's height. The LiDAR cannot see it: along the roll axis the nearest ground return
+  /// is ~2.6 m ahead (0.70 m / tan 15°), sideways ~0.5 m. 0.8 m = the 0.45 m footprint plus the
+  /// traversability filters' windows (planners::ElevationMap::addGroundDisc), so the standing pose is
+  /// valid and joined to the seen ground.
+  double stance_radius = 0.8;
+  /// `rrt.recovery_radius`, m: when the map calls the standing pose invalid, plan from the nearest valid
+  /// pose this close (a sidestep), instead of ending the mission.
+  double recovery_radius = 1.0;
   double map_resolution = 0.05;       ///< `map.resolution`, m (SPEC §1 step 3)
   SweepProcessingOptions processing;  ///< `processing.*` (SPEC §1 step 2)
   InsertOptions insert;               ///< `map.*` (SPEC §1 step 3)

@@ -1,0 +1,250 @@
+// The mission loop end to end (SPEC §1, §4, §5): a short simulated mission on the car scene raises
+// coverage and ends by itself; the same seed gives the same scans, paths and map for any thread
+// count and for missions run one after the other in one process; configuration files; bad input.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "test_util.hpp"
+#include "vantage/engine/mission.hpp"
+#include "vantage/engine/mission_config.hpp"
+#include "vantage/engine/simulation.hpp"
+#include "vantage/kernels/error.hpp"
+
+using vantage::MissionConfig;
+using vantage::MissionResult;
+using vantage::Pose2;
+using vantage::ScanRecord;
+
+namespace {
+
+/// A cheaper mission than the defaults (3° rays, 40 candidates, a coarser LiDAR roll) so a test runs
+/// in seconds; the loop, costs and decision rules are the same.
+MissionConfig smallConfig(int max_scans, int threads) {
+  MissionConfig c;
+  c.mission.max_scans = max_scans;
+  c.mission.threads = threads;
+  c.mission.seed = 11;
+  c.mission.ig.rays.angular_step_deg = 3.0;
+  c.mission.planning.candidates = 40;
+  c.mission.planning.path_iterations = 200;
+  c.lidar.revolutions = 10;
+  c.lidar.firings_per_revolution = 900;
+  return c;
+}
+
+MissionResult runCar(const MissionConfig& c, std::string* map_bytes = nullptr) {
+  const vantage::Scene car = vantage::builtinScene("car");
+  vantage::SimulatedMission sim(car, c.mission, c.lidar);
+  MissionResult r = sim.run();
+  if (map_bytes) {
+    const auto dir = vantage::test::scratchDir("mission-map-" + std::to_string(c.mission.threads));
+    sim.mission().map().save((dir / "map.ot").string());
+    *map_bytes = vantage::test::readFile(dir / "map.ot");
+  }
+  return r;
+}
+
+/// Everything of a scan record but the measured times.
+std::string describe(const ScanRecord& s) {
+  std::ostringstream o;
+  o.precision(17);
+  o << s.index << ' ' << s.pose.x << ' ' << s.pose.y << ' ' << s.pose.yaw << ' ' << s.coverage << ' ' << s.returns
+    << ' ' << s.processed << ' ' << s.decided << ' ' << s.candidates << ' ' << s.u_best << ' ' << s.gain << ' '
+    << s.position_cost << ' ' << s.traversal_cost << ' ' << s.next.x << ' ' << s.next.y << ' ' << s.next.yaw << ' '
+    << s.path_length;
+  return o.str();
+}
+
+std::vector<std::string> describe(const MissionResult& r) {
+  std::vector<std::string> out;
+  for (const auto& s : r.scans) out.push_back(describe(s));
+  std::ostringstream p;
+  p.precision(17);
+  for (const auto& q : r.path) p << q.x << ' ' << q.y << ' ' << q.yaw << ';';
+  out.push_back(p.str());
+  out.push_back(r.terminated_by);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a short mission on the car raises coverage, walks valid paths and ends by itself", "[integration]") {
+  const MissionResult r = runCar(smallConfig(4, 0));
+  REQUIRE(r.scans.size() == 4);
+  CHECK(r.terminated_by == "scan_budget");
+  // Every scan adds to the accumulated cloud, so c_p never falls and the second view adds a side.
+  for (std::size_t k = 1; k < r.scans.size(); ++k) CHECK(r.scans[k].coverage >= r.scans[k - 1].coverage);
+  CHECK(r.scans[0].coverage > 0.02);
+  CHECK(r.scans.back().coverage > r.scans[0].coverage + 0.05);
+  CHECK(r.coverage == r.scans.back().coverage);
+  // Decisions: each chose a candidate with a finite utility and a path of positive length to it.
+  double walked = 0.0;
+  for (std::size_t k = 0; k + 1 < r.scans.size(); ++k) {
+    const auto& s = r.scans[k];
+    INFO("scan " << s.index);
+    CHECK(s.decided);
+    CHECK(s.candidates == 40);
+    CHECK(std::isfinite(s.u_best));
+    CHECK(s.u_best > 0.0);
+    CHECK(s.u_best == Approx(s.gain * (1 - s.position_cost) * (1 - s.traversal_cost)));
+    CHECK(s.path_length > 0.0);
+    CHECK(r.scans[k + 1].pose.x == s.next.x);  // the robot scans where it decided to go
+    CHECK(r.scans[k + 1].pose.y == s.next.y);
+    walked += s.path_length;
+  }
+  CHECK_FALSE(r.scans.back().decided);
+  CHECK(r.distance_m == Approx(walked));
+  // The walked path never enters the car's footprint (inflated by the robot's radius, 0.45 m).
+  for (const auto& q : r.path) CHECK_FALSE((std::abs(q.x) < 2.25 + 0.45 && std::abs(q.y) < 0.9 + 0.45));
+  CHECK(r.t_all_s >= r.distance_m / 0.5 + 4 * 20.0);
+  CHECK(r.rays_per_candidate == 36 * 120);  // 3°: 36 whole steps in 110° × 120 azimuths
+}
+
+TEST_CASE("a mission is identical for 1 and 2 threads and for two missions in one process", "[determinism]") {
+  std::string map1, map2, map1_again;
+  const MissionResult a = runCar(smallConfig(3, 1), &map1);
+  const MissionResult b = runCar(smallConfig(3, 2), &map2);
+  const MissionResult c = runCar(smallConfig(3, 1), &map1_again);  // a second mission in this process
+  CHECK(describe(a) == describe(b));
+  CHECK(describe(a) == describe(c));
+  CHECK(map1.size() > 10000);
+  CHECK(map1 == map2);
+  CHECK(map1 == map1_again);
+  // A different seed is a different mission (the candidates are drawn from it).
+  MissionConfig other = smallConfig(3, 2);
+  other.mission.seed = 12;
+  CHECK(describe(runCar(other)) != describe(a));
+}
+
+TEST_CASE("mission configuration: the printed defaults read back, keys override, unknown keys fail", "[unit]") {
+  const MissionConfig defaults;
+  const std::string text = vantage::describeMissionConfig(defaults);
+  CHECK_THAT(text, Catch::Contains("ig:") && Catch::Contains("angular_step_deg: 1") &&
+                       Catch::Contains("termination:") && Catch::Contains("lidar:"));
+  MissionConfig round;
+  round.mission.max_scans = 7;  // overwritten by the file
+  vantage::applyMissionConfig(vantage::io::ConfigTree::fromString(text, "defaults.yaml"), round);
+  CHECK(vantage::describeMissionConfig(round) == text);
+
+  MissionConfig c;
+  vantage::applyMissionConfig(
+      vantage::io::ConfigTree::fromString("ig:\n  gain: rse\n  max_range: 12.5\nmission:\n  max_scans: 9\n", "o.yaml"), c);
+  CHECK(c.mission.ig.gain == vantage::kernels::GainKind::RearSideEntropy);
+  CHECK(c.mission.ig.rays.max_range == 12.5);
+  CHECK(c.mission.max_scans == 9);
+  CHECK(c.mission.planning.candidates == 150);  // untouched keys keep the defaults
+
+  auto message = [](const std::string& yaml) {
+    MissionConfig m;
+    try {
+      vantage::applyMissionConfig(vantage::io::ConfigTree::fromString(yaml, "bad.yaml"), m);
+    } catch (const vantage::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  CHECK_THAT(message("ig:\n  gian: oa\n"), Catch::Contains("bad.yaml") && Catch::Contains("ig.gian"));
+  CHECK_THAT(message("ig:\n  gain: xyz\n"), Catch::Contains("ig.gain"));
+  CHECK_THAT(message("mission:\n  max_scans: 0\n"), Catch::Contains("mission.max_scans"));
+  CHECK_THAT(message("ig:\n  max_range: far\n"), Catch::Contains("ig.max_range"));
+}
+
+TEST_CASE("Mission rejects bad options and input", "[unit]") {
+  const vantage::Aabb roi{{-1, -1, -1}, {1, 1, 1}};
+  vantage::MissionOptions o;
+  o.max_scans = 0;
+  CHECK_THROWS_AS(vantage::Mission(o, roi), vantage::InputError);
+  CHECK_THROWS_AS(vantage::Mission(vantage::MissionOptions{}, vantage::Aabb{{1, 1, 1}, {-1, -1, -1}}),
+                  vantage::InputError);
+  vantage::Mission m(vantage::MissionOptions{}, roi);
+  vantage::Sweep sweep;
+  sweep.origin = {0, 0, 0.7};
+  CHECK_THROWS_AS((void)m.addScan(sweep, Pose2{std::nan(""), 0, 0}), vantage::InputError);
+  CHECK_THROWS_AS(vantage::parsePlannerKind("greedy"), vantage::InputError);
+}
+
+TEST_CASE("vantage simulate writes the report, the same files for 1 and 2 threads, and runs on a fixture scene",
+          "[integration]") {
+  const auto dir = vantage::test::scratchDir("cli-simulate");
+  vantage::test::writeFile(dir / "small.yaml",
+                           "mission:\n  max_scans: 2\nig:\n  angular_step_deg: 3\nrrt:\n  candidates: 30\n"
+                           "  path_iterations: 200\nlidar:\n  revolutions: 10\n  firings_per_revolution: 900\n");
+  const std::string config = " --config \"" + (dir / "small.yaml").string() + "\"";
+  for (const char* t : {"1", "2"}) {
+    const auto r = vantage::test::runCli("simulate --scene car --seed 5 --threads " + std::string(t) + config +
+                                             " --out \"" + (dir / t).string() + "\"",
+                                         std::string("simulate-") + t);
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK_THAT(r.out, Catch::Contains("scan  1  coverage") && Catch::Contains("done: coverage"));
+  }
+  for (const char* f : {"metrics.json", "scans.csv", "map.ot", "map.bt", "cloud.ply", "path.csv", "path.ply",
+                        "coverage.svg", "topdown.svg", "report.html", "config.yaml"})
+    CHECK(std::filesystem::is_regular_file(dir / "1" / f));
+
+  // metrics.json: the same apart from measured times (keys ending in _s).
+  auto metrics = [&](const char* t) {
+    auto j = nlohmann::json::parse(vantage::test::readFile(dir / t / "metrics.json"));
+    for (auto it = j.begin(); it != j.end();)
+      it = it.key().size() > 2 && it.key().substr(it.key().size() - 2) == "_s" ? j.erase(it) : std::next(it);
+    return j;
+  };
+  const auto m1 = metrics("1");
+  for (const char* key : {"scene", "gain", "seed", "coverage", "distance_m", "scans", "rays_per_candidate",
+                          "candidates", "terminated_by"})
+    CHECK(m1.contains(key));
+  CHECK(m1["scene"] == "car");
+  CHECK(m1["scans"] == 2);
+  CHECK(m1["terminated_by"] == "scan_budget");
+  CHECK(m1 == metrics("2"));
+  // scans.csv without its t_* columns (the last two).
+  auto untimed = [&](const char* t) {
+    std::istringstream in(vantage::test::readFile(dir / t / "scans.csv"));
+    std::string out;
+    for (std::string line; std::getline(in, line);) {
+      for (int k = 0; k < 2; ++k) line = line.substr(0, line.rfind(','));
+      out += line + '\n';
+    }
+    return out;
+  };
+  CHECK_THAT(vantage::test::readFile(dir / "1" / "scans.csv"), Catch::Contains("path_length,t_nbv,t_planning\n"));
+  CHECK(untimed("1") == untimed("2"));
+  for (const char* f : {"map.ot", "map.bt", "path.csv", "path.ply", "cloud.ply"}) {
+    INFO(f);
+    CHECK(vantage::test::readFile(dir / "1" / f) == vantage::test::readFile(dir / "2" / f));
+  }
+
+  // A scene file made from a mesh fixture (the Gazebo SUV, as `vantage scene export` writes it).
+  const auto exported = vantage::test::runCli("scene export suv --out \"" + (dir / "suv" / "suv.yaml").string() + "\"",
+                                              "simulate-export");
+  REQUIRE(exported.status == 0);
+  const auto suv = vantage::test::runCli("simulate --scene \"" + (dir / "suv" / "suv.yaml").string() + "\"" + config +
+                                             " --quiet --out \"" + (dir / "suv-out").string() + "\"",
+                                         "simulate-suv");
+  INFO(suv.err);
+  REQUIRE(suv.status == 0);
+  const auto ms = nlohmann::json::parse(vantage::test::readFile(dir / "suv-out" / "metrics.json"));
+  CHECK(ms["scene"] == "suv");
+  CHECK(ms["coverage"].get<double>() > 0.05);
+
+  // Bad input: one line, status 2, nothing run.
+  for (const std::string& args : std::vector<std::string>{
+           "simulate --scene atlantis", "simulate --gain xyz", "simulate --planner greedy",
+           "simulate --config \"" + (dir / "missing.yaml").string() + "\"", "simulate --threads -3 --seed"}) {
+    const auto r = vantage::test::runCli(args, "simulate-bad");
+    INFO(args << ": " << r.err);
+    CHECK(r.status == 2);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  }
+  const auto printed = vantage::test::runCli("simulate --print-config --gain rse", "simulate-print");
+  REQUIRE(printed.status == 0);
+  CHECK_THAT(printed.out, Catch::Contains("gain: rse"));
+}
