@@ -133,6 +133,7 @@ Command addExperimentsCommand(CLI::App& root) {
     std::string config;
     long long seed = 1;
     int threads = 0;
+    int max_scans = 0;
     bool baselines = true;
   };
   auto a = std::make_shared<Args>();
@@ -140,6 +141,7 @@ Command addExperimentsCommand(CLI::App& root) {
   table1->add_option("--config", a->config, "YAML file overriding configuration keys");
   table1->add_option("--seed", a->seed, "Mission seed (default 1)");
   table1->add_option("--threads", a->threads, "Worker threads (default: all)");
+  table1->add_option("--max-scans", a->max_scans, "Scan budget of every run (default: the paper's n_s + 2 per row)");
   table1->add_flag("!--no-baselines", a->baselines, "Skip the random and circle baselines");
   return {app, [a] {
             struct Paper {
@@ -187,6 +189,8 @@ Command addExperimentsCommand(CLI::App& root) {
               c.mission.seed = static_cast<std::uint64_t>(a->seed);
               c.mission.threads = a->threads;
               c.mission.ig.gain = kernels::parseGainKind(p.gain);
+              // The paper's acceptance: at most its n_s plus two scans (the utility threshold may stop earlier).
+              c.mission.max_scans = a->max_scans > 0 ? a->max_scans : p.ns + 2;
               const MissionResult r =
                   runOne(*scene, c, (fs::path(a->out) / (std::string(p.scene) + "-" + p.gain + "-nbv")).string(), false);
               row(r, &p);

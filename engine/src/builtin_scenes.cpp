@@ -58,16 +58,25 @@ Scene carScene() {
 /// A detached house, walls 10 × 8 × 3 m, gabled roof (ridge along x at 5.2 m, 0.3 m eaves),
 /// window sills, a door canopy and a chimney.
 Scene houseScene() {
+  // Only faces a viewer outside the house could see are modelled: the walls, gables, roof and the soffit
+  // under the eaves — no floor on the ground, no ceiling or soffit inside the walls, whose coverage
+  // samples could never be observed.
   TriangleMesh h;
-  addBox(h, {-5.0, -4.0, 0.0}, {5.0, 4.0, 3.0});
   const double e = 0.3, ridge = 5.2, eave_z = 2.9;
+  addQuad(h, {-5.0, -4.0, 0.0}, {5.0, -4.0, 0.0}, {5.0, -4.0, 3.0}, {-5.0, -4.0, 3.0});
+  addQuad(h, {5.0, 4.0, 0.0}, {-5.0, 4.0, 0.0}, {-5.0, 4.0, 3.0}, {5.0, 4.0, 3.0});
+  addQuad(h, {-5.0, 4.0, 0.0}, {-5.0, -4.0, 0.0}, {-5.0, -4.0, 3.0}, {-5.0, 4.0, 3.0});
+  addQuad(h, {5.0, -4.0, 0.0}, {5.0, 4.0, 0.0}, {5.0, 4.0, 3.0}, {5.0, -4.0, 3.0});
   // Roof: two sloped slabs and two gable triangles.
   addQuad(h, {-5 - e, -4 - e, eave_z}, {5 + e, -4 - e, eave_z}, {5 + e, 0.0, ridge}, {-5 - e, 0.0, ridge});
   addQuad(h, {5 + e, 4 + e, eave_z}, {-5 - e, 4 + e, eave_z}, {-5 - e, 0.0, ridge}, {5 + e, 0.0, ridge});
   addPolygon(h, {{-5.0, 4.0, 3.0}, {-5.0, -4.0, 3.0}, {-5.0, 0.0, ridge - 0.05}});
   addPolygon(h, {{5.0, -4.0, 3.0}, {5.0, 4.0, 3.0}, {5.0, 0.0, ridge - 0.05}});
-  addQuad(h, {-5 - e, 4 + e, eave_z}, {5 + e, 4 + e, eave_z}, {5 + e, -4 - e, eave_z},
-          {-5 - e, -4 - e, eave_z});  // soffit
+  // Soffit: the ring under the eaves, outside the walls.
+  addQuad(h, {-5 - e, -4 - e, eave_z}, {-5 - e, -4.0, eave_z}, {5 + e, -4.0, eave_z}, {5 + e, -4 - e, eave_z});
+  addQuad(h, {-5 - e, 4.0, eave_z}, {-5 - e, 4 + e, eave_z}, {5 + e, 4 + e, eave_z}, {5 + e, 4.0, eave_z});
+  addQuad(h, {-5 - e, -4.0, eave_z}, {-5 - e, 4.0, eave_z}, {-5.0, 4.0, eave_z}, {-5.0, -4.0, eave_z});
+  addQuad(h, {5.0, -4.0, eave_z}, {5.0, 4.0, eave_z}, {5 + e, 4.0, eave_z}, {5 + e, -4.0, eave_z});
   for (double x : {-3.5, -1.0, 2.5})
     for (double z : {0.9, 2.1}) {
       addBox(h, {x - 0.6, -4.12, z - 0.05}, {x + 0.6, -4.0, z + 0.03});  // sills, front
@@ -175,7 +184,7 @@ Scene helicopterScene() {
            {3.6, -1.2, deck_z + 0.5},
            {3.6, 1.2, deck_z + 0.5},
            {-1.0, 1.2, deck_z + 0.5}},
-          false, true);
+          false, false);  // no top cap: it would lie on the cabin's floor, inside the fuselage
   // Cabin: an octagonal section 2.4 m wide, 2.0 m tall, from x = -1.2 to 3.2, and a tapering nose to 4.0.
   const double cz = deck_z + 1.5;
   const auto cabin_rear = detail::ringX(-1.2, 0.0, cz, 1.2, 1.0, 8, kPi / 8);

@@ -182,7 +182,7 @@ TEST_CASE("vantage scene info and export", "[integration]") {
   CHECK(r.status == 0);
   CHECK_THAT(r.out, Catch::Contains("\"name\": \"helicopter\""));
   CHECK_THAT(r.out, Catch::Contains("\"roi\""));
-  CHECK_THAT(r.out, Catch::Contains("\"object\": 100"));
+  CHECK_THAT(r.out, Catch::Contains("\"object\": 98"));  // the skirt has no top cap
   const auto dir = vantage::test::scratchDir("scene_cli");
   r = vantage::test::runCli("scene export suv --out " + (dir / "suv.yaml").string(), "scene-export");
   CHECK(r.status == 0);

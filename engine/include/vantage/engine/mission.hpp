@@ -61,7 +61,10 @@ struct MissionOptions {
   planners::PlannerOptions planning;                ///< `rrt.*` (SPEC §1 steps 6, 9)
   planners::CostOptions cost;                       ///< `cost.*` (SPEC §3)
   /// `termination.*` (Eq. 10). Relative form by default so one value serves objects of every size:
-  /// stop when U_best falls below 5 % of the first decision's (chosen on the built-in scenes, see docs/RESULTS.md).
+  /// stop when U_best falls below 5 % of the first decision's. With Rear Side Entropy U_best falls that
+  /// far once the object's sides are seen; a higher fraction stopped the helicopter at 7 scans and 75 %
+  /// coverage (docs/RESULTS.md). Occlusion Aware keeps a floor from the entropy of observed free space in
+  /// the ROI, so OA missions usually end on the scan budget.
   planners::TerminationRule termination{0.0, 0.05};
   double walk_speed = 0.5;            ///< `time.walk_speed`, m/s (SPEC §4)
   double scan_duration = 20.0;        ///< `time.scan_duration`, s per scan action (SPEC §4)
