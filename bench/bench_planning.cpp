@@ -1,9 +1,9 @@
 // One planning step (SPEC §4 "the whole planning step" minus scoring): elevation update from a sweep,
 // traversability, RRT with 150 candidates, RRT* to one of them. The sweep is a VLP-16 roll scan
 // (SPEC §1 step 1: 16 beams, 0.2° azimuth, 40 revolutions over a +40°…−40° roll, ±3 cm range noise)
-// of a synthetic facade site: ground, a 0.15 m kerb and a 35 × 10 × 4 m building block (the paper's
-// facade test site size). Baselines in the same run: one pass over the cloud (the floor under any
-// elevation update) and the cell-by-cell footprint test the fast one replaces.
+// of the built-in facade scene (a 35 × 10 × 4 m building, colonnade, step and kerbs), from its start
+// pose. Baselines in the same run: one pass over the cloud (the floor under any elevation update)
+// and the cell-by-cell footprint test the fast one replaces.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
@@ -16,6 +16,8 @@
 #include <random>
 #include <vector>
 
+#include "vantage/engine/lidar.hpp"
+#include "vantage/engine/scene.hpp"
 #include "vantage/planners/elevation_map.hpp"
 #include "vantage/planners/terrain_planner.hpp"
 #include "vantage/planners/traversability.hpp"
@@ -26,82 +28,31 @@ using vantage::Pose2;
 using vantage::PointCloud;
 using namespace vantage::planners;
 
-constexpr double kPi = 3.14159265358979323846;
 
 // ---- scene -----------------------------------------------------------------------------------
-// The one place that knows the scene: when the simulated facade world is available, build the sweep
-// from it here (same origin convention: sensor 0.70 m above the robot's ground) and keep the rest.
-struct Box {
-  Eigen::Vector3d lo, hi;
-};
-struct Scene {
-  std::vector<Box> boxes;  // solids on the ground plane z = 0
+// The built-in facade world (engine/builtin_scenes.cpp): the front facade with its colonnade, the rest
+// of the building, a 0.15 m step down 7 m in front and kerbs; one simulated VLP-16 roll sweep from the
+// scene's start pose (0, -5), facing the facade.
+struct Site {
+  vantage::Sweep sweep;
   Pose2 robot;
 };
 
-Scene syntheticFacadeSite() {
-  Scene s;
-  s.boxes.push_back({{-17.5, 4.0, 0.0}, {17.5, 14.0, 4.0}});    // building block 35 × 10 × 4 m
-  s.boxes.push_back({{-40.0, 2.5, 0.0}, {40.0, 4.0, 0.15}});    // pavement: its edge at y = 2.5 is a 0.15 m kerb
-  s.robot = {0.0, 0.0, 0.0};                                    // on the road, facing along the facade
+const Site& site() {
+  static const Site s = [] {
+    Site out;
+    const vantage::Scene facade = vantage::builtinScene("facade");
+    out.robot = facade.startPose();
+    const vantage::LidarSimulator lidar(facade, vantage::LidarOptions{}, 0);
+    out.sweep = lidar.simulate(out.robot, 2020);
+    return out;
+  }();
   return s;
 }
-
-double rayBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Box& b) {
-  double t0 = 0.0, t1 = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < 3; ++k) {
-    if (std::abs(d[k]) < 1e-12) {
-      if (o[k] < b.lo[k] || o[k] > b.hi[k]) return std::numeric_limits<double>::infinity();
-      continue;
-    }
-    double a = (b.lo[k] - o[k]) / d[k], c = (b.hi[k] - o[k]) / d[k];
-    if (a > c) std::swap(a, c);
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, c);
-    if (t0 > t1) return std::numeric_limits<double>::infinity();
-  }
-  return t0;
-}
-
-/// VLP-16 roll sweep of the scene from the robot's pose (SPEC §1 step 1).
-PointCloud rollSweep(const Scene& scene) {
-  const Eigen::Vector3d origin(scene.robot.x, scene.robot.y, 0.70);
-  std::mt19937 rng(2020);
-  std::uniform_real_distribution<double> noise(-0.03, 0.03);
-  PointCloud cloud;
-  cloud.reserve(1200000);
-  const int revolutions = 40, firings = 1800;
-  for (int rev = 0; rev < revolutions; ++rev) {
-    for (int f = 0; f < firings; ++f) {
-      const double progress = (rev * firings + f) / static_cast<double>(revolutions * firings);
-      const double roll = (40.0 - 80.0 * progress) * kPi / 180.0;
-      const double az = scene.robot.yaw + f * 0.2 * kPi / 180.0;
-      const Eigen::Matrix3d r = (Eigen::AngleAxisd(scene.robot.yaw, Eigen::Vector3d::UnitZ()) *
-                                 Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()) *
-                                 Eigen::AngleAxisd(-scene.robot.yaw, Eigen::Vector3d::UnitZ())).toRotationMatrix();
-      for (int beam = 0; beam < 16; ++beam) {
-        const double el = (-15.0 + 2.0 * beam) * kPi / 180.0;
-        const Eigen::Vector3d d = r * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-        double t = d.z() < 0.0 ? -origin.z() / d.z() : std::numeric_limits<double>::infinity();
-        for (const auto& b : scene.boxes) t = std::min(t, rayBox(origin, d, b));
-        if (!(t <= 100.0)) continue;  // void ray
-        t += noise(rng);
-        cloud.emplace_back((origin + t * d).cast<float>());
-      }
-    }
-  }
-  return cloud;
-}
-
-const Scene& scene() {
-  static const Scene s = syntheticFacadeSite();
-  return s;
-}
-Eigen::Vector3d sensorOrigin() { return {scene().robot.x, scene().robot.y, 0.70}; }
-const PointCloud& sweep() {
-  static const PointCloud c = rollSweep(scene());
-  return c;
-}
+const Pose2& robotPose() { return site().robot; }
+Eigen::Vector3d sensorOrigin() { return site().sweep.origin; }
+const PointCloud& sweep() { return site().sweep.points; }
+double groundZ() { return site().sweep.origin.z() - vantage::LidarOptions{}.mount_height; }
 
 // ---- the planning step ----------------------------------------------------------------------
 // The ground the robot stands and turns on, which the LiDAR cannot see (ElevationMap::addGroundDisc):
@@ -117,12 +68,12 @@ struct StepResult {
 };
 
 StepResult planningStep(int threads) {
-  const Pose2 robot = scene().robot;
+  const Pose2 robot = robotPose();
   ElevationMapOptions eo;
   eo.threads = threads;
   ElevationMap map(eo);
   map.insert(sweep(), sensorOrigin());
-  map.addGroundDisc(robot.x, robot.y, 0.0, kStanceRadius);
+  map.addGroundDisc(robot.x, robot.y, groundZ(), kStanceRadius);
   map.recenter(robot.x, robot.y);
   TraversabilityOptions to;
   to.threads = threads;
@@ -146,12 +97,12 @@ void fail(const char* what) {
 }
 
 /// Checks a step's result before it is timed: exactly 150 valid candidates, a valid path to the goal
-/// node no longer than the branch, and no valid pose on the kerb line or against the facade.
+/// node no longer than the branch, and no valid pose on the step, against the facade or on a pillar.
 void checkStep(const StepResult& r, int threads) {
-  const Pose2 robot = scene().robot;
+  const Pose2 robot = robotPose();
   ElevationMap map;
   map.insert(sweep(), sensorOrigin());
-  map.addGroundDisc(robot.x, robot.y, 0.0, kStanceRadius);
+  map.addGroundDisc(robot.x, robot.y, groundZ(), kStanceRadius);
   map.recenter(robot.x, robot.y);
   TraversabilityOptions to;
   to.threads = threads;
@@ -168,7 +119,9 @@ void checkStep(const StepResult& r, int threads) {
   if (r.path.length > r.candidates.branchLength(r.candidates.size() - 1) + 1e-9) fail("path no longer than the branch");
   if (r.safe_cells == 0 || r.safe_cells >= r.known_cells) fail("window has safe and unsafe cells");
   for (double x = -5.5; x <= 5.5; x += 0.05)
-    if (trav.isPoseValid(x, 2.5) || trav.isPoseValid(x, 4.0)) fail("no valid pose on the kerb or against the facade");
+    if (trav.isPoseValid(x, -7.0) || trav.isPoseValid(x, -0.2)) fail("no valid pose on the step or against the facade");
+  for (double x : {-5.0, 0.0, 5.0})
+    if (trav.isPoseValid(x, -2.5)) fail("no valid pose on a pillar");
 }
 
 void BM_PlanningStep(benchmark::State& state) {
@@ -205,26 +158,26 @@ void BM_ElevationUpdate(benchmark::State& state) {
   {
     ElevationMap check;
     check.insert(sweep(), sensorOrigin());
-    check.recenter(0.0, 0.0);
+    check.recenter(robotPose().x, robotPose().y);
     std::size_t near = 0;
     for (const auto& p : sweep()) near += std::hypot(p.x() - sensorOrigin().x(), p.y() - sensorOrigin().y()) <= check.options().max_distance;
     if (check.pointCount() != near) fail("every return within max_distance stored");
-    int pavement = 0;  // measured window cells over the pavement's top (y in [2.6, 3.9]) are 0.15 m high
+    int lower = 0;  // measured window cells below the step (y < -7.1) are 0.15 m down
     for (int j = 0; j < check.size(); ++j)
       for (int i = 0; i < check.size(); ++i) {
         const auto c = check.cellCentre(i, j);
-        if (c.y() < 2.6 || c.y() > 3.9 || std::isnan(check.windowHeight(i, j)) || check.windowFilled(i, j)) continue;
-        if (std::abs(check.windowHeight(i, j) - 0.15) > 0.05) fail("elevation of the pavement");  // ±3 cm range noise + max rule
-        ++pavement;
+        if (c.y() > -7.1 || std::isnan(check.windowHeight(i, j)) || check.windowFilled(i, j)) continue;
+        if (std::abs(check.windowHeight(i, j) + 0.15) > 0.05) fail("elevation below the step");  // ±3 cm noise + max rule
+        ++lower;
       }
-    if (pavement < 1000) fail("pavement seen");
+    if (lower < 1000) fail("ground below the step seen");
   }
   ElevationMapOptions eo;
   eo.threads = static_cast<int>(state.range(0));
   for (auto _ : state) {
     ElevationMap map(eo);
     map.insert(sweep(), sensorOrigin());
-    map.recenter(0.0, 0.0);
+    map.recenter(robotPose().x, robotPose().y);
     benchmark::DoNotOptimize(map.knownCells());
   }
   state.counters["points/s"] = benchmark::Counter(static_cast<double>(sweep().size()) * state.iterations(), benchmark::Counter::kIsRate);
@@ -235,8 +188,8 @@ const ElevationMap& stepMap() {
   static const ElevationMap m = [] {
     ElevationMap map;
     map.insert(sweep(), sensorOrigin());
-    map.addGroundDisc(0.0, 0.0, 0.0, kStanceRadius);
-    map.recenter(0.0, 0.0);
+    map.addGroundDisc(robotPose().x, robotPose().y, groundZ(), kStanceRadius);
+    map.recenter(robotPose().x, robotPose().y);
     return map;
   }();
   return m;
@@ -286,17 +239,17 @@ BENCHMARK(BM_FootprintFast)->Unit(benchmark::kMicrosecond);
 
 void BM_Candidates(benchmark::State& state) {
   const PlannerOptions o;
-  if (growCandidates(stepTraversability(), scene().robot, o, 7u).size() != 150) fail("150 candidates");
-  for (auto _ : state) benchmark::DoNotOptimize(growCandidates(stepTraversability(), scene().robot, o, 7u).size());
+  if (growCandidates(stepTraversability(), robotPose(), o, 7u).size() != 150) fail("150 candidates");
+  for (auto _ : state) benchmark::DoNotOptimize(growCandidates(stepTraversability(), robotPose(), o, 7u).size());
 }
 BENCHMARK(BM_Candidates)->Unit(benchmark::kMillisecond);
 
 void BM_PathRRTstar(benchmark::State& state) {
   const PlannerOptions o;
-  const auto c = growCandidates(stepTraversability(), scene().robot, o, 7u);
+  const auto c = growCandidates(stepTraversability(), robotPose(), o, 7u);
   const Pose2 goal = c.poses.back();
-  if (planPath(stepTraversability(), scene().robot, goal, o, 8u).status != PlannedPath::Status::kFound) fail("RRT* path");
-  for (auto _ : state) benchmark::DoNotOptimize(planPath(stepTraversability(), scene().robot, goal, o, 8u).length);
+  if (planPath(stepTraversability(), robotPose(), goal, o, 8u).status != PlannedPath::Status::kFound) fail("RRT* path");
+  for (auto _ : state) benchmark::DoNotOptimize(planPath(stepTraversability(), robotPose(), goal, o, 8u).length);
   state.counters["iterations"] = o.path_iterations;
 }
 BENCHMARK(BM_PathRRTstar)->Unit(benchmark::kMillisecond);

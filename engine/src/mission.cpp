@@ -81,7 +81,7 @@ struct Mission::Impl {
         arena(o.threads),
         map(o.map_resolution),
         scorer(withThreads(o)),
-        elevation(o.elevation),
+        elevation(withThreads(o.elevation, o.threads)),
         selector(o.cost, o.termination) {
     if (!roi.valid()) throw InputError("mission ROI must be a finite box with min <= max");
     if (!(o.stance_radius >= 0.0)) throw InputError("elevation.stance_radius must be >= 0");
@@ -89,6 +89,11 @@ struct Mission::Impl {
     if (!(o.sensor_height > 0.0)) throw InputError("mission.sensor_height must be positive");
     if (o.planner == PlannerKind::kCircle && o.circle_scans < 1) throw InputError("mission.circle.scans must be >= 1");
     map.setRoi(roi);
+  }
+
+  static planners::ElevationMapOptions withThreads(planners::ElevationMapOptions e, int threads) {
+    e.threads = threads;  // the store is identical for any count
+    return e;
   }
 
   static ScoreOptions withThreads(const MissionOptions& o) {

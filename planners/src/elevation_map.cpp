@@ -187,7 +187,7 @@ std::uint64_t insertPoints(StoreImpl& store, const ElevationMapOptions& o, const
           const std::int64_t tx = ix >> kTileBits, ty = iy >> kTileBits;
           if (((tx % parts) + parts) % parts != part) continue;
           const std::uint64_t key = tileKey(tx, ty);
-          if (key != last_key) {
+          if (key != last_key || !last) {  // tile (-1, -1) has the key ~0, the cache's "none"
             const auto it = store.tiles.find(key);  // read only while parts run
             if (it != store.tiles.end()) {
               last = it->second.get();

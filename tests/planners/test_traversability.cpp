@@ -371,6 +371,30 @@ TEST_CASE("elevation store is identical for 1 and 2 insert threads", "[determini
   CHECK(a.knownCells() > 50000);
 }
 
+TEST_CASE("parallel elevation insert starting in tile (-1, -1) equals the serial one", "[determinism]") {
+  // Regression: tile (-1, -1) has the key ~0, which the parallel parts' tile cache also used for
+  // "no tile yet"; a sweep whose first return fell there crashed the insert.
+  auto cloud = sampleTerrain([](double x, double y) { return 0.1 * std::cos(x + y); }, 9.0, 2);
+  REQUIRE(cloud.size() > 65536);
+  cloud.insert(cloud.begin(), Eigen::Vector3f(-0.12f, -0.37f, 0.05f));  // column (-3, -8): tile (-1, -1)
+  ElevationMapOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  ElevationMap a(one), b(two);
+  a.insert(cloud, Eigen::Vector3d(0.0, 0.0, 0.7));
+  b.insert(cloud, Eigen::Vector3d(0.0, 0.0, 0.7));
+  CHECK(a.pointCount() == b.pointCount());
+  a.recenter(0.0, 0.0);
+  b.recenter(0.0, 0.0);
+  int differ = 0;
+  for (std::size_t k = 0; k < a.windowHeights().size(); ++k) {
+    const float ha = a.windowHeights()[k], hb = b.windowHeights()[k];
+    differ += (std::isnan(ha) && std::isnan(hb)) || ha == hb ? 0 : 1;
+  }
+  CHECK(differ == 0);
+  CHECK(b.height(-0.12, -0.37).has_value());
+}
+
 TEST_CASE("traversability is bitwise identical for 1 and 2 threads", "[determinism]") {
   auto cloud = sampleTerrain([](double x, double y) { return 0.1 * std::sin(x) * std::cos(2 * y) + (x > 1.0 ? 0.2 : 0.0); });
   vantage::test::addPost(cloud, 2.0, 1.0, 0.05, 0.0, 1.1);
