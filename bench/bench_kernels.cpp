@@ -43,7 +43,8 @@ double perVoxel(const std::vector<Run>& runs) {
 
 double closedForm(const std::vector<Run>& runs) {
   double total = 0.0;
-  for (const auto& r : runs) total += vantage::kernels::integrateRun(1.0, r.p, vantage::kernels::entropy(r.p), r.k).gain;
+  for (const auto& r : runs)
+    total += vantage::kernels::integrateRun(1.0, r.p, vantage::kernels::entropy(r.p), r.k).gain;
   return total;
 }
 
@@ -60,7 +61,8 @@ void BM_RunIntegral_PerVoxel(benchmark::State& state) {
   long voxels = 0;
   for (const auto& r : runs) voxels += r.k;
   for (auto _ : state) benchmark::DoNotOptimize(perVoxel(runs));
-  state.counters["voxels/s"] = benchmark::Counter(static_cast<double>(voxels) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["voxels/s"] =
+      benchmark::Counter(static_cast<double>(voxels) * state.iterations(), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RunIntegral_PerVoxel)->ArgName("max_run")->Arg(4)->Arg(32)->Arg(256);
 
@@ -70,7 +72,8 @@ void BM_RunIntegral_ClosedForm(benchmark::State& state) {
   long voxels = 0;
   for (const auto& r : runs) voxels += r.k;
   for (auto _ : state) benchmark::DoNotOptimize(closedForm(runs));
-  state.counters["voxels/s"] = benchmark::Counter(static_cast<double>(voxels) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["voxels/s"] =
+      benchmark::Counter(static_cast<double>(voxels) * state.iterations(), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RunIntegral_ClosedForm)->ArgName("max_run")->Arg(4)->Arg(32)->Arg(256);
 

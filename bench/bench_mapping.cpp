@@ -28,7 +28,8 @@ Case yardRevolution() {
   vantage::test::SyntheticWorld w;
   w.has_ground = true;
   w.room = {{-12.0, -10.0, -1.0}, {18.0, 14.0, 6.0}};
-  w.spheres = {{{4.0, 2.0, 1.0}, 1.0}, {{-6.0, 5.0, 0.5}, 1.5}, {{10.0, -6.0, 2.0}, 2.0}, {{-3.0, -4.0, 0.3}, 0.6}};
+  w.spheres = {
+      {{4.0, 2.0, 1.0}, 1.0}, {{-6.0, 5.0, 0.5}, 1.5}, {{10.0, -6.0, 2.0}, 2.0}, {{-3.0, -4.0, 0.3}, 0.6}};
   Case c;
   c.sweep = vantage::test::syntheticSweep(w, {0.2, 0.1, 0.7}, 1800, 1, 0.0, 0.03, 42);
   return c;
@@ -46,13 +47,18 @@ const Case& getCase(int id) {
   auto it = cases.find(id);
   if (it != cases.end()) return it->second;
   switch (id) {
-    case 0: return cases[0] = yardRevolution();
-    case 1: return cases[1] = realScan("lidar_octomap_scan/scan.dat.bz2", {0.0, 0.0, 0.0});
-    default: return cases[2] = realScan("lidar_hdl32/251370668.pcd", {0.0, 0.0, 0.0});
+    case 0:
+      return cases[0] = yardRevolution();
+    case 1:
+      return cases[1] = realScan("lidar_octomap_scan/scan.dat.bz2", {0.0, 0.0, 0.0});
+    default:
+      return cases[2] = realScan("lidar_hdl32/251370668.pcd", {0.0, 0.0, 0.0});
   }
 }
 
-const char* caseName(int id) { return id == 0 ? "yard_28800" : id == 1 ? "octomap_scan" : "hdl32"; }
+const char* caseName(int id) {
+  return id == 0 ? "yard_28800" : id == 1 ? "octomap_scan" : "hdl32";
+}
 
 octomap::Pointcloud toOctomap(const vantage::PointCloud& pts) {
   octomap::Pointcloud pc;
@@ -62,7 +68,8 @@ octomap::Pointcloud toOctomap(const vantage::PointCloud& pts) {
 }
 
 octomap::point3d originOf(const vantage::Sweep& s) {
-  return {static_cast<float>(s.origin.x()), static_cast<float>(s.origin.y()), static_cast<float>(s.origin.z())};
+  return {static_cast<float>(s.origin.x()), static_cast<float>(s.origin.y()),
+          static_cast<float>(s.origin.z())};
 }
 
 std::string otBytes(const vantage::OccupancyMap& m) {
@@ -100,8 +107,8 @@ void BM_OctoMap_InsertPointCloud(benchmark::State& state) {
     state.ResumeTiming();
   }
   state.SetLabel(caseName(id));
-  state.counters["rays/s"] = benchmark::Counter(static_cast<double>(c.sweep.points.size()) * state.iterations(),
-                                                benchmark::Counter::kIsRate);
+  state.counters["rays/s"] = benchmark::Counter(
+      static_cast<double>(c.sweep.points.size()) * state.iterations(), benchmark::Counter::kIsRate);
 }
 
 void BM_Vantage_InsertSweep(benchmark::State& state) {
@@ -119,11 +126,15 @@ void BM_Vantage_InsertSweep(benchmark::State& state) {
     state.ResumeTiming();
   }
   state.SetLabel(caseName(id));
-  state.counters["rays/s"] = benchmark::Counter(static_cast<double>(c.sweep.points.size()) * state.iterations(),
-                                                benchmark::Counter::kIsRate);
+  state.counters["rays/s"] = benchmark::Counter(
+      static_cast<double>(c.sweep.points.size()) * state.iterations(), benchmark::Counter::kIsRate);
 }
 
-BENCHMARK(BM_OctoMap_InsertPointCloud)->ArgName("scan")->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_OctoMap_InsertPointCloud)
+    ->ArgName("scan")
+    ->DenseRange(0, 2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_Vantage_InsertSweep)
     ->ArgNames({"scan", "threads"})
     ->ArgsProduct({{0, 1, 2}, {1, 2}})

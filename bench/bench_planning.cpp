@@ -24,10 +24,9 @@
 
 namespace {
 
-using vantage::Pose2;
 using vantage::PointCloud;
+using vantage::Pose2;
 using namespace vantage::planners;
-
 
 // ---- scene -----------------------------------------------------------------------------------
 // The built-in facade world (engine/builtin_scenes.cpp): the front facade with its colonnade, the rest
@@ -49,10 +48,18 @@ const Site& site() {
   }();
   return s;
 }
-const Pose2& robotPose() { return site().robot; }
-Eigen::Vector3d sensorOrigin() { return site().sweep.origin; }
-const PointCloud& sweep() { return site().sweep.points; }
-double groundZ() { return site().sweep.origin.z() - vantage::LidarOptions{}.mount_height; }
+const Pose2& robotPose() {
+  return site().robot;
+}
+Eigen::Vector3d sensorOrigin() {
+  return site().sweep.origin;
+}
+const PointCloud& sweep() {
+  return site().sweep.points;
+}
+double groundZ() {
+  return site().sweep.origin.z() - vantage::LidarOptions{}.mount_height;
+}
 
 // ---- the planning step ----------------------------------------------------------------------
 // The ground the robot stands and turns on, which the LiDAR cannot see (ElevationMap::addGroundDisc):
@@ -108,7 +115,9 @@ void checkStep(const StepResult& r, int threads) {
   to.threads = threads;
   const TraversabilityMap trav(map, to);
   if (r.candidates.status != ScanCandidates::Status::kComplete || r.candidates.size() != 150) {
-    std::fprintf(stderr, "status %d, %zu nodes, %zu known, %zu safe cells, start valid %d, points %zu\n", static_cast<int>(r.candidates.status), r.candidates.size(), r.known_cells, r.safe_cells, trav.isPoseValid(robot.x, robot.y), sweep().size());
+    std::fprintf(stderr, "status %d, %zu nodes, %zu known, %zu safe cells, start valid %d, points %zu\n",
+                 static_cast<int>(r.candidates.status), r.candidates.size(), r.known_cells, r.safe_cells,
+                 trav.isPoseValid(robot.x, robot.y), sweep().size());
     fail("150 candidates");
   }
   for (const auto& c : r.candidates.poses)
@@ -116,10 +125,12 @@ void checkStep(const StepResult& r, int threads) {
   if (r.path.status != PlannedPath::Status::kFound) fail("path found");
   for (const auto& s : r.path.states)
     if (!trav.isPoseValidBruteForce(s.x, s.y)) fail("path state validity");
-  if (r.path.length > r.candidates.branchLength(r.candidates.size() - 1) + 1e-9) fail("path no longer than the branch");
+  if (r.path.length > r.candidates.branchLength(r.candidates.size() - 1) + 1e-9)
+    fail("path no longer than the branch");
   if (r.safe_cells == 0 || r.safe_cells >= r.known_cells) fail("window has safe and unsafe cells");
   for (double x = -5.5; x <= 5.5; x += 0.05)
-    if (trav.isPoseValid(x, -7.0) || trav.isPoseValid(x, -0.2)) fail("no valid pose on the step or against the facade");
+    if (trav.isPoseValid(x, -7.0) || trav.isPoseValid(x, -0.2))
+      fail("no valid pose on the step or against the facade");
   for (double x : {-5.0, 0.0, 5.0})
     if (trav.isPoseValid(x, -2.5)) fail("no valid pose on a pillar");
 }
@@ -130,14 +141,16 @@ void BM_PlanningStep(benchmark::State& state) {
   checkStep(ref, threads);
   const StepResult again = planningStep(threads == 1 ? 2 : 1);  // thread count must not matter
   for (std::size_t k = 0; k < ref.candidates.size(); ++k)
-    if (ref.candidates.poses[k].x != again.candidates.poses[k].x || ref.candidates.poses[k].y != again.candidates.poses[k].y)
+    if (ref.candidates.poses[k].x != again.candidates.poses[k].x ||
+        ref.candidates.poses[k].y != again.candidates.poses[k].y)
       fail("candidates independent of the thread count");
   for (auto _ : state) {
     auto r = planningStep(threads);
     benchmark::DoNotOptimize(r.path.length);
   }
   state.counters["points"] = static_cast<double>(sweep().size());
-  state.counters["points/s"] = benchmark::Counter(static_cast<double>(sweep().size()) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["points/s"] = benchmark::Counter(static_cast<double>(sweep().size()) * state.iterations(),
+                                                  benchmark::Counter::kIsRate);
   state.counters["path_m"] = ref.path.length;
 }
 BENCHMARK(BM_PlanningStep)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
@@ -150,7 +163,8 @@ void BM_Baseline_CloudPass(benchmark::State& state) {
     for (const auto& p : sweep()) s += p.z();
     benchmark::DoNotOptimize(s);
   }
-  state.counters["points/s"] = benchmark::Counter(static_cast<double>(sweep().size()) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["points/s"] = benchmark::Counter(static_cast<double>(sweep().size()) * state.iterations(),
+                                                  benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Baseline_CloudPass)->Unit(benchmark::kMillisecond);
 
@@ -160,14 +174,17 @@ void BM_ElevationUpdate(benchmark::State& state) {
     check.insert(sweep(), sensorOrigin());
     check.recenter(robotPose().x, robotPose().y);
     std::size_t near = 0;
-    for (const auto& p : sweep()) near += std::hypot(p.x() - sensorOrigin().x(), p.y() - sensorOrigin().y()) <= check.options().max_distance;
+    for (const auto& p : sweep())
+      near +=
+          std::hypot(p.x() - sensorOrigin().x(), p.y() - sensorOrigin().y()) <= check.options().max_distance;
     if (check.pointCount() != near) fail("every return within max_distance stored");
     int lower = 0;  // measured window cells below the step (y < -7.1) are 0.15 m down
     for (int j = 0; j < check.size(); ++j)
       for (int i = 0; i < check.size(); ++i) {
         const auto c = check.cellCentre(i, j);
         if (c.y() > -7.1 || std::isnan(check.windowHeight(i, j)) || check.windowFilled(i, j)) continue;
-        if (std::abs(check.windowHeight(i, j) + 0.15) > 0.05) fail("elevation below the step");  // ±3 cm noise + max rule
+        if (std::abs(check.windowHeight(i, j) + 0.15) > 0.05)
+          fail("elevation below the step");  // ±3 cm noise + max rule
         ++lower;
       }
     if (lower < 1000) fail("ground below the step seen");
@@ -180,9 +197,15 @@ void BM_ElevationUpdate(benchmark::State& state) {
     map.recenter(robotPose().x, robotPose().y);
     benchmark::DoNotOptimize(map.knownCells());
   }
-  state.counters["points/s"] = benchmark::Counter(static_cast<double>(sweep().size()) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["points/s"] = benchmark::Counter(static_cast<double>(sweep().size()) * state.iterations(),
+                                                  benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_ElevationUpdate)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ElevationUpdate)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 const ElevationMap& stepMap() {
   static const ElevationMap m = [] {
@@ -202,9 +225,16 @@ void BM_Traversability(benchmark::State& state) {
     const TraversabilityMap t(stepMap(), o);
     benchmark::DoNotOptimize(t.safeCells());
   }
-  state.counters["cells/s"] = benchmark::Counter(static_cast<double>(stepMap().size()) * stepMap().size() * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["cells/s"] =
+      benchmark::Counter(static_cast<double>(stepMap().size()) * stepMap().size() * state.iterations(),
+                         benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Traversability)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Traversability)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 const TraversabilityMap& stepTraversability() {
   static const TraversabilityMap t(stepMap());
@@ -224,23 +254,30 @@ void footprintChecks(benchmark::State& state) {
   const auto& t = stepTraversability();
   const auto q = queryPoints();
   for (const auto& p : q)
-    if (t.isPoseValid(p[0], p[1]) != t.isPoseValidBruteForce(p[0], p[1])) fail("footprint test equals the reference");
+    if (t.isPoseValid(p[0], p[1]) != t.isPoseValidBruteForce(p[0], p[1]))
+      fail("footprint test equals the reference");
   for (auto _ : state) {
     int valid = 0;
     for (const auto& p : q) valid += kFast ? t.isPoseValid(p[0], p[1]) : t.isPoseValidBruteForce(p[0], p[1]);
     benchmark::DoNotOptimize(valid);
   }
-  state.counters["checks/s"] = benchmark::Counter(static_cast<double>(q.size()) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["checks/s"] =
+      benchmark::Counter(static_cast<double>(q.size()) * state.iterations(), benchmark::Counter::kIsRate);
 }
-void BM_Baseline_FootprintBruteForce(benchmark::State& state) { footprintChecks<false>(state); }
-void BM_FootprintFast(benchmark::State& state) { footprintChecks<true>(state); }
+void BM_Baseline_FootprintBruteForce(benchmark::State& state) {
+  footprintChecks<false>(state);
+}
+void BM_FootprintFast(benchmark::State& state) {
+  footprintChecks<true>(state);
+}
 BENCHMARK(BM_Baseline_FootprintBruteForce)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FootprintFast)->Unit(benchmark::kMicrosecond);
 
 void BM_Candidates(benchmark::State& state) {
   const PlannerOptions o;
   if (growCandidates(stepTraversability(), robotPose(), o, 7u).size() != 150) fail("150 candidates");
-  for (auto _ : state) benchmark::DoNotOptimize(growCandidates(stepTraversability(), robotPose(), o, 7u).size());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(growCandidates(stepTraversability(), robotPose(), o, 7u).size());
 }
 BENCHMARK(BM_Candidates)->Unit(benchmark::kMillisecond);
 
@@ -248,8 +285,10 @@ void BM_PathRRTstar(benchmark::State& state) {
   const PlannerOptions o;
   const auto c = growCandidates(stepTraversability(), robotPose(), o, 7u);
   const Pose2 goal = c.poses.back();
-  if (planPath(stepTraversability(), robotPose(), goal, o, 8u).status != PlannedPath::Status::kFound) fail("RRT* path");
-  for (auto _ : state) benchmark::DoNotOptimize(planPath(stepTraversability(), robotPose(), goal, o, 8u).length);
+  if (planPath(stepTraversability(), robotPose(), goal, o, 8u).status != PlannedPath::Status::kFound)
+    fail("RRT* path");
+  for (auto _ : state)
+    benchmark::DoNotOptimize(planPath(stepTraversability(), robotPose(), goal, o, 8u).length);
   state.counters["iterations"] = o.path_iterations;
 }
 BENCHMARK(BM_PathRRTstar)->Unit(benchmark::kMillisecond);

@@ -21,17 +21,18 @@
 #include <unordered_map>
 #include <vector>
 
-#include "vantage/vantage.hpp"
 #include "vantage/kernels/reference_walk.hpp"
 #include "vantage/kernels/voxel_walk.hpp"
+#include "vantage/vantage.hpp"
 
 namespace {
 
 using namespace vantage;
 int g_threads = 2;  // set per benchmark from its `threads` argument
 constexpr std::size_t kCandidates = 150;
-constexpr std::size_t kSubsetStride = 12;  // the reference times every 12th candidate (13 of 150) and reports rates
-int g_margin = 1;                          // ROI margin in metres, set per benchmark from its `roi_margin` argument
+constexpr std::size_t kSubsetStride =
+    12;            // the reference times every 12th candidate (13 of 150) and reports rates
+int g_margin = 1;  // ROI margin in metres, set per benchmark from its `roi_margin` argument
 
 // ---- workload ---------------------------------------------------------------------------------
 
@@ -61,7 +62,8 @@ Workload makeWorkload(int margin) {
     out.roi.min.z() = -0.5;
     out.map.setRoi(out.roi);
     // Scans from the south side and the east end only: the north and west stay unexplored.
-    const std::vector<Eigen::Vector3d> scans = {{3.0, -4.0, 0.7}, {10.0, -5.0, 0.7}, {17.0, -4.0, 0.7}, {24.0, 5.0, 0.7}};
+    const std::vector<Eigen::Vector3d> scans = {
+        {3.0, -4.0, 0.7}, {10.0, -5.0, 0.7}, {17.0, -4.0, 0.7}, {24.0, 5.0, 0.7}};
     kernels::RayPatternOptions po;
     po.angular_step_deg = 0.2;  // ~1 M rays a scan: the density of SPEC §1's 1.15 M-ray sweep
     const kernels::RayPattern lidar(po);
@@ -76,8 +78,9 @@ Workload makeWorkload(int margin) {
         const Eigen::Vector3d p = s + (t + noise(rng)) * d;
         cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
       }
-      out.map.tree().insertPointCloud(cloud, octomap::point3d(static_cast<float>(s.x()), static_cast<float>(s.y()),
-                                                              static_cast<float>(s.z())));
+      out.map.tree().insertPointCloud(
+          cloud,
+          octomap::point3d(static_cast<float>(s.x()), static_cast<float>(s.y()), static_cast<float>(s.z())));
     }
     // Candidates where an RRT would put them: on explored ground 1.5–6 m from the building.
     std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -132,14 +135,17 @@ Totals parallelOverCandidates(std::size_t n, Walk&& walk) {
   std::vector<std::size_t> voxels(n, 0);
   ThreadArena arena(g_threads);
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-      enableFlushDenormals();
-      for (std::size_t i = r.begin(); i != r.end(); ++i) {
-        const kernels::WalkResult w = walk(i);
-        t.gain[i] = w.gain;
-        voxels[i] = w.voxels;
-      }
-    }, tbb::simple_partitioner());
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, n, 1),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+          enableFlushDenormals();
+          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            const kernels::WalkResult w = walk(i);
+            t.gain[i] = w.gain;
+            voxels[i] = w.voxels;
+          }
+        },
+        tbb::simple_partitioner());
   });
   for (auto v : voxels) t.voxels += v;
   return t;
@@ -150,7 +156,8 @@ Totals runReference(GainKind kind, const std::vector<CandidateView>& cands) {
   const kernels::RayPattern pattern;
   const auto params = paramsFor(kind);
   return parallelOverCandidates(cands.size(), [&](std::size_t i) {
-    return kernels::referenceCandidateGain(w.map.tree(), pattern, cands[i].origin, cands[i].yaw, w.roi, params);
+    return kernels::referenceCandidateGain(w.map.tree(), pattern, cands[i].origin, cands[i].yaw, w.roi,
+                                           params);
   });
 }
 
@@ -180,15 +187,16 @@ class DenseGrid {
       for (std::int64_t x = 0; x < size; ++x)
         for (std::int64_t y = 0; y < size; ++y)
           for (std::int64_t z = 0; z < size; ++z) {
-            const std::int64_t i = k[0] - 32768 + x - lo_[0], j = k[1] - 32768 + y - lo_[1], l = k[2] - 32768 + z - lo_[2];
+            const std::int64_t i = k[0] - 32768 + x - lo_[0], j = k[1] - 32768 + y - lo_[1],
+                               l = k[2] - 32768 + z - lo_[2];
             if (i < 0 || j < 0 || l < 0 || i >= n_[0] || j >= n_[1] || l >= n_[2]) continue;
             cells_[static_cast<std::size_t>((l * n_[1] + j) * n_[0] + i)] = pos->second;
           }
     }
   }
 
-  [[nodiscard]] kernels::WalkResult candidate(const kernels::RayPattern& pattern, const CandidateView& c, const Aabb& roi,
-                                              const kernels::GainParams& params) const {
+  [[nodiscard]] kernels::WalkResult candidate(const kernels::RayPattern& pattern, const CandidateView& c,
+                                              const Aabb& roi, const kernels::GainParams& params) const {
     kernels::WalkResult out;
     const double cy = std::cos(c.yaw), sy = std::sin(c.yaw);
     for (std::size_t r = 0; r < pattern.size(); ++r) {
@@ -198,12 +206,13 @@ class DenseGrid {
       kernels::VoxelIndex first, last;
       kernels::segmentEndVoxels(c.origin, d, t0, t1, res_, first, last);
       kernels::RayGainAccumulator acc(params);
-      out.voxels += static_cast<std::size_t>(kernels::walkVoxels(c.origin, d, res_, first, last, [&](const kernels::VoxelIndex& v) {
-        const std::int64_t i = v[0] - lo_[0], j = v[1] - lo_[1], l = v[2] - lo_[2];
-        const bool in = i >= 0 && j >= 0 && l >= 0 && i < n_[0] && j < n_[1] && l < n_[2];
-        const std::uint16_t id = in ? cells_[static_cast<std::size_t>((l * n_[1] + j) * n_[0] + i)] : 0;
-        return acc.add(prob_[id], ent_[id], 1);
-      }));
+      out.voxels += static_cast<std::size_t>(
+          kernels::walkVoxels(c.origin, d, res_, first, last, [&](const kernels::VoxelIndex& v) {
+            const std::int64_t i = v[0] - lo_[0], j = v[1] - lo_[1], l = v[2] - lo_[2];
+            const bool in = i >= 0 && j >= 0 && l >= 0 && i < n_[0] && j < n_[1] && l < n_[2];
+            const std::uint16_t id = in ? cells_[static_cast<std::size_t>((l * n_[1] + j) * n_[0] + i)] : 0;
+            return acc.add(prob_[id], ent_[id], 1);
+          }));
       out.gain += acc.gain();
     }
     return out;
@@ -231,7 +240,8 @@ Totals runDense(GainKind kind, const std::vector<CandidateView>& cands) {
   const kernels::RayPattern pattern;
   const auto params = paramsFor(kind);
   const DenseGrid& g = denseGrid();
-  return parallelOverCandidates(cands.size(), [&](std::size_t i) { return g.candidate(pattern, cands[i], w.roi, params); });
+  return parallelOverCandidates(cands.size(),
+                                [&](std::size_t i) { return g.candidate(pattern, cands[i], w.roi, params); });
 }
 
 // ---- checks -----------------------------------------------------------------------------------
@@ -248,8 +258,8 @@ void checkAgainstReference(const char* what, GainKind kind, const std::vector<do
   for (std::size_t i = 0; i < ref.size(); ++i) {
     const double rel = std::abs(gains[i] - ref[i]) / std::max(std::abs(ref[i]), 1e-300);
     if (rel > 1e-5 || !std::isfinite(gains[i])) {
-      std::fprintf(stderr, "%s (%s) candidate %zu: %.17g vs reference %.17g\n", what, kernels::gainKindName(kind), i,
-                   gains[i], ref[i]);
+      std::fprintf(stderr, "%s (%s) candidate %zu: %.17g vs reference %.17g\n", what,
+                   kernels::gainKindName(kind), i, gains[i], ref[i]);
       std::abort();
     }
   }
@@ -263,9 +273,10 @@ GainKind kindOf(const benchmark::State& state) {
 
 void setCounters(benchmark::State& state, std::size_t candidates, std::size_t voxels) {
   const double rays = 39600.0 * static_cast<double>(candidates);
-  state.counters["rays/s"] = benchmark::Counter(rays * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["voxels/s"] =
-      benchmark::Counter(static_cast<double>(voxels) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["rays/s"] =
+      benchmark::Counter(rays * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["voxels/s"] = benchmark::Counter(
+      static_cast<double>(voxels) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   // ms per 150 candidates, from the rate (the reference runs a subset).
   state.counters["ms/150cand"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * static_cast<double>(candidates) / 150.0 / 1000.0,
@@ -286,7 +297,12 @@ void BM_Scoring_Reference(benchmark::State& state) {
   }
   setCounters(state, cands.size(), voxels);
 }
-BENCHMARK(BM_Scoring_Reference)->ArgNames({"rse", "threads", "roi_margin"})->ArgsProduct({{0, 1}, {1, 2}, {1, 6}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_Scoring_Reference)
+    ->ArgNames({"rse", "threads", "roi_margin"})
+    ->ArgsProduct({{0, 1}, {1, 2}, {1, 6}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
 
 void BM_Scoring_DenseGrid(benchmark::State& state) {
   const GainKind kind = kindOf(state);
@@ -300,7 +316,11 @@ void BM_Scoring_DenseGrid(benchmark::State& state) {
   setCounters(state, kCandidates, voxels);
   state.counters["grid_MB"] = static_cast<double>(denseGrid().bytes()) / 1e6;
 }
-BENCHMARK(BM_Scoring_DenseGrid)->ArgNames({"rse", "threads", "roi_margin"})->ArgsProduct({{0, 1}, {1, 2}, {1, 6}})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Scoring_DenseGrid)
+    ->ArgNames({"rse", "threads", "roi_margin"})
+    ->ArgsProduct({{0, 1}, {1, 2}, {1, 6}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 void BM_Scoring_Production(benchmark::State& state) {
   const GainKind kind = kindOf(state);
@@ -323,7 +343,11 @@ void BM_Scoring_Production(benchmark::State& state) {
   state.counters["leaves"] = static_cast<double>(scorer.sceneStats().leaves);
   state.counters["boxes"] = static_cast<double>(scorer.sceneStats().boxes);
 }
-BENCHMARK(BM_Scoring_Production)->ArgNames({"rse", "threads", "roi_margin"})->ArgsProduct({{0, 1}, {1, 2}, {1, 6}})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Scoring_Production)
+    ->ArgNames({"rse", "threads", "roi_margin"})
+    ->ArgsProduct({{0, 1}, {1, 2}, {1, 6}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 void BM_Scoring_SceneBuild(benchmark::State& state) {
   g_threads = static_cast<int>(state.range(0));
@@ -334,7 +358,11 @@ void BM_Scoring_SceneBuild(benchmark::State& state) {
   state.counters["leaves"] = static_cast<double>(scorer.sceneStats().leaves);
   state.counters["boxes"] = static_cast<double>(scorer.sceneStats().boxes);
 }
-BENCHMARK(BM_Scoring_SceneBuild)->ArgNames({"threads", "roi_margin"})->ArgsProduct({{1, 2}, {1, 6}})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Scoring_SceneBuild)
+    ->ArgNames({"threads", "roi_margin"})
+    ->ArgsProduct({{1, 2}, {1, 6}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -13,7 +13,8 @@
 namespace vantage::cli {
 
 Command addCoverageCommand(CLI::App& root) {
-  auto* app = root.add_subcommand("coverage", "Print the coverage c_p of a cloud against a scene's object surface");
+  auto* app =
+      root.add_subcommand("coverage", "Print the coverage c_p of a cloud against a scene's object surface");
   struct Args {
     std::string scene, cloud;
     bool json = false;
@@ -22,11 +23,14 @@ Command addCoverageCommand(CLI::App& root) {
   auto args = std::make_shared<Args>();
   std::string builtin;
   for (const auto& n : builtinSceneNames()) builtin += (builtin.empty() ? "" : ", ") + n;
-  app->add_option("--scene", args->scene, "A built-in scene (" + builtin + ") or a scene file (.yaml)")->required();
-  app->add_option("--cloud", args->cloud, "The accumulated, processed cloud in the map frame (.ply, .pcd, x y z text)")
+  app->add_option("--scene", args->scene, "A built-in scene (" + builtin + ") or a scene file (.yaml)")
+      ->required();
+  app->add_option("--cloud", args->cloud,
+                  "The accumulated, processed cloud in the map frame (.ply, .pcd, x y z text)")
       ->required();
   app->add_flag("--json", args->json, "Print {\"coverage\", \"observed\", \"ground_truth\"} as JSON");
-  app->add_option("--threads", args->threads, "Worker threads (default: all); the result does not depend on it");
+  app->add_option("--threads", args->threads,
+                  "Worker threads (default: all); the result does not depend on it");
   return {app, [args] {
             const Scene scene = loadScene(args->scene);
             const PointCloud cloud = io::readPointCloud(args->cloud);

@@ -1,6 +1,6 @@
 // `vantage info`: what this build is made of and the defaults it runs with, as JSON.
-#include <nlohmann/json.hpp>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "commands.hpp"
@@ -17,8 +17,11 @@ Command addInfoCommand(CLI::App& root) {
             j["version"] = b.version;
             j["build_type"] = b.build_type;
             j["compiler"] = b.compiler;
-            j["dependencies"] = {{"octomap", b.octomap}, {"embree", b.embree}, {"tbb", b.tbb},
-                                 {"ompl", b.ompl}, {"eigen", b.eigen}};
+            j["dependencies"] = {{"octomap", b.octomap},
+                                 {"embree", b.embree},
+                                 {"tbb", b.tbb},
+                                 {"ompl", b.ompl},
+                                 {"eigen", b.eigen}};
             j["hardware_threads"] = std::thread::hardware_concurrency();
             j["ray_pattern"] = {{"angular_step_deg", pattern.options().angular_step_deg},
                                 {"elevations", pattern.elevationCount()},

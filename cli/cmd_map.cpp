@@ -19,7 +19,8 @@ Eigen::Vector3d parseTriple(const std::string& text, const std::string& what) {
   std::stringstream in(text);
   Eigen::Vector3d v;
   char c1 = 0, c2 = 0;
-  if (!(in >> v.x() >> c1 >> v.y() >> c2 >> v.z()) || c1 != ',' || c2 != ',' || !(in >> std::ws).eof() || !v.allFinite())
+  if (!(in >> v.x() >> c1 >> v.y() >> c2 >> v.z()) || c1 != ',' || c2 != ',' || !(in >> std::ws).eof() ||
+      !v.allFinite())
     throw InputError(what + " must be three finite numbers 'x,y,z', got '" + text + "'");
   return v;
 }
@@ -35,15 +36,18 @@ Command addMapCommand(CLI::App& root) {
     int threads = 0;
   };
   auto args = std::make_shared<Args>();
-  app->add_option("--cloud", args->cloud, "Point cloud: .pcd, .ply or x y z text, optionally .bz2")->required();
+  app->add_option("--cloud", args->cloud, "Point cloud: .pcd, .ply or x y z text, optionally .bz2")
+      ->required();
   app->add_option("--origin", args->origin, "Sensor origin x,y,z in the cloud's frame (default 0,0,0)");
   app->add_option("--resolution", args->resolution, "Map resolution in metres (default 0.05)");
-  app->add_option("--max-range", args->max_range, "Beyond this range only free space is inserted (default: unlimited)");
+  app->add_option("--max-range", args->max_range,
+                  "Beyond this range only free space is inserted (default: unlimited)");
   app->add_option("--threads", args->threads, "Worker threads (default: all); the map does not depend on it");
   app->add_option("--out", args->out, "Output map, .ot (log-odds kept) or .bt (compact)")->required();
   return {app, [args] {
             const std::string ext = args->out.size() >= 3 ? args->out.substr(args->out.size() - 3) : "";
-            if (ext != ".ot" && ext != ".bt") throw InputError("--out must end in .ot or .bt, got '" + args->out + "'");
+            if (ext != ".ot" && ext != ".bt")
+              throw InputError("--out must end in .ot or .bt, got '" + args->out + "'");
             if (!std::isfinite(args->resolution) || args->resolution <= 0)
               throw InputError("--resolution must be a positive number of metres");
             if (std::isnan(args->max_range)) throw InputError("--max-range must be a number");
@@ -56,7 +60,8 @@ Command addMapCommand(CLI::App& root) {
             options.threads = args->threads;
             const auto t0 = std::chrono::steady_clock::now();
             insertSweep(map, sweep, options);
-            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            const double seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             map.save(args->out);
             nlohmann::json j;
             j["points"] = sweep.points.size();

@@ -32,7 +32,9 @@ Pose2 parsePose(const std::string& text) {
   return p;
 }
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json vec(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -43,7 +45,8 @@ void prepareOutputDir(const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))
-    throw FileError("cannot create output directory '" + dir.string() + "'" + (ec ? ": " + ec.message() : ""));
+    throw FileError("cannot create output directory '" + dir.string() + "'" +
+                    (ec ? ": " + ec.message() : ""));
   const auto probe = dir / "scan.json";
   std::ofstream out(probe, std::ios::app);
   if (!out) throw FileError("cannot write in output directory '" + dir.string() + "'");
@@ -52,7 +55,8 @@ void prepareOutputDir(const std::filesystem::path& dir) {
 }  // namespace
 
 Command addScanCommand(CLI::App& root) {
-  auto* app = root.add_subcommand("scan", "Simulate one scan action at a pose: sweep, processed sweep and map");
+  auto* app =
+      root.add_subcommand("scan", "Simulate one scan action at a pose: sweep, processed sweep and map");
   struct Args {
     std::string scene, pose, out;
     std::uint64_t seed = 0;
@@ -61,13 +65,15 @@ Command addScanCommand(CLI::App& root) {
   auto args = std::make_shared<Args>();
   std::string builtin;
   for (const auto& n : builtinSceneNames()) builtin += (builtin.empty() ? "" : ", ") + n;
-  app->add_option("--scene", args->scene, "A built-in scene (" + builtin + ") or a scene file (.yaml)")->required();
-  app->add_option("--pose", args->pose, "Standing pose x,y,yaw (m, m, radians); the sensor is 0.70 m above the ground")
+  app->add_option("--scene", args->scene, "A built-in scene (" + builtin + ") or a scene file (.yaml)")
+      ->required();
+  app->add_option("--pose", args->pose,
+                  "Standing pose x,y,yaw (m, m, radians); the sensor is 0.70 m above the ground")
       ->required();
   app->add_option("--seed", args->seed, "Seed of the range noise (default 0)");
-  app->add_option("--threads", args->threads, "Worker threads (default: all); the outputs do not depend on it");
-  app->add_option("--out", args->out,
-                  "Output directory: sweep.ply, processed.ply, scan.json, map.ot, map.bt")
+  app->add_option("--threads", args->threads,
+                  "Worker threads (default: all); the outputs do not depend on it");
+  app->add_option("--out", args->out, "Output directory: sweep.ply, processed.ply, scan.json, map.ot, map.bt")
       ->required();
   return {app, [args] {
             const Pose2 pose = parsePose(args->pose);
@@ -124,8 +130,8 @@ Command addScanCommand(CLI::App& root) {
             j["map"] = {{"resolution", map.resolution()},
                         {"leaves", map.leafCount()},
                         {"occupied_leaves", map.occupiedLeafCount()}};
-            j["seconds"] = {{"scene", load_s},      {"bvh", bvh_s}, {"simulate", simulate_s}, {"process", process_s},
-                            {"insert", insert_s},   {"write", write_s}};
+            j["seconds"] = {{"scene", load_s},      {"bvh", bvh_s},       {"simulate", simulate_s},
+                            {"process", process_s}, {"insert", insert_s}, {"write", write_s}};
             std::ofstream out(dir / "scan.json", std::ios::trunc);
             out << j.dump(2) << '\n';
             if (!out) throw FileError("cannot write '" + (dir / "scan.json").string() + "'");

@@ -43,7 +43,8 @@ class ProgressBar {
     shown_ = true;
     const int width = 40;
     const int filled = total ? static_cast<int>(width * done / total) : width;
-    std::fprintf(stderr, "\rscoring [%s%s] %zu/%zu", std::string(static_cast<std::size_t>(filled), '#').c_str(),
+    std::fprintf(stderr, "\rscoring [%s%s] %zu/%zu",
+                 std::string(static_cast<std::size_t>(filled), '#').c_str(),
                  std::string(static_cast<std::size_t>(width - filled), ' ').c_str(), done, total);
     std::fflush(stderr);
   }
@@ -60,7 +61,8 @@ class ProgressBar {
 }  // namespace
 
 Command addScoreCommand(CLI::App& root) {
-  auto* app = root.add_subcommand("score", "Information gain (Eqs. 2-7) of scan candidates over an OctoMap file, as CSV");
+  auto* app = root.add_subcommand(
+      "score", "Information gain (Eqs. 2-7) of scan candidates over an OctoMap file, as CSV");
   struct Args {
     std::string map, candidates, gain = "oa", roi, out;
     double step = 1.0, max_range = 20.0, min_visibility = 1e-4;
@@ -68,63 +70,74 @@ Command addScoreCommand(CLI::App& root) {
   };
   auto args = std::make_shared<Args>();
   app->add_option("--map", args->map, "Occupancy map (.bt or .ot)")->required();
-  app->add_option("--candidates", args->candidates, "Candidates CSV with header x,y,z,yaw (z: sensor height, yaw: rad)")->required();
-  app->add_option("--gain", args->gain, "Gain: oa (Occlusion Aware, Eq. 4) or rse (Rear Side Entropy, Eq. 7)")->capture_default_str();
-  app->add_option("--roi", args->roi, "Region of interest x0,y0,z0,x1,y1,z1 (default: the map's bounding box)");
-  app->add_option("--step", args->step, "Angular step of the ray pattern in degrees (ig.angular_step_deg)")->capture_default_str();
-  app->add_option("--max-range", args->max_range, "Ray length in metres (ig.max_range)")->capture_default_str();
-  app->add_option("--min-visibility", args->min_visibility, "Visibility cutoff, 0 disables it (ig.min_visibility)")->capture_default_str();
-  app->add_option("--threads", args->threads, "Worker threads (0: all); the output does not depend on it")->capture_default_str();
+  app->add_option("--candidates", args->candidates,
+                  "Candidates CSV with header x,y,z,yaw (z: sensor height, yaw: rad)")
+      ->required();
+  app->add_option("--gain", args->gain, "Gain: oa (Occlusion Aware, Eq. 4) or rse (Rear Side Entropy, Eq. 7)")
+      ->capture_default_str();
+  app->add_option("--roi", args->roi,
+                  "Region of interest x0,y0,z0,x1,y1,z1 (default: the map's bounding box)");
+  app->add_option("--step", args->step, "Angular step of the ray pattern in degrees (ig.angular_step_deg)")
+      ->capture_default_str();
+  app->add_option("--max-range", args->max_range, "Ray length in metres (ig.max_range)")
+      ->capture_default_str();
+  app->add_option("--min-visibility", args->min_visibility,
+                  "Visibility cutoff, 0 disables it (ig.min_visibility)")
+      ->capture_default_str();
+  app->add_option("--threads", args->threads, "Worker threads (0: all); the output does not depend on it")
+      ->capture_default_str();
   app->add_option("--out", args->out, "Output CSV (default: stdout)");
-  return {app, [args] {
-            ScoreOptions options;
-            options.gain = kernels::parseGainKind(args->gain);
-            if (!std::isfinite(args->step) || args->step <= 0.0)
-              throw InputError("--step must be a positive number of degrees");
-            if (!std::isfinite(args->max_range) || args->max_range <= 0.0)
-              throw InputError("--max-range must be a positive number of metres");
-            if (!std::isfinite(args->min_visibility) || args->min_visibility < 0.0 || args->min_visibility > 1.0)
-              throw InputError("--min-visibility must be a number in [0, 1]");
-            if (args->threads < 0) throw InputError("--threads must be >= 0");
-            options.rays.angular_step_deg = args->step;
-            options.rays.max_range = args->max_range;
-            options.min_visibility = args->min_visibility;
-            options.threads = args->threads;
-            if (!args->roi.empty()) options.roi = parseRoi(args->roi);
+  return {
+      app, [args] {
+        ScoreOptions options;
+        options.gain = kernels::parseGainKind(args->gain);
+        if (!std::isfinite(args->step) || args->step <= 0.0)
+          throw InputError("--step must be a positive number of degrees");
+        if (!std::isfinite(args->max_range) || args->max_range <= 0.0)
+          throw InputError("--max-range must be a positive number of metres");
+        if (!std::isfinite(args->min_visibility) || args->min_visibility < 0.0 || args->min_visibility > 1.0)
+          throw InputError("--min-visibility must be a number in [0, 1]");
+        if (args->threads < 0) throw InputError("--threads must be >= 0");
+        options.rays.angular_step_deg = args->step;
+        options.rays.max_range = args->max_range;
+        options.min_visibility = args->min_visibility;
+        options.threads = args->threads;
+        if (!args->roi.empty()) options.roi = parseRoi(args->roi);
 
-            const auto rows = io::readCandidatesCsv(args->candidates);
-            const OccupancyMap map = OccupancyMap::load(args->map);
-            Scorer scorer(options);
-            scorer.setMap(map);
-            std::vector<CandidateView> views;
-            views.reserve(rows.size());
-            for (const auto& r : rows) views.push_back({Eigen::Vector3d(r.x, r.y, r.z), r.yaw});
-            std::vector<CandidateScore> scores;
-            {
-              ProgressBar bar;
-              scores = scorer.score(views, [&bar](std::size_t done, std::size_t total) { bar.update(done, total); });
-            }
+        const auto rows = io::readCandidatesCsv(args->candidates);
+        const OccupancyMap map = OccupancyMap::load(args->map);
+        Scorer scorer(options);
+        scorer.setMap(map);
+        std::vector<CandidateView> views;
+        views.reserve(rows.size());
+        for (const auto& r : rows) views.push_back({Eigen::Vector3d(r.x, r.y, r.z), r.yaw});
+        std::vector<CandidateScore> scores;
+        {
+          ProgressBar bar;
+          scores =
+              scorer.score(views, [&bar](std::size_t done, std::size_t total) { bar.update(done, total); });
+        }
 
-            std::ostringstream csv;
-            csv << "index,x,y,z,yaw,gain,gain_per_ray,rays\n";
-            for (std::size_t i = 0; i < rows.size(); ++i) {
-              const auto& r = rows[i];
-              csv << i << ',' << io::formatRoundTrip(r.x) << ',' << io::formatRoundTrip(r.y) << ','
-                  << io::formatRoundTrip(r.z) << ',' << io::formatRoundTrip(r.yaw) << ','
-                  << io::formatRoundTrip(scores[i].gain) << ',' << io::formatRoundTrip(scores[i].gain_per_ray) << ','
-                  << scores[i].rays << '\n';
-            }
-            if (args->out.empty()) {
-              std::cout << csv.str() << std::flush;
-            } else {
-              std::ofstream out(args->out, std::ios::binary);
-              if (!out) throw FileError("cannot write '" + args->out + "'");
-              out << csv.str();
-              out.close();
-              if (!out) throw FileError("error while writing '" + args->out + "'");
-            }
-            return 0;
-          }};
+        std::ostringstream csv;
+        csv << "index,x,y,z,yaw,gain,gain_per_ray,rays\n";
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+          const auto& r = rows[i];
+          csv << i << ',' << io::formatRoundTrip(r.x) << ',' << io::formatRoundTrip(r.y) << ','
+              << io::formatRoundTrip(r.z) << ',' << io::formatRoundTrip(r.yaw) << ','
+              << io::formatRoundTrip(scores[i].gain) << ',' << io::formatRoundTrip(scores[i].gain_per_ray)
+              << ',' << scores[i].rays << '\n';
+        }
+        if (args->out.empty()) {
+          std::cout << csv.str() << std::flush;
+        } else {
+          std::ofstream out(args->out, std::ios::binary);
+          if (!out) throw FileError("cannot write '" + args->out + "'");
+          out << csv.str();
+          out.close();
+          if (!out) throw FileError("error while writing '" + args->out + "'");
+        }
+        return 0;
+      }};
 }
 
 }  // namespace vantage::cli

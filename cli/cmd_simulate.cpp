@@ -54,10 +54,12 @@ std::string fmt(const char* f, double v) {
 
 void printScan(const ScanRecord& s, const MissionStep& step, std::size_t rays) {
   std::ostringstream o;
-  o << "scan " << (s.index < 10 ? " " : "") << s.index << "  coverage " << fmt("%6.2f", 100.0 * s.coverage) << " %";
+  o << "scan " << (s.index < 10 ? " " : "") << s.index << "  coverage " << fmt("%6.2f", 100.0 * s.coverage)
+    << " %";
   if (s.decided)
     o << "  U_best " << fmt("%10.1f", s.u_best) << "  candidates " << s.candidates << "  t_nbv "
-      << fmt("%.3f", s.t_nbv_s) << " s (" << rays << " rays/candidate)  path " << fmt("%.2f", s.path_length) << " m";
+      << fmt("%.3f", s.t_nbv_s) << " s (" << rays << " rays/candidate)  path " << fmt("%.2f", s.path_length)
+      << " m";
   if (step.done()) o << "  -> " << outcomeName(step.outcome);
   std::cout << o.str() << std::endl;
 }
@@ -89,17 +91,21 @@ std::string clock(double seconds) {
 }  // namespace
 
 Command addSimulateCommand(CLI::App& root) {
-  auto* app = root.add_subcommand("simulate", "Run the active-mapping mission on a simulated scene and write its report");
+  auto* app = root.add_subcommand("simulate",
+                                  "Run the active-mapping mission on a simulated scene and write its report");
   auto a = std::make_shared<SimulateArgs>();
-  app->add_option("--scene", a->scene, "Built-in scene name (see 'vantage scene list') or a scene file (default facade)");
-  app->add_option("--gain", a->gain, "Information gain: oa (Occlusion Aware) or rse (Rear Side Entropy); default oa");
+  app->add_option("--scene", a->scene,
+                  "Built-in scene name (see 'vantage scene list') or a scene file (default facade)");
+  app->add_option("--gain", a->gain,
+                  "Information gain: oa (Occlusion Aware) or rse (Rear Side Entropy); default oa");
   app->add_option("--planner", a->planner, "nbv (default), or a baseline: random, circle");
   app->add_option("--seed", a->seed, "Mission seed (default 1)");
   app->add_option("--threads", a->threads, "Worker threads (default: all); outputs do not depend on it");
   app->add_option("--max-scans", a->max_scans, "Scan budget (default 40)");
   app->add_option("--config", a->config, "YAML file overriding configuration keys (see --print-config)");
   app->add_option("--out", a->out, "Output directory (default results/<scene>-<gain>-<planner>)");
-  app->add_flag("--print-config", a->print_config, "Print the documented configuration with its values and exit");
+  app->add_flag("--print-config", a->print_config,
+                "Print the documented configuration with its values and exit");
   app->add_flag("--quiet", a->quiet, "Only the summary, no line per scan");
   return {app, [a] {
             const MissionConfig c = resolveConfig(*a);
@@ -112,21 +118,24 @@ Command addSimulateCommand(CLI::App& root) {
                                                     : "results/" + scene.name() + "-" +
                                                           kernels::gainKindName(c.mission.ig.gain) + "-" +
                                                           plannerKindName(c.mission.planner);
-            std::cout << "vantage simulate: scene " << scene.name() << ", gain " << kernels::gainKindName(c.mission.ig.gain)
-                      << ", planner " << plannerKindName(c.mission.planner) << ", seed " << c.mission.seed << ", "
+            std::cout << "vantage simulate: scene " << scene.name() << ", gain "
+                      << kernels::gainKindName(c.mission.ig.gain) << ", planner "
+                      << plannerKindName(c.mission.planner) << ", seed " << c.mission.seed << ", "
                       << c.mission.planning.candidates << " candidates, output " << out << std::endl;
             const MissionResult r = runOne(scene, c, out, !a->quiet);
-            std::cout << "done: coverage " << fmt("%.2f", 100.0 * r.coverage) << " %, " << r.scans.size() << " scans, "
-                      << fmt("%.2f", r.distance_m) << " m walked, t_all " << clock(r.t_all_s) << ", t_nbv "
-                      << fmt("%.3f", r.t_nbv_s) << " s (" << r.rays_per_candidate << " rays/candidate), ended by "
-                      << r.terminated_by << "\nreport: " << (fs::path(out) / "report.html").string() << std::endl;
+            std::cout << "done: coverage " << fmt("%.2f", 100.0 * r.coverage) << " %, " << r.scans.size()
+                      << " scans, " << fmt("%.2f", r.distance_m) << " m walked, t_all " << clock(r.t_all_s)
+                      << ", t_nbv " << fmt("%.3f", r.t_nbv_s) << " s (" << r.rays_per_candidate
+                      << " rays/candidate), ended by " << r.terminated_by
+                      << "\nreport: " << (fs::path(out) / "report.html").string() << std::endl;
             return 0;
           }};
 }
 
 Command addExperimentsCommand(CLI::App& root) {
   auto* app = root.add_subcommand("experiments", "Reproduce the paper's experiments");
-  auto* table1 = app->add_subcommand("table1", "Table I: the four built-in paper scenes x {OA, RSE}, plus baselines");
+  auto* table1 =
+      app->add_subcommand("table1", "Table I: the four built-in paper scenes x {OA, RSE}, plus baselines");
   app->require_subcommand(1);
   struct Args {
     std::string out = "results/table1";
@@ -141,7 +150,8 @@ Command addExperimentsCommand(CLI::App& root) {
   table1->add_option("--config", a->config, "YAML file overriding configuration keys");
   table1->add_option("--seed", a->seed, "Mission seed (default 1)");
   table1->add_option("--threads", a->threads, "Worker threads (default: all)");
-  table1->add_option("--max-scans", a->max_scans, "Scan budget of every run (default: the paper's n_s + 2 per row)");
+  table1->add_option("--max-scans", a->max_scans,
+                     "Scan budget of every run (default: the paper's n_s + 2 per row)");
   table1->add_flag("!--no-baselines", a->baselines, "Skip the random and circle baselines");
   return {app, [a] {
             struct Paper {
@@ -162,15 +172,18 @@ Command addExperimentsCommand(CLI::App& root) {
                                    {"helicopter", "oa", 83.76, 41.56, 12, "12:26", 5.45},
                                    {"helicopter", "rse", 83.01, 43.61, 13, "13:06", 5.20}};
             std::ostringstream md;
-            md << "| Object | Planner | IG | c_p % | d_t m | n_s | t_all | t_nbv s | rays/cand. | paper c_p % | paper d_t m | "
-                  "paper n_s | paper t_all | paper t_nbv s |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+            md << "| Object | Planner | IG | c_p % | d_t m | n_s | t_all | t_nbv s | rays/cand. | paper c_p "
+                  "% | paper d_t m | "
+                  "paper n_s | paper t_all | paper t_nbv s "
+                  "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
             auto row = [&](const MissionResult& r, const Paper* p) {
-              md << "| " << r.scene << " | " << r.planner << " | " << r.gain << " | " << fmt("%.2f", 100 * r.coverage)
-                 << " | " << fmt("%.2f", r.distance_m) << " | " << r.scans.size() << " | " << clock(r.t_all_s) << " | "
-                 << fmt("%.2f", r.t_nbv_s) << " | " << r.rays_per_candidate << " | ";
+              md << "| " << r.scene << " | " << r.planner << " | " << r.gain << " | "
+                 << fmt("%.2f", 100 * r.coverage) << " | " << fmt("%.2f", r.distance_m) << " | "
+                 << r.scans.size() << " | " << clock(r.t_all_s) << " | " << fmt("%.2f", r.t_nbv_s) << " | "
+                 << r.rays_per_candidate << " | ";
               if (p)
-                md << fmt("%.2f", p->cp) << " | " << fmt("%.2f", p->dt) << " | " << p->ns << " | " << p->tall << " | "
-                   << fmt("%.2f", p->tnbv) << " |\n";
+                md << fmt("%.2f", p->cp) << " | " << fmt("%.2f", p->dt) << " | " << p->ns << " | " << p->tall
+                   << " | " << fmt("%.2f", p->tnbv) << " |\n";
               else
                 md << "— | — | — | — | — |\n";
               std::cout << md.str().substr(md.str().rfind("| " + r.scene)) << std::flush;
@@ -189,10 +202,12 @@ Command addExperimentsCommand(CLI::App& root) {
               c.mission.seed = static_cast<std::uint64_t>(a->seed);
               c.mission.threads = a->threads;
               c.mission.ig.gain = kernels::parseGainKind(p.gain);
-              // The paper's acceptance: at most its n_s plus two scans (the utility threshold may stop earlier).
+              // The paper's acceptance: at most its n_s plus two scans (the utility threshold may stop
+              // earlier).
               c.mission.max_scans = a->max_scans > 0 ? a->max_scans : p.ns + 2;
               const MissionResult r =
-                  runOne(*scene, c, (fs::path(a->out) / (std::string(p.scene) + "-" + p.gain + "-nbv")).string(), false);
+                  runOne(*scene, c,
+                         (fs::path(a->out) / (std::string(p.scene) + "-" + p.gain + "-nbv")).string(), false);
               row(r, &p);
               if (a->baselines && std::string(p.gain) == "oa") {
                 // Baselines at the NBV planner's number of scans, same loop and costs.
@@ -202,7 +217,9 @@ Command addExperimentsCommand(CLI::App& root) {
                   b.mission.max_scans = static_cast<int>(r.scans.size());
                   b.mission.circle_scans = static_cast<int>(r.scans.size());
                   const MissionResult rb = runOne(
-                      *scene, b, (fs::path(a->out) / (std::string(p.scene) + "-oa-" + plannerKindName(kind))).string(), false);
+                      *scene, b,
+                      (fs::path(a->out) / (std::string(p.scene) + "-oa-" + plannerKindName(kind))).string(),
+                      false);
                   row(rb, nullptr);
                 }
               }

@@ -40,17 +40,19 @@ int main(int argc, char** argv) {
   commands.push_back(addSimulateCommand(app));
   commands.push_back(addExperimentsCommand(app));
 
-
   // CLI11 reports an unknown subcommand or a leading unknown flag as "A subcommand is required";
   // name the offending word instead.
   if (argc > 1) {
     const std::string first = argv[1];
     const bool is_flag = !first.empty() && first[0] == '-';
-    const bool known_flag = first == "--help" || first == "-h" || first == "--help-all" || first == "--version";
+    const bool known_flag =
+        first == "--help" || first == "-h" || first == "--help-all" || first == "--version";
     bool known_command = false;
     for (const auto& c : commands) known_command = known_command || c.app->get_name() == first;
-    if (is_flag && !known_flag) return fail("unknown option '" + first + "' (see 'vantage --help')", kUsageError);
-    if (!is_flag && !known_command) return fail("unknown subcommand '" + first + "' (see 'vantage --help')", kUsageError);
+    if (is_flag && !known_flag)
+      return fail("unknown option '" + first + "' (see 'vantage --help')", kUsageError);
+    if (!is_flag && !known_command)
+      return fail("unknown subcommand '" + first + "' (see 'vantage --help')", kUsageError);
   }
 
   try {

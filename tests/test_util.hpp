@@ -12,7 +12,9 @@
 
 namespace vantage::test {
 
-inline std::filesystem::path dataDir() { return VANTAGE_TEST_DATA_DIR; }
+inline std::filesystem::path dataDir() {
+  return VANTAGE_TEST_DATA_DIR;
+}
 
 /// A fresh, empty scratch directory under the build tree, unique per name.
 inline std::filesystem::path scratchDir(const std::string& name) {

@@ -20,7 +20,8 @@ BuildInfo buildInfo() {
   info.embree = RTC_VERSION_STRING;
   info.tbb = TBB_VERSION_STRING;
   info.ompl = VANTAGE_OMPL_VERSION;  // OMPL 1.5.2 defines OMPL_VERSION as ""
-  info.eigen = VANTAGE_STR(EIGEN_WORLD_VERSION) "." VANTAGE_STR(EIGEN_MAJOR_VERSION) "." VANTAGE_STR(EIGEN_MINOR_VERSION);
+  info.eigen = VANTAGE_STR(EIGEN_WORLD_VERSION) "." VANTAGE_STR(EIGEN_MAJOR_VERSION) "." VANTAGE_STR(
+      EIGEN_MINOR_VERSION);
 #if defined(__clang__)
   info.compiler = "clang " __clang_version__;
 #elif defined(__GNUC__)

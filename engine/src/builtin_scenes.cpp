@@ -73,7 +73,8 @@ Scene houseScene() {
   addPolygon(h, {{-5.0, 4.0, 3.0}, {-5.0, -4.0, 3.0}, {-5.0, 0.0, ridge - 0.05}});
   addPolygon(h, {{5.0, -4.0, 3.0}, {5.0, 4.0, 3.0}, {5.0, 0.0, ridge - 0.05}});
   // Soffit: the ring under the eaves, outside the walls.
-  addQuad(h, {-5 - e, -4 - e, eave_z}, {-5 - e, -4.0, eave_z}, {5 + e, -4.0, eave_z}, {5 + e, -4 - e, eave_z});
+  addQuad(h, {-5 - e, -4 - e, eave_z}, {-5 - e, -4.0, eave_z}, {5 + e, -4.0, eave_z},
+          {5 + e, -4 - e, eave_z});
   addQuad(h, {-5 - e, 4.0, eave_z}, {-5 - e, 4 + e, eave_z}, {5 + e, 4 + e, eave_z}, {5 + e, 4.0, eave_z});
   addQuad(h, {-5 - e, -4.0, eave_z}, {-5 - e, 4.0, eave_z}, {-5.0, 4.0, eave_z}, {-5.0, -4.0, eave_z});
   addQuad(h, {5.0, -4.0, eave_z}, {5.0, 4.0, eave_z}, {5 + e, 4.0, eave_z}, {5 + e, -4.0, eave_z});

@@ -1,8 +1,8 @@
 // Coverage c_p: uniform surface sampling and radius matching with a nanoflann k-d tree.
 #include "vantage/engine/coverage.hpp"
 
-#include <Eigen/Geometry>
 #include <tbb/parallel_for.h>
+#include <Eigen/Geometry>
 
 #include <atomic>
 #include <cmath>
@@ -30,14 +30,17 @@ std::uint64_t mix(std::uint64_t x) {
 struct CloudAdaptor {
   const PointCloud* pts;
   [[nodiscard]] std::size_t kdtree_get_point_count() const { return pts->size(); }
-  [[nodiscard]] float kdtree_get_pt(std::size_t i, std::size_t d) const { return (*pts)[i][static_cast<int>(d)]; }
+  [[nodiscard]] float kdtree_get_pt(std::size_t i, std::size_t d) const {
+    return (*pts)[i][static_cast<int>(d)];
+  }
   template <class Box>
   bool kdtree_get_bbox(Box&) const {
     return false;
   }
 };
 
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>, CloudAdaptor, 3>;
+using KdTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>, CloudAdaptor, 3>;
 
 /// nanoflann result callback that marks every sample within the radius and keeps searching.
 struct MarkWithin {
@@ -56,16 +59,20 @@ struct MarkWithin {
   [[nodiscard]] std::size_t size() const { return found; }
 };
 
-Eigen::Vector3d vertex(const TriangleMesh& m, int i) { return m.vertices[static_cast<std::size_t>(i)].cast<double>(); }
+Eigen::Vector3d vertex(const TriangleMesh& m, int i) {
+  return m.vertices[static_cast<std::size_t>(i)].cast<double>();
+}
 
 }  // namespace
 
 PointCloud sampleSurface(const TriangleMesh& mesh, double spacing, std::uint64_t seed, int threads) {
-  if (!std::isfinite(spacing) || spacing <= 0) throw InputError("surface sampling spacing must be a positive number of metres");
+  if (!std::isfinite(spacing) || spacing <= 0)
+    throw InputError("surface sampling spacing must be a positive number of metres");
   for (const auto& t : mesh.triangles)
     for (int k = 0; k < 3; ++k)
       if (t[k] < 0 || static_cast<std::size_t>(t[k]) >= mesh.vertices.size())
-        throw InputError("mesh triangle refers to vertex " + std::to_string(t[k]) + " of " + std::to_string(mesh.vertices.size()));
+        throw InputError("mesh triangle refers to vertex " + std::to_string(t[k]) + " of " +
+                         std::to_string(mesh.vertices.size()));
   const double per_area = 1.0 / (spacing * spacing);
   const std::size_t n_tri = mesh.triangles.size();
   std::vector<std::size_t> offset(n_tri + 1, 0);
@@ -73,31 +80,36 @@ PointCloud sampleSurface(const TriangleMesh& mesh, double spacing, std::uint64_t
   PointCloud out;
   arena.execute([&] {
     // counts: floor(A / s²) plus one with probability frac(A / s²), from the triangle's own stream
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_tri, kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t t = r.begin(); t < r.end(); ++t) {
-        const auto& tri = mesh.triangles[t];
-        const Eigen::Vector3d a = vertex(mesh, tri[0]), b = vertex(mesh, tri[1]), c = vertex(mesh, tri[2]);
-        const double expected = 0.5 * (b - a).cross(c - a).norm() * per_area;
-        std::mt19937_64 rng(mix(seed ^ mix(t)));
-        const double whole = std::floor(expected);
-        offset[t + 1] = static_cast<std::size_t>(whole) + (std::uniform_real_distribution<double>(0, 1)(rng) < expected - whole ? 1 : 0);
-      }
-    });
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, n_tri, kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
+          for (std::size_t t = r.begin(); t < r.end(); ++t) {
+            const auto& tri = mesh.triangles[t];
+            const Eigen::Vector3d a = vertex(mesh, tri[0]), b = vertex(mesh, tri[1]),
+                                  c = vertex(mesh, tri[2]);
+            const double expected = 0.5 * (b - a).cross(c - a).norm() * per_area;
+            std::mt19937_64 rng(mix(seed ^ mix(t)));
+            const double whole = std::floor(expected);
+            offset[t + 1] = static_cast<std::size_t>(whole) +
+                            (std::uniform_real_distribution<double>(0, 1)(rng) < expected - whole ? 1 : 0);
+          }
+        });
     for (std::size_t t = 0; t < n_tri; ++t) offset[t + 1] += offset[t];
     out.resize(offset[n_tri]);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_tri, kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t t = r.begin(); t < r.end(); ++t) {
-        const auto& tri = mesh.triangles[t];
-        const Eigen::Vector3d a = vertex(mesh, tri[0]), b = vertex(mesh, tri[1]), c = vertex(mesh, tri[2]);
-        std::mt19937_64 rng(mix(seed ^ mix(t)));
-        std::uniform_real_distribution<double> u(0, 1);
-        (void)u(rng);  // the draw that decided the count
-        for (std::size_t i = offset[t]; i < offset[t + 1]; ++i) {
-          const double r1 = std::sqrt(u(rng)), r2 = u(rng);  // uniform over the triangle
-          out[i] = ((1 - r1) * a + r1 * (1 - r2) * b + r1 * r2 * c).cast<float>();
-        }
-      }
-    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_tri, kGrain),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t t = r.begin(); t < r.end(); ++t) {
+                          const auto& tri = mesh.triangles[t];
+                          const Eigen::Vector3d a = vertex(mesh, tri[0]), b = vertex(mesh, tri[1]),
+                                                c = vertex(mesh, tri[2]);
+                          std::mt19937_64 rng(mix(seed ^ mix(t)));
+                          std::uniform_real_distribution<double> u(0, 1);
+                          (void)u(rng);  // the draw that decided the count
+                          for (std::size_t i = offset[t]; i < offset[t + 1]; ++i) {
+                            const double r1 = std::sqrt(u(rng)), r2 = u(rng);  // uniform over the triangle
+                            out[i] = ((1 - r1) * a + r1 * (1 - r2) * b + r1 * r2 * c).cast<float>();
+                          }
+                        }
+                      });
   });
   return out;
 }
@@ -116,12 +128,14 @@ struct CoverageEvaluator::Impl {
     const float r2 = static_cast<float>(options.radius * options.radius);
     ThreadArena arena(options.threads);
     arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cloud.size(), kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t i = r.begin(); i < r.end(); ++i) {
-          MarkWithin cb{r2, marks};
-          tree->findNeighbors(cb, cloud[i].data(), nanoflann::SearchParams(32, 0.0f, false));
-        }
-      });
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cloud.size(), kGrain),
+                        [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                            MarkWithin cb{r2, marks};
+                            tree->findNeighbors(cb, cloud[i].data(),
+                                                nanoflann::SearchParams(32, 0.0f, false));
+                          }
+                        });
     });
   }
 };
@@ -129,7 +143,8 @@ struct CoverageEvaluator::Impl {
 CoverageEvaluator::CoverageEvaluator(const TriangleMesh& object, const CoverageOptions& options)
     : impl_(std::make_unique<Impl>()) {
   if (object.empty()) throw InputError("coverage: the object mesh has no triangles");
-  if (!std::isfinite(options.radius) || options.radius <= 0) throw InputError("coverage: radius must be a positive number of metres");
+  if (!std::isfinite(options.radius) || options.radius <= 0)
+    throw InputError("coverage: radius must be a positive number of metres");
   impl_->options = options;
   impl_->samples = sampleSurface(object, options.sample_spacing, options.seed, options.threads);
   if (impl_->samples.empty()) throw InputError("coverage: the object mesh has no area to sample");
@@ -151,7 +166,9 @@ double CoverageEvaluator::coverage(const PointCloud& cloud) const {
   return static_cast<double>(n) / static_cast<double>(impl_->samples.size());
 }
 
-void CoverageEvaluator::addPoints(const PointCloud& cloud) { impl_->mark(cloud, impl_->observed.data()); }
+void CoverageEvaluator::addPoints(const PointCloud& cloud) {
+  impl_->mark(cloud, impl_->observed.data());
+}
 
 std::size_t CoverageEvaluator::observedCount() const {
   std::size_t n = 0;
@@ -163,8 +180,12 @@ double CoverageEvaluator::coverage() const {
   return static_cast<double>(observedCount()) / static_cast<double>(impl_->samples.size());
 }
 
-std::size_t CoverageEvaluator::groundTruthCount() const { return impl_->samples.size(); }
-const PointCloud& CoverageEvaluator::groundTruth() const { return impl_->samples; }
+std::size_t CoverageEvaluator::groundTruthCount() const {
+  return impl_->samples.size();
+}
+const PointCloud& CoverageEvaluator::groundTruth() const {
+  return impl_->samples;
+}
 
 void CoverageEvaluator::reset() {
   for (auto& m : impl_->observed) m.store(0, std::memory_order_relaxed);

@@ -79,7 +79,8 @@ std::uint64_t morton(std::uint64_t x, std::uint64_t y, std::uint64_t z) {
 }
 
 OcTreeKey keyOfMorton(std::uint64_t m) {
-  return OcTreeKey(static_cast<octomap::key_type>(compact3(m)), static_cast<octomap::key_type>(compact3(m >> 1)),
+  return OcTreeKey(static_cast<octomap::key_type>(compact3(m)),
+                   static_cast<octomap::key_type>(compact3(m >> 1)),
                    static_cast<octomap::key_type>(compact3(m >> 2)));
 }
 
@@ -97,7 +98,8 @@ class KeyBrickSet {
       last_mask_ = &masks_[slot(brick)];
       last_brick_ = brick;
     }
-    const unsigned bit = static_cast<unsigned>(kLocal[k[0] & 7] | kLocal[k[1] & 7] << 1 | kLocal[k[2] & 7] << 2);
+    const unsigned bit =
+        static_cast<unsigned>(kLocal[k[0] & 7] | kLocal[k[1] & 7] << 1 | kLocal[k[2] & 7] << 2);
     (*last_mask_)[bit >> 6] |= std::uint64_t{1} << (bit & 63);
   }
 
@@ -180,7 +182,8 @@ struct Worker {
 };
 
 /// One return, exactly as OccupancyOcTreeBase::computeUpdate (OctoMap 1.9.7) treats it.
-void collectReturn(const octomap::OcTree& tree, const point3d& origin, const point3d& p, double maxrange, Worker& w) {
+void collectReturn(const octomap::OcTree& tree, const point3d& origin, const point3d& p, double maxrange,
+                   Worker& w) {
   if (!tree.bbxSet()) {
     if (maxrange < 0.0 || (p - origin).norm() <= maxrange) {
       if (tree.computeRayKeys(origin, p, w.ray))
@@ -207,7 +210,8 @@ void collectReturn(const octomap::OcTree& tree, const point3d& origin, const poi
 }
 
 /// A void ray (no return): free space up to `range` along it, inside the bounding box when set.
-void collectVoidRay(const octomap::OcTree& tree, const point3d& origin, const point3d& dir, float range, Worker& w) {
+void collectVoidRay(const octomap::OcTree& tree, const point3d& origin, const point3d& dir, float range,
+                    Worker& w) {
   const point3d end = origin + dir * range;
   if (!tree.computeRayKeys(origin, end, w.ray)) return;
   const bool bbx = tree.bbxSet();
@@ -279,9 +283,11 @@ class BatchUpdater {
         touched[i] = apply(g.child, g.created, depth + 1, g.b, g.e);
       });
     } else {
-      for (std::size_t i = 0; i < n; ++i) touched[i] = apply(groups[i].child, groups[i].created, depth + 1, groups[i].b, groups[i].e);
+      for (std::size_t i = 0; i < n; ++i)
+        touched[i] = apply(groups[i].child, groups[i].created, depth + 1, groups[i].b, groups[i].e);
     }
-    const bool any = std::any_of(touched.begin(), touched.begin() + static_cast<std::ptrdiff_t>(n), [](char t) { return t != 0; });
+    const bool any = std::any_of(touched.begin(), touched.begin() + static_cast<std::ptrdiff_t>(n),
+                                 [](char t) { return t != 0; });
     if (any && !lazy_) {
       octomap::OcTree& after = scratch_.local();  // the thread may differ after the parallel loop
       if (!after.pruneNode(node)) node->updateOccupancyChildren();
@@ -346,7 +352,8 @@ void insertSweep(OccupancyMap& map, const Sweep& sweep, const InsertOptions& opt
               collectReturn(tree, origin, point3d(q.x(), q.y(), q.z()), options.max_range, w);
             } else {
               const auto& d = sweep.void_directions[i - n_returns];
-              collectVoidRay(tree, origin, point3d(d.x(), d.y(), d.z()), static_cast<float>(options.void_ray_range), w);
+              collectVoidRay(tree, origin, point3d(d.x(), d.y(), d.z()),
+                             static_cast<float>(options.void_ray_range), w);
             }
           }
         },
@@ -402,7 +409,8 @@ void insertSweep(OccupancyMap& map, const Sweep& sweep, const InsertOptions& opt
   }
   if (tree.isChangeDetectionEnabled()) {
     // change tracking is per updateNode call; keep OctoMap's own path for it
-    for (; first != last; ++first) tree.updateNode(keyOfMorton(*first >> 1), static_cast<bool>(*first & 1), options.lazy_eval);
+    for (; first != last; ++first)
+      tree.updateNode(keyOfMorton(*first >> 1), static_cast<bool>(*first & 1), options.lazy_eval);
     return;
   }
   BatchUpdater updater(tree, options.lazy_eval);

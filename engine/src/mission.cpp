@@ -29,7 +29,8 @@ constexpr std::uint64_t kStreamRandomPlanner = 2;
 
 /// The valid pose nearest to `pose` within `radius` (cell-centre offsets on the map's grid, searched
 /// ring by ring in a fixed order, so the answer is deterministic), keeping the heading.
-std::optional<Pose2> nearestValidPose(const planners::TraversabilityMap& map, const Pose2& pose, double radius) {
+std::optional<Pose2> nearestValidPose(const planners::TraversabilityMap& map, const Pose2& pose,
+                                      double radius) {
   const double cell = map.cell();
   const int n = static_cast<int>(std::ceil(radius / cell));
   std::optional<Pose2> best;
@@ -56,20 +57,28 @@ PlannerKind parsePlannerKind(const std::string& name) {
 
 std::string plannerKindName(PlannerKind kind) {
   switch (kind) {
-    case PlannerKind::kNbv: return "nbv";
-    case PlannerKind::kRandom: return "random";
-    case PlannerKind::kCircle: return "circle";
+    case PlannerKind::kNbv:
+      return "nbv";
+    case PlannerKind::kRandom:
+      return "random";
+    case PlannerKind::kCircle:
+      return "circle";
   }
   return "?";
 }
 
 std::string outcomeName(MissionStep::Outcome outcome) {
   switch (outcome) {
-    case MissionStep::Outcome::kGoal: return "goal";
-    case MissionStep::Outcome::kConverged: return "utility_threshold";
-    case MissionStep::Outcome::kScanBudget: return "scan_budget";
-    case MissionStep::Outcome::kNoCandidates: return "no_candidates";
-    case MissionStep::Outcome::kNoPath: return "no_path";
+    case MissionStep::Outcome::kGoal:
+      return "goal";
+    case MissionStep::Outcome::kConverged:
+      return "utility_threshold";
+    case MissionStep::Outcome::kScanBudget:
+      return "scan_budget";
+    case MissionStep::Outcome::kNoCandidates:
+      return "no_candidates";
+    case MissionStep::Outcome::kNoPath:
+      return "no_path";
   }
   return "?";
 }
@@ -87,7 +96,8 @@ struct Mission::Impl {
     if (!(o.stance_radius >= 0.0)) throw InputError("elevation.stance_radius must be >= 0");
     if (o.max_scans < 1) throw InputError("mission.max_scans must be at least 1");
     if (!(o.sensor_height > 0.0)) throw InputError("mission.sensor_height must be positive");
-    if (o.planner == PlannerKind::kCircle && o.circle_scans < 1) throw InputError("mission.circle.scans must be >= 1");
+    if (o.planner == PlannerKind::kCircle && o.circle_scans < 1)
+      throw InputError("mission.circle.scans must be >= 1");
     map.setRoi(roi);
   }
 
@@ -139,16 +149,16 @@ PointCloud Mission::Impl::objectVoxels(double ground_z) const {
 
 std::size_t Mission::Impl::chooseBaseline(const planners::ScanCandidates& c, const Pose2& robot) {
   if (options.planner == PlannerKind::kRandom) {
-    std::mt19937_64 rng(planners::deriveSeed(options.seed, static_cast<std::uint64_t>(scans), kStreamRandomPlanner));
+    std::mt19937_64 rng(
+        planners::deriveSeed(options.seed, static_cast<std::uint64_t>(scans), kStreamRandomPlanner));
     return static_cast<std::size_t>(rng() % c.size());
   }
   // Circle: waypoints evenly spaced around the ROI's centre, starting from the robot's bearing and
   // going anticlockwise; the candidate nearest the next waypoint is taken (the elevation window is
   // robot-centred, so the waypoint itself may not be plannable yet).
   const Eigen::Vector3d centre = roi.center();
-  const double radius = options.circle_radius > 0.0
-                            ? options.circle_radius
-                            : 0.5 * std::hypot(roi.size().x(), roi.size().y()) + 1.0;
+  const double radius = options.circle_radius > 0.0 ? options.circle_radius
+                                                    : 0.5 * std::hypot(roi.size().x(), roi.size().y()) + 1.0;
   const double start_angle = std::atan2(visited.front().y - centre.y(), visited.front().x - centre.x());
   ++circle_next;
   const double a = start_angle + 2.0 * kPi * circle_next / options.circle_scans;
@@ -164,7 +174,8 @@ std::size_t Mission::Impl::chooseBaseline(const planners::ScanCandidates& c, con
 }
 
 MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
-  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw) || !sweep.origin.allFinite())
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw) ||
+      !sweep.origin.allFinite())
     throw InputError("scan pose and sweep origin must be finite");
   const auto t_step = std::chrono::steady_clock::now();
   MissionStep step;
@@ -186,8 +197,8 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   rec.processed = last.size();
   visited.push_back(pose);
 
-  if (scans >= options.max_scans ||
-      (options.planner == PlannerKind::kCircle && scans >= std::min(options.max_scans, options.circle_scans))) {
+  if (scans >= options.max_scans || (options.planner == PlannerKind::kCircle &&
+                                     scans >= std::min(options.max_scans, options.circle_scans))) {
     step.outcome = MissionStep::Outcome::kScanBudget;
     return step;
   }
@@ -210,8 +221,9 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   if (!traversability->isPoseValid(pose.x, pose.y)) {
     if (const auto r = nearestValidPose(*traversability, pose, options.recovery_radius)) root = *r;
   }
-  const auto candidates = planners::growCandidates(*traversability, root, options.planning,
-                                                   planners::deriveSeed(options.seed, static_cast<std::uint64_t>(scans), kStreamCandidates));
+  const auto candidates = planners::growCandidates(
+      *traversability, root, options.planning,
+      planners::deriveSeed(options.seed, static_cast<std::uint64_t>(scans), kStreamCandidates));
   if (candidates.size() == 0) {
     step.outcome = MissionStep::Outcome::kNoCandidates;
     rec.t_planning_s = secondsSince(t_plan);
@@ -258,8 +270,9 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
 
   // Path (step 9): RRT* to the chosen candidate, never longer than its RRT branch.
   const auto branch = candidates.branch(chosen);
-  auto path = planners::planPath(*traversability, root, candidates.poses[chosen], options.planning,
-                                 planners::deriveSeed(options.seed, static_cast<std::uint64_t>(scans), kStreamPath), &branch);
+  auto path = planners::planPath(
+      *traversability, root, candidates.poses[chosen], options.planning,
+      planners::deriveSeed(options.seed, static_cast<std::uint64_t>(scans), kStreamPath), &branch);
   if (path.status == planners::PlannedPath::Status::kFound && (root.x != pose.x || root.y != pose.y)) {
     path.states.insert(path.states.begin(), pose);
     path.length += std::hypot(root.x - pose.x, root.y - pose.y);
@@ -277,7 +290,8 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   return step;
 }
 
-Mission::Mission(const MissionOptions& options, const Aabb& roi) : impl_(std::make_unique<Impl>(options, roi)) {}
+Mission::Mission(const MissionOptions& options, const Aabb& roi)
+    : impl_(std::make_unique<Impl>(options, roi)) {}
 Mission::~Mission() = default;
 Mission::Mission(Mission&&) noexcept = default;
 Mission& Mission::operator=(Mission&&) noexcept = default;
@@ -291,12 +305,24 @@ MissionStep Mission::addScan(const Sweep& sweep, const Pose2& pose) {
   return out;
 }
 
-const OccupancyMap& Mission::map() const noexcept { return impl_->map; }
-const PointCloud& Mission::cloud() const noexcept { return impl_->cloud; }
-const PointCloud& Mission::lastProcessed() const noexcept { return impl_->last; }
-const std::vector<Pose2>& Mission::visited() const noexcept { return impl_->visited; }
-const MissionOptions& Mission::options() const noexcept { return impl_->options; }
-std::size_t Mission::raysPerCandidate() const noexcept { return kernels::RayPattern(impl_->options.ig.rays).size(); }
+const OccupancyMap& Mission::map() const noexcept {
+  return impl_->map;
+}
+const PointCloud& Mission::cloud() const noexcept {
+  return impl_->cloud;
+}
+const PointCloud& Mission::lastProcessed() const noexcept {
+  return impl_->last;
+}
+const std::vector<Pose2>& Mission::visited() const noexcept {
+  return impl_->visited;
+}
+const MissionOptions& Mission::options() const noexcept {
+  return impl_->options;
+}
+std::size_t Mission::raysPerCandidate() const noexcept {
+  return kernels::RayPattern(impl_->options.ig.rays).size();
+}
 
 TerrainLayer Mission::terrainLayer() const {
   TerrainLayer layer;
@@ -311,7 +337,8 @@ TerrainLayer Mission::terrainLayer() const {
   layer.state.resize(layer.height.size());
   for (int j = 0; j < t.size(); ++j)
     for (int i = 0; i < t.size(); ++i) {
-      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(t.size()) + static_cast<std::size_t>(i);
+      const std::size_t k =
+          static_cast<std::size_t>(j) * static_cast<std::size_t>(t.size()) + static_cast<std::size_t>(i);
       layer.height[k] = impl_->elevation.windowHeight(i, j);
       layer.state[k] = std::isnan(t.traversability(i, j)) ? 0 : (t.safe(i, j) ? 1 : 2);
     }

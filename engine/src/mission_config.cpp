@@ -31,7 +31,8 @@ class Table {
                         [&field, key, min](const io::ConfigTree& t) {
                           const long v = t.getInt(key);
                           if (v < min)
-                            throw InputError(t.origin() + ": '" + key + "' must be at least " + std::to_string(min));
+                            throw InputError(t.origin() + ": '" + key + "' must be at least " +
+                                             std::to_string(min));
                           field = static_cast<Int>(v);
                         }});
   }
@@ -40,8 +41,8 @@ class Table {
                         [&field, key](const io::ConfigTree& t) { field = t.getBool(key); }});
   }
   template <class Enum>
-  void choice(const std::string& key, Enum& field, const std::string& doc, std::function<Enum(const std::string&)> parse,
-              std::function<std::string(Enum)> name) {
+  void choice(const std::string& key, Enum& field, const std::string& doc,
+              std::function<Enum(const std::string&)> parse, std::function<std::string(Enum)> name) {
     entries_.push_back({key, doc, [&field, name] { return name(field); },
                         [&field, key, parse](const io::ConfigTree& t) {
                           try {
@@ -61,7 +62,8 @@ Table makeTable(MissionConfig& c) {
   Table t;
   MissionOptions& m = c.mission;
   t.integer("mission.seed", m.seed, "every random stream of the mission derives from it (SPEC §5)");
-  t.integer("mission.threads", m.threads, "worker threads; 0 = all hardware threads; outputs do not depend on it", 0);
+  t.integer("mission.threads", m.threads,
+            "worker threads; 0 = all hardware threads; outputs do not depend on it", 0);
   t.integer("mission.max_scans", m.max_scans, "scan budget", 1);
   t.choice<PlannerKind>("mission.planner", m.planner, "nbv (the paper's), random or circle (baselines)",
                         parsePlannerKind, plannerKindName);
@@ -70,28 +72,36 @@ Table makeTable(MissionConfig& c) {
   t.real("time.walk_speed", m.walk_speed, "walking speed for t_all, m/s (SPEC §4)");
   t.real("time.scan_duration", m.scan_duration, "one scan action for t_all, s (SPEC §4)");
 
-  t.real("processing.voxel_leaf", m.processing.voxel_leaf, "voxel-grid leaf, m (SPEC §1 step 2); <= 0 disables");
-  t.real("processing.outlier_radius", m.processing.outlier_radius, "radius outlier removal radius, m (SPEC §1 step 2)");
+  t.real("processing.voxel_leaf", m.processing.voxel_leaf,
+         "voxel-grid leaf, m (SPEC §1 step 2); <= 0 disables");
+  t.real("processing.outlier_radius", m.processing.outlier_radius,
+         "radius outlier removal radius, m (SPEC §1 step 2)");
   t.integer("processing.outlier_min_neighbours", m.processing.outlier_min_neighbours,
             "neighbours a point needs within the radius (SPEC §1 step 2)", 0);
 
   t.real("map.resolution", m.map_resolution, "OctoMap resolution, m (SPEC §1 step 3)");
   t.real("map.max_range", m.insert.max_range, "insertion max range, m; < 0 unlimited (OctoMap default)");
-  t.boolean("map.clear_void_rays", m.insert.clear_void_rays, "clear free space along rays with no return (SPEC §1 step 3)");
+  t.boolean("map.clear_void_rays", m.insert.clear_void_rays,
+            "clear free space along rays with no return (SPEC §1 step 3)");
   t.real("map.void_ray_range", m.insert.void_ray_range, "how far void rays clear, m");
 
   t.choice<kernels::GainKind>("ig.gain", m.ig.gain, "information gain: oa (Eq. 4) or rse (Eq. 7)",
-                              kernels::parseGainKind, [](kernels::GainKind k) { return std::string(kernels::gainKindName(k)); });
-  t.real("ig.angular_step_deg", m.ig.rays.angular_step_deg, "candidate ray grid step, degrees (SPEC §2: 1.0)");
+                              kernels::parseGainKind,
+                              [](kernels::GainKind k) { return std::string(kernels::gainKindName(k)); });
+  t.real("ig.angular_step_deg", m.ig.rays.angular_step_deg,
+         "candidate ray grid step, degrees (SPEC §2: 1.0)");
   t.real("ig.max_range", m.ig.rays.max_range, "candidate ray length, m (SPEC §2: 20)");
   t.real("ig.min_visibility", m.ig.min_visibility, "visibility cutoff (SPEC §2: 1e-4); 0 disables");
   t.real("ig.unknown_low", m.ig.unknown_low, "unknown band lower bound (SPEC §2: 0.2)");
   t.real("ig.unknown_high", m.ig.unknown_high, "unknown band upper bound (SPEC §2: 0.8)");
 
-  t.real("elevation.length", m.elevation.length, "side of the robot-centred elevation map, m (SPEC §1 step 4: 12)");
+  t.real("elevation.length", m.elevation.length,
+         "side of the robot-centred elevation map, m (SPEC §1 step 4: 12)");
   t.real("elevation.cell", m.elevation.cell, "elevation cell, m (SPEC §1 step 4: 0.05–0.10)");
-  t.real("elevation.stance_radius", m.stance_radius, "known ground around each scan pose, m (unseen by the LiDAR)");
-  t.real("elevation.clearance", m.elevation.clearance, "overhangs higher than this above the floor are ignored, m");
+  t.real("elevation.stance_radius", m.stance_radius,
+         "known ground around each scan pose, m (unseen by the LiDAR)");
+  t.real("elevation.clearance", m.elevation.clearance,
+         "overhangs higher than this above the floor are ignored, m");
 
   auto& tr = m.traversability;
   t.real("traversability.slope_critical", tr.slope_critical, "rad (traversability_estimation: 1.0)");
@@ -99,28 +109,34 @@ Table makeTable(MissionConfig& c) {
   t.real("traversability.step_critical", tr.step_critical, "m (traversability_estimation: 0.12)");
   t.real("traversability.roughness_critical", tr.roughness_critical, "m (traversability_estimation: 0.05)");
   t.real("traversability.safe_threshold", tr.safe_threshold, "mean traversability a safe cell needs");
-  t.real("traversability.footprint_radius", tr.footprint_radius, "robot footprint radius, m (SPEC §1 step 5: 0.45)");
+  t.real("traversability.footprint_radius", tr.footprint_radius,
+         "robot footprint radius, m (SPEC §1 step 5: 0.45)");
 
   auto& p = m.planning;
   t.integer("rrt.candidates", p.candidates, "RRT nodes = scan candidates (SPEC §1 step 6: 150)", 1);
   t.integer("rrt.max_iterations", p.candidate_max_iterations, "RRT iteration cap", 1);
   t.real("rrt.range", p.range, "longest tree edge, m; 0 = OMPL's default");
-  t.real("rrt.recovery_radius", m.recovery_radius, "plan from the nearest valid pose this close when the standing pose is invalid, m");
+  t.real("rrt.recovery_radius", m.recovery_radius,
+         "plan from the nearest valid pose this close when the standing pose is invalid, m");
   t.integer("rrt.path_iterations", p.path_iterations, "RRT* iterations (SPEC §5: never wall time)", 1);
 
-  t.real("cost.position.visited_threshold", m.cost.visited_threshold, "d_thres to visited poses, m (SPEC §3: 2.0)");
-  t.real("cost.position.object_threshold", m.cost.object_threshold, "d_thres to the object, m (SPEC §3: 1.0)");
+  t.real("cost.position.visited_threshold", m.cost.visited_threshold,
+         "d_thres to visited poses, m (SPEC §3: 2.0)");
+  t.real("cost.position.object_threshold", m.cost.object_threshold,
+         "d_thres to the object, m (SPEC §3: 1.0)");
   t.real("cost.position.object_min_height", m.object_min_height,
          "occupied voxels this far above the robot's ground are the object, m");
   t.real("cost.behind", m.cost.behind, "traversal cost of a candidate behind the robot (SPEC §3: 0.3)");
   t.real("termination.absolute", m.termination.absolute, "stop when U_best < this (Eq. 10); 0 disables");
-  t.real("termination.relative", m.termination.relative, "stop when U_best < this x the first U_best; 0 disables");
+  t.real("termination.relative", m.termination.relative,
+         "stop when U_best < this x the first U_best; 0 disables");
 
   LidarOptions& l = c.lidar;
   t.integer("lidar.beams", l.beams, "VLP-16: 16 lasers", 1);
   t.real("lidar.min_elevation_deg", l.min_elevation_deg, "lowest beam, degrees (VLP-16: -15)");
   t.real("lidar.max_elevation_deg", l.max_elevation_deg, "highest beam, degrees (VLP-16: +15)");
-  t.integer("lidar.firings_per_revolution", l.firings_per_revolution, "0.2 degree azimuth resolution at 10 Hz", 1);
+  t.integer("lidar.firings_per_revolution", l.firings_per_revolution,
+            "0.2 degree azimuth resolution at 10 Hz", 1);
   t.real("lidar.rotation_hz", l.rotation_hz, "spin rate, Hz (VLP-16 default 10)");
   t.integer("lidar.revolutions", l.revolutions, "revolutions collected over the roll (SPEC §1: 40)", 1);
   t.real("lidar.roll_start_deg", l.roll_start_deg, "base roll at the first firing, degrees (paper: +40)");
@@ -138,7 +154,8 @@ void applyMissionConfig(const io::ConfigTree& tree, MissionConfig& config) {
   for (const auto& e : table.entries())
     if (tree.has(e.key)) e.set(tree);
   const auto unknown = tree.unknownKeys();
-  if (!unknown.empty()) throw InputError(tree.origin() + ": unknown configuration key '" + unknown.front() + "'");
+  if (!unknown.empty())
+    throw InputError(tree.origin() + ": unknown configuration key '" + unknown.front() + "'");
 }
 
 std::string describeMissionConfig(const MissionConfig& config) {
@@ -160,7 +177,8 @@ std::string describeMissionConfig(const MissionConfig& config) {
       out << std::string(2 * d, ' ') << parts[d] << ":\n";
       open.push_back(parts[d]);
     }
-    out << std::string(2 * (parts.size() - 1), ' ') << parts.back() << ": " << e.get() << "  # " << e.doc << '\n';
+    out << std::string(2 * (parts.size() - 1), ' ') << parts.back() << ": " << e.get() << "  # " << e.doc
+        << '\n';
   }
   return out.str();
 }

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
 
 #include "vantage/engine/mission_result.hpp"
 #include "vantage/io/candidates_csv.hpp"
@@ -39,17 +40,18 @@ std::string clock(double seconds) {
 
 std::string scansCsv(const MissionResult& r) {
   std::ostringstream o;
-  o << "scan,x,y,yaw,coverage,returns,processed,candidates,u_best,gain,position_cost,traversal_cost,next_x,next_y,"
+  o << "scan,x,y,yaw,coverage,returns,processed,candidates,u_best,gain,position_cost,traversal_cost,next_x,"
+       "next_y,"
        "next_yaw,path_length,t_nbv,t_planning\n";
   for (const auto& s : r.scans) {
     o << s.index << ',' << formatRoundTrip(s.pose.x) << ',' << formatRoundTrip(s.pose.y) << ','
-      << formatRoundTrip(s.pose.yaw) << ',' << formatRoundTrip(s.coverage) << ',' << s.returns << ',' << s.processed
-      << ',';
+      << formatRoundTrip(s.pose.yaw) << ',' << formatRoundTrip(s.coverage) << ',' << s.returns << ','
+      << s.processed << ',';
     if (s.decided) {
       o << s.candidates << ',' << formatRoundTrip(s.u_best) << ',' << formatRoundTrip(s.gain) << ','
         << formatRoundTrip(s.position_cost) << ',' << formatRoundTrip(s.traversal_cost) << ','
-        << formatRoundTrip(s.next.x) << ',' << formatRoundTrip(s.next.y) << ',' << formatRoundTrip(s.next.yaw) << ','
-        << formatRoundTrip(s.path_length) << ',' << formatRoundTrip(s.t_nbv_s) << ','
+        << formatRoundTrip(s.next.x) << ',' << formatRoundTrip(s.next.y) << ',' << formatRoundTrip(s.next.yaw)
+        << ',' << formatRoundTrip(s.path_length) << ',' << formatRoundTrip(s.t_nbv_s) << ','
         << formatRoundTrip(s.t_planning_s) << '\n';
     } else {
       o << ",,,,,,,,,,\n";
@@ -71,9 +73,10 @@ std::string pathCsv(const MissionResult& r) {
 // path. The path is planar (SE(2) states), so z is 0.
 std::string pathPly(const MissionResult& r) {
   std::ostringstream o;
-  o << "ply\nformat ascii 1.0\ncomment Vantage walked path (map frame, metres)\nelement vertex " << r.path.size()
-    << "\nproperty double x\nproperty double y\nproperty double z\nelement edge "
-    << (r.path.empty() ? 0 : r.path.size() - 1) << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+  o << "ply\nformat ascii 1.0\ncomment Vantage walked path (map frame, metres)\nelement vertex "
+    << r.path.size() << "\nproperty double x\nproperty double y\nproperty double z\nelement edge "
+    << (r.path.empty() ? 0 : r.path.size() - 1)
+    << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
   for (const auto& p : r.path) o << formatRoundTrip(p.x) << ' ' << formatRoundTrip(p.y) << " 0\n";
   for (std::size_t i = 1; i < r.path.size(); ++i) o << i - 1 << ' ' << i << '\n';
   return o.str();
@@ -96,14 +99,16 @@ std::string topDownSvg(const MissionResult& r) {
   const Aabb view = pictureBounds(r);
   io::SvgDocument doc(view, 900);
   const TerrainLayer& t = r.terrain;
-  if (t.nx > 0 && t.ny > 0 && t.height.size() == static_cast<std::size_t>(t.nx) * static_cast<std::size_t>(t.ny)) {
+  if (t.nx > 0 && t.ny > 0 &&
+      t.height.size() == static_cast<std::size_t>(t.nx) * static_cast<std::size_t>(t.ny)) {
     float lo = INFINITY, hi = -INFINITY;
     for (float h : t.height)
       if (std::isfinite(h)) lo = std::min(lo, h), hi = std::max(hi, h);
     io::RgbImage img(t.nx, t.ny, 235);
     for (int j = 0; j < t.ny; ++j)
       for (int i = 0; i < t.nx; ++i) {
-        const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(t.nx) + static_cast<std::size_t>(i);
+        const std::size_t k =
+            static_cast<std::size_t>(j) * static_cast<std::size_t>(t.nx) + static_cast<std::size_t>(i);
         const int row = t.ny - 1 - j;  // image row 0 is the top (largest y)
         if (!std::isfinite(t.height[k])) continue;
         std::uint8_t cr, cg, cb;
@@ -129,7 +134,8 @@ std::string topDownSvg(const MissionResult& r) {
   doc.rect(r.roi.min.x(), r.roi.min.y(), r.roi.max.x(), r.roi.max.y(), "none", "#d62728", 0.05);
   double u_max = 0.0;
   for (const auto& c : r.last_candidates) u_max = std::max(u_max, c.utility);
-  for (const auto& c : r.last_candidates) doc.circle(c.pose.x, c.pose.y, 0.12, io::viridis(u_max > 0 ? c.utility / u_max : 0));
+  for (const auto& c : r.last_candidates)
+    doc.circle(c.pose.x, c.pose.y, 0.12, io::viridis(u_max > 0 ? c.utility / u_max : 0));
   std::vector<std::pair<double, double>> walked;
   for (const auto& p : r.path) walked.emplace_back(p.x, p.y);
   doc.polyline(walked, "#ff7f0e", 0.08);
@@ -137,8 +143,11 @@ std::string topDownSvg(const MissionResult& r) {
     doc.circle(s.pose.x, s.pose.y, 0.3, "#ffffff", "#000000", 0.06);
     doc.text(s.pose.x + 0.35, s.pose.y + 0.35, std::to_string(s.index), 0.6);
   }
-  doc.caption(10, 22, r.scene + " / " + r.gain + " / " + r.planner + ": elevation (viridis, red = unsafe), object "
-              "(grey), ROI (red box), last candidates (by utility), scans (numbered), path (orange)", 13);
+  doc.caption(10, 22,
+              r.scene + " / " + r.gain + " / " + r.planner +
+                  ": elevation (viridis, red = unsafe), object "
+                  "(grey), ROI (red box), last candidates (by utility), scans (numbered), path (orange)",
+              13);
   return doc.str();
 }
 
@@ -146,39 +155,50 @@ std::string coverageSvg(const MissionResult& r) {
   io::ChartSeries s{r.gain + " (" + r.planner + ")", "#1f77b4", {}};
   for (const auto& scan : r.scans)
     if (std::isfinite(scan.coverage)) s.points.emplace_back(scan.index, 100.0 * scan.coverage);
-  return io::lineChartSvg("Coverage of " + r.scene + " against scans", "scan", "coverage c_p (%)", {s}, 0.0, 100.0);
+  return io::lineChartSvg("Coverage of " + r.scene + " against scans", "scan", "coverage c_p (%)", {s}, 0.0,
+                          100.0);
 }
 
 std::string reportHtml(const MissionResult& r) {
   std::ostringstream o;
-  o << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Vantage mission: " << io::xmlEscape(r.scene)
-    << "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1000px}table{border-collapse:collapse}"
-       "td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}th{background:#f4f4f4}</style></head><body>\n"
+  o << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Vantage mission: "
+    << io::xmlEscape(r.scene)
+    << "</"
+       "title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1000px}table{border-collapse:"
+       "collapse}"
+       "td,th{border:1px solid #ccc;padding:3px "
+       "8px;text-align:right}th{background:#f4f4f4}</style></head><body>\n"
     << "<h1>Active mapping mission: " << io::xmlEscape(r.scene) << "</h1>\n"
     << "<p>Information gain <b>" << io::xmlEscape(r.gain) << "</b>, planner <b>" << io::xmlEscape(r.planner)
-    << "</b>, seed " << r.seed << ", " << r.threads << " threads; ended by <b>" << io::xmlEscape(r.terminated_by)
+    << "</b>, seed " << r.seed << ", "
+    << (r.threads > 0 ? std::to_string(r.threads) + (r.threads == 1 ? " thread" : " threads")
+                      : std::string("all hardware threads"))
+    << "; ended by <b>" << io::xmlEscape(r.terminated_by)
     << "</b>.</p>\n<table><tr><th>c<sub>p</sub> %</th><th>d<sub>t</sub> m</th><th>n<sub>s</sub></th>"
-       "<th>t<sub>all</sub></th><th>t<sub>nbv</sub> s</th><th>rays/candidate</th><th>candidates</th></tr>\n<tr><td>"
+       "<th>t<sub>all</sub></th><th>t<sub>nbv</sub> "
+       "s</th><th>rays/candidate</th><th>candidates</th></tr>\n<tr><td>"
     << fixed(100.0 * r.coverage, 2) << "</td><td>" << fixed(r.distance_m, 2) << "</td><td>" << r.scans.size()
-    << "</td><td>" << clock(r.t_all_s) << "</td><td>" << fixed(r.t_nbv_s, 3) << "</td><td>" << r.rays_per_candidate
-    << "</td><td>" << r.candidates << "</td></tr></table>\n"
+    << "</td><td>" << clock(r.t_all_s) << "</td><td>" << fixed(r.t_nbv_s, 3) << "</td><td>"
+    << r.rays_per_candidate << "</td><td>" << r.candidates << "</td></tr></table>\n"
     << "<h2>Coverage against scans</h2>\n<img src=\"coverage.svg\" alt=\"coverage against scan number\">\n"
     << "<h2>Top-down view</h2>\n<img src=\"topdown.svg\" alt=\"top-down view\" style=\"max-width:100%\">\n"
     << "<h2>Scans</h2>\n<table><tr><th>scan</th><th>x</th><th>y</th><th>yaw</th><th>c<sub>p</sub> %</th>"
-       "<th>U<sub>best</sub></th><th>G</th><th>P</th><th>T</th><th>path m</th><th>t<sub>nbv</sub> s</th></tr>\n";
+       "<th>U<sub>best</sub></th><th>G</th><th>P</th><th>T</th><th>path m</th><th>t<sub>nbv</sub> "
+       "s</th></tr>\n";
   for (const auto& s : r.scans) {
-    o << "<tr><td>" << s.index << "</td><td>" << fixed(s.pose.x, 2) << "</td><td>" << fixed(s.pose.y, 2) << "</td><td>"
-      << fixed(s.pose.yaw, 2) << "</td><td>" << fixed(100.0 * s.coverage, 2) << "</td>";
+    o << "<tr><td>" << s.index << "</td><td>" << fixed(s.pose.x, 2) << "</td><td>" << fixed(s.pose.y, 2)
+      << "</td><td>" << fixed(s.pose.yaw, 2) << "</td><td>" << fixed(100.0 * s.coverage, 2) << "</td>";
     if (s.decided)
-      o << "<td>" << fixed(s.u_best, 1) << "</td><td>" << fixed(s.gain, 1) << "</td><td>" << fixed(s.position_cost, 2)
-        << "</td><td>" << fixed(s.traversal_cost, 2) << "</td><td>" << fixed(s.path_length, 2) << "</td><td>"
-        << fixed(s.t_nbv_s, 3) << "</td>";
+      o << "<td>" << fixed(s.u_best, 1) << "</td><td>" << fixed(s.gain, 1) << "</td><td>"
+        << fixed(s.position_cost, 2) << "</td><td>" << fixed(s.traversal_cost, 2) << "</td><td>"
+        << fixed(s.path_length, 2) << "</td><td>" << fixed(s.t_nbv_s, 3) << "</td>";
     else
       o << "<td colspan=\"6\">—</td>";
     o << "</tr>\n";
   }
   o << "</table>\n<p>Files: <a href=\"metrics.json\">metrics.json</a>, <a href=\"scans.csv\">scans.csv</a>, "
-       "<a href=\"path.csv\">path.csv</a>, <a href=\"path.ply\">path.ply</a>, map.ot, map.bt, cloud.ply.</p>\n"
+       "<a href=\"path.csv\">path.csv</a>, <a href=\"path.ply\">path.ply</a>, map.ot, map.bt, "
+       "cloud.ply.</p>\n"
        "</body></html>\n";
   return o.str();
 }

@@ -66,7 +66,8 @@ OccupancyMap OccupancyMap::load(const std::string& path) {
     auto* old = std::cerr.rdbuf(quiet.rdbuf());
     const bool ok = tree->readBinary(in);
     std::cerr.rdbuf(old);
-    if (!ok || tree->getResolution() <= 0.0) throw InputError("'" + path + "' is a corrupt or truncated OctoMap .bt file");
+    if (!ok || tree->getResolution() <= 0.0)
+      throw InputError("'" + path + "' is a corrupt or truncated OctoMap .bt file");
     return OccupancyMap(std::move(tree));
   }
   if (first.rfind("# Octomap OcTree file", 0) == 0) {
@@ -77,7 +78,8 @@ OccupancyMap OccupancyMap::load(const std::string& path) {
     if (!abstract) throw InputError("'" + path + "' is a corrupt or truncated OctoMap .ot file");
     auto* as_octree = dynamic_cast<octomap::OcTree*>(abstract.get());
     if (!as_octree)
-      throw InputError("'" + path + "' holds an octree of type '" + abstract->getTreeType() + "', expected OcTree");
+      throw InputError("'" + path + "' holds an octree of type '" + abstract->getTreeType() +
+                       "', expected OcTree");
     abstract.release();
     return OccupancyMap(std::unique_ptr<octomap::OcTree>(as_octree));
   }
@@ -92,7 +94,8 @@ void OccupancyMap::save(const std::string& path) const {
     // stderr; writing the same bytes here keeps a library's output clean.
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     if (out) {
-      out << "# Octomap OcTree binary file\n# (feel free to add / change comments, but leave the first line as it "
+      out << "# Octomap OcTree binary file\n# (feel free to add / change comments, but leave the first line "
+             "as it "
              "is!)\n#\n";
       out << "id " << tree_->getTreeType() << std::endl;
       out << "size " << tree_->size() << std::endl;
@@ -109,18 +112,22 @@ void OccupancyMap::save(const std::string& path) const {
   if (!ok) throw FileError("cannot write map file '" + path + "'");
 }
 
-double OccupancyMap::resolution() const noexcept { return tree_->getResolution(); }
+double OccupancyMap::resolution() const noexcept {
+  return tree_->getResolution();
+}
 
 SensorModel OccupancyMap::sensorModel() const noexcept {
-  return {tree_->getProbHit(), tree_->getProbMiss(), tree_->getClampingThresMin(), tree_->getClampingThresMax(),
-          tree_->getOccupancyThres()};
+  return {tree_->getProbHit(), tree_->getProbMiss(), tree_->getClampingThresMin(),
+          tree_->getClampingThresMax(), tree_->getOccupancyThres()};
 }
 
 void OccupancyMap::setRoi(const Aabb& roi) {
   if (!roi.valid()) throw InputError("region of interest must be a finite box with min <= max on every axis");
   roi_ = roi;
-  octomap::point3d lo(static_cast<float>(roi.min.x()), static_cast<float>(roi.min.y()), static_cast<float>(roi.min.z()));
-  octomap::point3d hi(static_cast<float>(roi.max.x()), static_cast<float>(roi.max.y()), static_cast<float>(roi.max.z()));
+  octomap::point3d lo(static_cast<float>(roi.min.x()), static_cast<float>(roi.min.y()),
+                      static_cast<float>(roi.min.z()));
+  octomap::point3d hi(static_cast<float>(roi.max.x()), static_cast<float>(roi.max.y()),
+                      static_cast<float>(roi.max.z()));
   tree_->setBBXMin(lo);  // OctoMap 1.9 takes a non-const reference
   tree_->setBBXMax(hi);
   tree_->useBBXLimit(true);
@@ -131,14 +138,18 @@ void OccupancyMap::clearRoi() {
   tree_->useBBXLimit(false);
 }
 
-std::optional<Aabb> OccupancyMap::roi() const noexcept { return roi_; }
+std::optional<Aabb> OccupancyMap::roi() const noexcept {
+  return roi_;
+}
 
 double OccupancyMap::probability(const Eigen::Vector3d& p) const {
   const octomap::OcTreeNode* n = tree_->search(p.x(), p.y(), p.z());
   return n ? n->getOccupancy() : 0.5;
 }
 
-bool OccupancyMap::isKnown(const Eigen::Vector3d& p) const { return tree_->search(p.x(), p.y(), p.z()) != nullptr; }
+bool OccupancyMap::isKnown(const Eigen::Vector3d& p) const {
+  return tree_->search(p.x(), p.y(), p.z()) != nullptr;
+}
 
 std::optional<Aabb> OccupancyMap::knownBounds() const {
   if (tree_->size() == 0) return std::nullopt;
@@ -148,7 +159,9 @@ std::optional<Aabb> OccupancyMap::knownBounds() const {
   return Aabb{{x0, y0, z0}, {x1, y1, z1}};
 }
 
-std::size_t OccupancyMap::leafCount() const { return tree_->getNumLeafNodes(); }
+std::size_t OccupancyMap::leafCount() const {
+  return tree_->getNumLeafNodes();
+}
 
 std::size_t OccupancyMap::occupiedLeafCount() const {
   std::size_t n = 0;
@@ -157,6 +170,8 @@ std::size_t OccupancyMap::occupiedLeafCount() const {
   return n;
 }
 
-bool OccupancyMap::empty() const { return tree_->size() == 0; }
+bool OccupancyMap::empty() const {
+  return tree_->size() == 0;
+}
 
 }  // namespace vantage

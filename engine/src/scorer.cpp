@@ -35,9 +35,9 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
+#include <tbb/partitioner.h>
 #include <cstdio>
 #include <cstdlib>
-#include <tbb/partitioner.h>
 
 #include <algorithm>
 #include <array>
@@ -45,11 +45,11 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <tuple>
 #include <functional>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include "vantage/engine/parallel.hpp"
 #include "vantage/kernels/error.hpp"
@@ -66,8 +66,9 @@ namespace {
 using kernels::VoxelIndex;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr unsigned kNoBox = std::numeric_limits<unsigned>::max();
-constexpr std::size_t kRayBlock = 1024;   // rays per task: ~40 tasks per default candidate, enough to balance 2–8 threads
-constexpr std::size_t kCacheSize = 64;    // boxes of the previous ray's chain kept for the coherence cache
+constexpr std::size_t kRayBlock =
+    1024;  // rays per task: ~40 tasks per default candidate, enough to balance 2–8 threads
+constexpr std::size_t kCacheSize = 64;  // boxes of the previous ray's chain kept for the coherence cache
 
 // A homogeneous box of voxels [lo, hi) in voxel index space (index = floor(p / res)).
 struct Box {
@@ -102,7 +103,8 @@ struct RayD {
 
 // Slab test of box b against the ray (double precision). A zero direction component keeps the ray
 // in the half-open slab [lo, hi) so the box containing a point is unique.
-inline bool slab(const Box& b, const RayD& r, double res, double& te, double& tx, int* exit_axis = nullptr) noexcept {
+inline bool slab(const Box& b, const RayD& r, double res, double& te, double& tx,
+                 int* exit_axis = nullptr) noexcept {
   te = -kInf;
   tx = kInf;
   int ax = -1;
@@ -159,7 +161,9 @@ void boundsCallback(const RTCBoundsFunctionArguments* args) {
   const Box& b = data->boxes[data->ids ? data->ids[args->primID] : args->primID];
   const double res = data->res;
   RTCBounds* o = args->bounds_o;
-  auto lower = [](double x) { return static_cast<float>(x - 1e-4 - 1e-6 * std::abs(x)); };  // pad: float traversal only proposes
+  auto lower = [](double x) {
+    return static_cast<float>(x - 1e-4 - 1e-6 * std::abs(x));
+  };  // pad: float traversal only proposes
   auto upper = [](double x) { return static_cast<float>(x + 1e-4 + 1e-6 * std::abs(x)); };
   o->lower_x = lower(b.lo[0] * res);
   o->lower_y = lower(b.lo[1] * res);
@@ -184,7 +188,8 @@ void intersectCallback(const RTCIntersectFunctionNArguments* args) {
     if (!(tx > lane.t_cur) || !(te < lane.t_end)) continue;
     const double hit = std::max(te, lane.t_cur);
     const bool better =
-        hit < lane.best_hit || (hit == lane.best_hit && (te < lane.best_te || (te == lane.best_te && id < lane.best)));
+        hit < lane.best_hit ||
+        (hit == lane.best_hit && (te < lane.best_te || (te == lane.best_te && id < lane.best)));
     if (!better) continue;
     lane.best = id;
     lane.best_hit = hit;
@@ -244,8 +249,8 @@ void mergeAlong(int a, std::vector<Box>& boxes, std::vector<double>& prob) {
   const Key* last = nullptr;
   for (const Key& k : keys) {
     const Box& x = boxes[k.index];
-    if (last && last->p == k.p && last->lb == k.lb && last->hb == k.hb && last->lc == k.lc && last->hc == k.hc &&
-        out.back().hi[a] == x.lo[a]) {
+    if (last && last->p == k.p && last->lb == k.lb && last->hb == k.hb && last->lc == k.lc &&
+        last->hc == k.hc && out.back().hi[a] == x.lo[a]) {
       out.back().hi[a] = x.hi[a];
       continue;
     }
@@ -288,14 +293,17 @@ struct Scorer::Impl {
     p.unknown_low = o.unknown_low;
     p.unknown_high = o.unknown_high;
     kernels::validate(p);
-    if (o.roi && !o.roi->valid()) throw InputError("region of interest must be a finite box with min <= max on every axis");
-    if (o.threads > 1024) throw InputError("thread count " + std::to_string(o.threads) + " is larger than 1024");
+    if (o.roi && !o.roi->valid())
+      throw InputError("region of interest must be a finite box with min <= max on every axis");
+    if (o.threads > 1024)
+      throw InputError("thread count " + std::to_string(o.threads) + " is larger than 1024");
     params = p;
   }
 
   void build(const OccupancyMap& map);
   void scoreRange(const CandidateView* cands, std::size_t n, CandidateScore* out) const;
-  void rayBlock(const CandidateView& c, std::size_t r0, std::size_t r1, double& gain, std::size_t& voxels) const;
+  void rayBlock(const CandidateView& c, std::size_t r0, std::size_t r1, double& gain,
+                std::size_t& voxels) const;
   void query(QueryContext& ctx) const;
   void runQuery1(QueryContext& ctx, bool limited, RTCScene sc) const;
   void querySolid(QueryContext& ctx) const;
@@ -346,7 +354,8 @@ void Scorer::Impl::build(const OccupancyMap& map) {
           }
           const std::int64_t h = size / 2;
           for (unsigned i = 0; i < 8; ++i) {
-            const std::array<std::int64_t, 3> c = {lo[0] + ((i & 1) ? h : 0), lo[1] + ((i & 2) ? h : 0), lo[2] + ((i & 4) ? h : 0)};
+            const std::array<std::int64_t, 3> c = {lo[0] + ((i & 1) ? h : 0), lo[1] + ((i & 2) ? h : 0),
+                                                   lo[2] + ((i & 4) ? h : 0)};
             visit(tree.nodeChildExists(node, i) ? tree.getNodeChild(node, i) : nullptr, c, h);
           }
         };
@@ -385,7 +394,8 @@ void Scorer::Impl::build(const OccupancyMap& map) {
   solid_data = {boxes.data(), res, solid_ids.data()};
   auto makeScene = [&](GeometryData* data, std::size_t count) {
     RTCScene sc = rtcNewScene(device);
-    rtcSetSceneBuildQuality(sc, RTC_BUILD_QUALITY_MEDIUM);  // LOW builds 13% faster but scores 8% slower (measured)
+    rtcSetSceneBuildQuality(
+        sc, RTC_BUILD_QUALITY_MEDIUM);  // LOW builds 13% faster but scores 8% slower (measured)
     if (count > 0) {
       RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
       rtcSetGeometryUserPrimitiveCount(geom, static_cast<unsigned>(count));
@@ -405,7 +415,8 @@ void Scorer::Impl::build(const OccupancyMap& map) {
     rtcCommitScene(scene);
     rtcCommitScene(solid_scene);
   });
-  if (rtcGetDeviceError(device) != RTC_ERROR_NONE) throw std::runtime_error("Embree failed to build the scene");
+  if (rtcGetDeviceError(device) != RTC_ERROR_NONE)
+    throw std::runtime_error("Embree failed to build the scene");
   has_map = true;
   stats.leaves = leaves;
   stats.boxes = boxes.size();
@@ -538,7 +549,8 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
         L.t_end = std::nextafter(L.t_cur, kInf);
       }
       double a, b;
-      if (prev_first != kNoBox && slab(boxes[prev_first], L.ray, res, a, b) && a <= L.t_cur && L.t_cur < b && a < L.t_end) {
+      if (prev_first != kNoBox && slab(boxes[prev_first], L.ray, res, a, b) && a <= L.t_cur && L.t_cur < b &&
+          a < L.t_end) {
         L.id = prev_first;  // unique box containing the start point (boxes are disjoint)
         L.te = a;
         L.tx = b;
@@ -652,7 +664,6 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
         prev = bl;
         have_prev = true;
         t_cur = tx;
-
       }
       if (!reached_end) {  // unknown space up to the segment's end
         const std::int64_t k =
@@ -711,7 +722,9 @@ Scorer::~Scorer() = default;
 Scorer::Scorer(Scorer&&) noexcept = default;
 Scorer& Scorer::operator=(Scorer&&) noexcept = default;
 
-void Scorer::setMap(const OccupancyMap& map) { impl_->build(map); }
+void Scorer::setMap(const OccupancyMap& map) {
+  impl_->build(map);
+}
 
 void Scorer::setOptions(const ScoreOptions& options) {
   impl_->configure(options);
@@ -721,16 +734,21 @@ void Scorer::setOptions(const ScoreOptions& options) {
                             options.rays.max_range == impl_->options.rays.max_range;
   if (!same_pattern) impl_->pattern = kernels::RayPattern(options.rays);
   const bool same_roi = options.roi.has_value() == impl_->options.roi.has_value() &&
-                        (!options.roi || (options.roi->min == impl_->options.roi->min && options.roi->max == impl_->options.roi->max));
+                        (!options.roi || (options.roi->min == impl_->options.roi->min &&
+                                          options.roi->max == impl_->options.roi->max));
   impl_->options = options;
-  const bool same_band = options.unknown_low == impl_->options.unknown_low && options.unknown_high == impl_->options.unknown_high;
+  const bool same_band = options.unknown_low == impl_->options.unknown_low &&
+                         options.unknown_high == impl_->options.unknown_high;
   // The scene was clipped to the old ROI and its solid subset chosen with the old band.
   if (!same_roi || !same_band) impl_->has_map = false;
 }
 
-const ScoreOptions& Scorer::options() const noexcept { return impl_->options; }
+const ScoreOptions& Scorer::options() const noexcept {
+  return impl_->options;
+}
 
-std::vector<CandidateScore> Scorer::score(const std::vector<CandidateView>& candidates, const ProgressFn& progress) const {
+std::vector<CandidateScore> Scorer::score(const std::vector<CandidateView>& candidates,
+                                          const ProgressFn& progress) const {
   if (!impl_->has_map) throw std::logic_error("Scorer::score() called before setMap()");
   for (std::size_t i = 0; i < candidates.size(); ++i)
     if (!candidates[i].origin.allFinite() || !std::isfinite(candidates[i].yaw))
@@ -747,7 +765,11 @@ std::vector<CandidateScore> Scorer::score(const std::vector<CandidateView>& cand
   return out;
 }
 
-Scorer::SceneStats Scorer::sceneStats() const noexcept { return impl_->stats; }
-std::optional<Aabb> Scorer::roi() const noexcept { return impl_->roi; }
+Scorer::SceneStats Scorer::sceneStats() const noexcept {
+  return impl_->stats;
+}
+std::optional<Aabb> Scorer::roi() const noexcept {
+  return impl_->roi;
+}
 
 }  // namespace vantage

@@ -12,7 +12,10 @@ namespace vantage {
 
 struct SimulatedMission::Impl {
   Impl(const Scene& s, const MissionOptions& o, const LidarOptions& l)
-      : scene(s), lidar(scene, l, o.threads), mission(withSensor(o, l), s.roi()), coverage(s.object(), coverageOptions(o)) {}
+      : scene(s),
+        lidar(scene, l, o.threads),
+        mission(withSensor(o, l), s.roi()),
+        coverage(s.object(), coverageOptions(o)) {}
 
   // The candidates' sensor stands where the simulated one does.
   static MissionOptions withSensor(MissionOptions o, const LidarOptions& l) {
@@ -34,7 +37,8 @@ struct SimulatedMission::Impl {
   MissionResult result;
 };
 
-SimulatedMission::SimulatedMission(const Scene& scene, const MissionOptions& options, const LidarOptions& lidar)
+SimulatedMission::SimulatedMission(const Scene& scene, const MissionOptions& options,
+                                   const LidarOptions& lidar)
     : impl_(std::make_unique<Impl>(scene, options, lidar)) {
   if (!std::isfinite(scene.groundHeight(scene.startPose().x, scene.startPose().y)))
     throw InputError("scene '" + scene.name() + "': no ground under the start pose");
@@ -93,7 +97,11 @@ const MissionResult& SimulatedMission::run(const ScanCallback& on_scan) {
   return r;
 }
 
-const MissionResult& SimulatedMission::result() const noexcept { return impl_->result; }
-const Mission& SimulatedMission::mission() const noexcept { return impl_->mission; }
+const MissionResult& SimulatedMission::result() const noexcept {
+  return impl_->result;
+}
+const Mission& SimulatedMission::mission() const noexcept {
+  return impl_->mission;
+}
 
 }  // namespace vantage

@@ -19,7 +19,7 @@ namespace vantage {
 namespace {
 
 constexpr std::int64_t kAxisBias = std::int64_t{1} << 20;  // 21 bits per axis: +-2^20 cells
-constexpr std::size_t kGrain = 4096;                         // fixed chunking: results never depend on it
+constexpr std::size_t kGrain = 4096;                       // fixed chunking: results never depend on it
 
 /// Packs cell indices (x fastest varying last, so the order is lexicographic in z, y, x).
 std::uint64_t packCell(std::int64_t x, std::int64_t y, std::int64_t z) {
@@ -28,7 +28,8 @@ std::uint64_t packCell(std::int64_t x, std::int64_t y, std::int64_t z) {
 }
 
 std::array<std::int64_t, 3> cellOf(const Eigen::Vector3f& p, double inv) {
-  return {static_cast<std::int64_t>(std::floor(p.x() * inv)), static_cast<std::int64_t>(std::floor(p.y() * inv)),
+  return {static_cast<std::int64_t>(std::floor(p.x() * inv)),
+          static_cast<std::int64_t>(std::floor(p.y() * inv)),
           static_cast<std::int64_t>(std::floor(p.z() * inv))};
 }
 
@@ -42,13 +43,14 @@ void checkRange(const std::array<std::int64_t, 3>& c, double cell) {
 std::vector<std::pair<std::uint64_t, std::uint32_t>> sortedCells(const PointCloud& pts, double cell) {
   const double inv = 1.0 / cell;
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(pts.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pts.size(), kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t i = r.begin(); i < r.end(); ++i) {
-      const auto c = cellOf(pts[i], inv);
-      checkRange(c, cell);
-      keys[i] = {packCell(c[0], c[1], c[2]), static_cast<std::uint32_t>(i)};
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pts.size(), kGrain),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                        const auto c = cellOf(pts[i], inv);
+                        checkRange(c, cell);
+                        keys[i] = {packCell(c[0], c[1], c[2]), static_cast<std::uint32_t>(i)};
+                      }
+                    });
   tbb::parallel_sort(keys.begin(), keys.end());
   return keys;
 }
@@ -60,13 +62,15 @@ PointCloud voxelDownsample(const PointCloud& pts, double leaf) {
     if (i == 0 || keys[i].first != keys[i - 1].first) starts.push_back(i);
   starts.push_back(keys.size());
   PointCloud out(starts.size() - 1);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.size(), kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t v = r.begin(); v < r.end(); ++v) {
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();  // summed in index order, in double
-      for (std::size_t i = starts[v]; i < starts[v + 1]; ++i) sum += pts[keys[i].second].cast<double>();
-      out[v] = (sum / static_cast<double>(starts[v + 1] - starts[v])).cast<float>();
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.size(), kGrain),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t v = r.begin(); v < r.end(); ++v) {
+                        Eigen::Vector3d sum = Eigen::Vector3d::Zero();  // summed in index order, in double
+                        for (std::size_t i = starts[v]; i < starts[v + 1]; ++i)
+                          sum += pts[keys[i].second].cast<double>();
+                        out[v] = (sum / static_cast<double>(starts[v + 1] - starts[v])).cast<float>();
+                      }
+                    });
   return out;
 }
 
@@ -76,22 +80,23 @@ PointCloud removeOutliers(const PointCloud& pts, double radius, int min_neighbou
   const double inv = 1.0 / radius;
   const float r2 = static_cast<float>(radius * radius);
   std::vector<char> keep(pts.size(), 0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pts.size(), kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t i = r.begin(); i < r.end(); ++i) {
-      const auto c = cellOf(pts[i], inv);
-      int found = 0;
-      for (std::int64_t dz = -1; dz <= 1 && found < min_neighbours; ++dz)
-        for (std::int64_t dy = -1; dy <= 1 && found < min_neighbours; ++dy) {
-          // x is the fastest-varying part of the key: the three cells dx = -1..1 are one key range
-          const std::uint64_t lo = packCell(c[0] - 1, c[1] + dy, c[2] + dz);
-          const std::uint64_t hi = packCell(c[0] + 1, c[1] + dy, c[2] + dz);
-          auto it = std::lower_bound(keys.begin(), keys.end(), std::make_pair(lo, std::uint32_t{0}));
-          for (; it != keys.end() && it->first <= hi && found < min_neighbours; ++it)
-            if (it->second != i && (pts[it->second] - pts[i]).squaredNorm() <= r2) ++found;
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, pts.size(), kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+          const auto c = cellOf(pts[i], inv);
+          int found = 0;
+          for (std::int64_t dz = -1; dz <= 1 && found < min_neighbours; ++dz)
+            for (std::int64_t dy = -1; dy <= 1 && found < min_neighbours; ++dy) {
+              // x is the fastest-varying part of the key: the three cells dx = -1..1 are one key range
+              const std::uint64_t lo = packCell(c[0] - 1, c[1] + dy, c[2] + dz);
+              const std::uint64_t hi = packCell(c[0] + 1, c[1] + dy, c[2] + dz);
+              auto it = std::lower_bound(keys.begin(), keys.end(), std::make_pair(lo, std::uint32_t{0}));
+              for (; it != keys.end() && it->first <= hi && found < min_neighbours; ++it)
+                if (it->second != i && (pts[it->second] - pts[i]).squaredNorm() <= r2) ++found;
+            }
+          keep[i] = found >= min_neighbours;
         }
-      keep[i] = found >= min_neighbours;
-    }
-  });
+      });
   PointCloud out;
   out.reserve(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i)
@@ -102,10 +107,11 @@ PointCloud removeOutliers(const PointCloud& pts, double radius, int min_neighbou
 }  // namespace
 
 PointCloud processSweep(const PointCloud& points, const SweepProcessingOptions& options) {
-  if (std::isnan(options.voxel_leaf) || std::isnan(options.outlier_radius) || std::isinf(options.voxel_leaf) ||
-      std::isinf(options.outlier_radius))
+  if (std::isnan(options.voxel_leaf) || std::isnan(options.outlier_radius) ||
+      std::isinf(options.voxel_leaf) || std::isinf(options.outlier_radius))
     throw InputError("sweep processing: voxel leaf and outlier radius must be finite");
-  if (options.outlier_min_neighbours < 0) throw InputError("sweep processing: outlier_min_neighbours must be >= 0");
+  if (options.outlier_min_neighbours < 0)
+    throw InputError("sweep processing: outlier_min_neighbours must be >= 0");
   if (points.size() >= 0xffffffffu) throw InputError("sweep processing: more than 2^32 points");
   for (const auto& p : points)
     if (!p.allFinite()) throw InputError("sweep processing: the cloud contains a non-finite point");

@@ -17,7 +17,8 @@ namespace {
 void flatten(const YAML::Node& node, const std::string& prefix, std::map<std::string, std::string>& scalars,
              std::map<std::string, std::vector<std::string>>& lists, const std::string& origin) {
   for (const auto& kv : node) {
-    const std::string key = prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>();
+    const std::string key =
+        prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>();
     const YAML::Node& v = kv.second;
     if (v.IsMap()) {
       flatten(v, key, scalars, lists, origin);
@@ -58,7 +59,8 @@ ConfigTree ConfigTree::fromString(const std::string& text, const std::string& or
                      std::to_string(e.mark.column + 1) + "): " + e.msg);
   }
   if (root.IsNull()) return tree;  // an empty file overrides nothing
-  if (!root.IsMap()) throw InputError(origin + ": the configuration must be a YAML mapping of keys to values");
+  if (!root.IsMap())
+    throw InputError(origin + ": the configuration must be a YAML mapping of keys to values");
   flatten(root, "", tree.scalars_, tree.lists_, origin);
   return tree;
 }
@@ -85,7 +87,9 @@ std::string ConfigTree::getString(const std::string& key) const {
   return it->second;
 }
 
-double ConfigTree::getDouble(const std::string& key) const { return toDouble(getString(key), key, origin_); }
+double ConfigTree::getDouble(const std::string& key) const {
+  return toDouble(getString(key), key, origin_);
+}
 
 long ConfigTree::getInt(const std::string& key) const {
   const std::string text = getString(key);

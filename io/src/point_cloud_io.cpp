@@ -52,12 +52,15 @@ std::string bunzip(const std::string& path, const std::string& packed) {
   return out;
 }
 
-bool startsWith(std::string_view s, std::string_view prefix) { return s.substr(0, prefix.size()) == prefix; }
+bool startsWith(std::string_view s, std::string_view prefix) {
+  return s.substr(0, prefix.size()) == prefix;
+}
 
 /// Splits off the next line (without '\n' or a trailing '\r'); pos moves past it.
 std::string_view nextLine(std::string_view data, std::size_t& pos) {
   const std::size_t end = data.find('\n', pos);
-  std::string_view line = data.substr(pos, end == std::string_view::npos ? std::string_view::npos : end - pos);
+  std::string_view line =
+      data.substr(pos, end == std::string_view::npos ? std::string_view::npos : end - pos);
   pos = end == std::string_view::npos ? data.size() : end + 1;
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
   return line;
@@ -88,7 +91,7 @@ bool parseCount(std::string_view t, std::size_t& v) {
 
 void keep(PointCloud& cloud, double x, double y, double z) {
   const Eigen::Vector3f p(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
-  if (!p.allFinite()) return;                               // NaN marks "no return" in PCD/PLY exports
+  if (!p.allFinite()) return;                                   // NaN marks "no return" in PCD/PLY exports
   if (p.x() == 0.0f && p.y() == 0.0f && p.z() == 0.0f) return;  // zero range: no return
   cloud.push_back(p);
 }
@@ -113,15 +116,35 @@ double readScalar(const char* p, Scalar s) {
       }
     case 'I': {
       if (s.size == 1) return static_cast<std::int8_t>(*p);
-      if (s.size == 2) { std::int16_t v; std::memcpy(&v, p, 2); return v; }
-      if (s.size == 4) { std::int32_t v; std::memcpy(&v, p, 4); return v; }
-      std::int64_t v; std::memcpy(&v, p, 8); return static_cast<double>(v);
+      if (s.size == 2) {
+        std::int16_t v;
+        std::memcpy(&v, p, 2);
+        return v;
+      }
+      if (s.size == 4) {
+        std::int32_t v;
+        std::memcpy(&v, p, 4);
+        return v;
+      }
+      std::int64_t v;
+      std::memcpy(&v, p, 8);
+      return static_cast<double>(v);
     }
     default: {
       if (s.size == 1) return static_cast<std::uint8_t>(*p);
-      if (s.size == 2) { std::uint16_t v; std::memcpy(&v, p, 2); return v; }
-      if (s.size == 4) { std::uint32_t v; std::memcpy(&v, p, 4); return v; }
-      std::uint64_t v; std::memcpy(&v, p, 8); return static_cast<double>(v);
+      if (s.size == 2) {
+        std::uint16_t v;
+        std::memcpy(&v, p, 2);
+        return v;
+      }
+      if (s.size == 4) {
+        std::uint32_t v;
+        std::memcpy(&v, p, 4);
+        return v;
+      }
+      std::uint64_t v;
+      std::memcpy(&v, p, 8);
+      return static_cast<double>(v);
     }
   }
 }
@@ -150,7 +173,8 @@ PointCloud readPcd(const std::string& path, std::string_view data) {
     const std::string_view key = t[0];
     auto countArg = [&](std::size_t i) {
       std::size_t v = 0;
-      if (t.size() <= i || !parseCount(t[i], v)) corrupt(path, "bad PCD header line '" + std::string(line) + "'");
+      if (t.size() <= i || !parseCount(t[i], v))
+        corrupt(path, "bad PCD header line '" + std::string(line) + "'");
       return v;
     };
     if (key == "VERSION") continue;
@@ -193,8 +217,9 @@ PointCloud readPcd(const std::string& path, std::string_view data) {
   if (n_sizes != fields.size() || n_types != fields.size() || counts.size() != fields.size())
     corrupt(path, "PCD FIELDS, SIZE, TYPE and COUNT have different lengths");
   for (const auto& s : scalars) {
-    const bool ok = (s.kind == 'F' && (s.size == 4 || s.size == 8)) ||
-                    ((s.kind == 'I' || s.kind == 'U') && (s.size == 1 || s.size == 2 || s.size == 4 || s.size == 8));
+    const bool ok =
+        (s.kind == 'F' && (s.size == 4 || s.size == 8)) ||
+        ((s.kind == 'I' || s.kind == 'U') && (s.size == 1 || s.size == 2 || s.size == 4 || s.size == 8));
     if (!ok) corrupt(path, "unsupported PCD TYPE/SIZE combination");
   }
   if (!have_points) points = width * height;
@@ -230,7 +255,8 @@ PointCloud readPcd(const std::string& path, std::string_view data) {
     const char* base = data.data() + pos;
     for (std::size_t i = 0; i < points; ++i) {
       const char* rec = base + i * stride;
-      keep(cloud, readScalar(rec + off[0], type[0]), readScalar(rec + off[1], type[1]), readScalar(rec + off[2], type[2]));
+      keep(cloud, readScalar(rec + off[0], type[0]), readScalar(rec + off[1], type[1]),
+           readScalar(rec + off[2], type[2]));
     }
   } else if (mode == "ascii") {
     std::size_t read = 0;
@@ -238,18 +264,25 @@ PointCloud readPcd(const std::string& path, std::string_view data) {
       const std::string_view line = nextLine(data, pos);
       const auto t = tokens(line);
       if (t.empty()) continue;
-      if (t.size() != values) corrupt(path, "PCD point " + std::to_string(read) + " has " + std::to_string(t.size()) +
-                                                 " values, expected " + std::to_string(values));
+      if (t.size() != values)
+        corrupt(path, "PCD point " + std::to_string(read) + " has " + std::to_string(t.size()) +
+                          " values, expected " + std::to_string(values));
       double v[3];
       for (int a = 0; a < 3; ++a) {
         std::string_view tok = t[idx[a]];
-        if (tok == "nan" || tok == "NaN" || tok == "-nan") { v[a] = std::nan(""); continue; }
-        if (!parseDouble(tok, v[a])) corrupt(path, "PCD point " + std::to_string(read) + " has a non-numeric value");
+        if (tok == "nan" || tok == "NaN" || tok == "-nan") {
+          v[a] = std::nan("");
+          continue;
+        }
+        if (!parseDouble(tok, v[a]))
+          corrupt(path, "PCD point " + std::to_string(read) + " has a non-numeric value");
       }
       keep(cloud, v[0], v[1], v[2]);
       ++read;
     }
-    if (read < points) corrupt(path, "truncated ASCII PCD data (" + std::to_string(read) + " of " + std::to_string(points) + " points)");
+    if (read < points)
+      corrupt(path, "truncated ASCII PCD data (" + std::to_string(read) + " of " + std::to_string(points) +
+                        " points)");
   } else {
     corrupt(path, "PCD DATA '" + mode + "' is not supported (ascii or binary)");
   }
@@ -260,10 +293,10 @@ PointCloud readPcd(const std::string& path, std::string_view data) {
 // ---- PLY (paulbourke.net/dataformats/ply) --------------------------------------------------
 bool plyType(std::string_view name, Scalar& s) {
   static const std::pair<std::string_view, Scalar> table[] = {
-      {"char", {'I', 1}},   {"int8", {'I', 1}},    {"uchar", {'U', 1}}, {"uint8", {'U', 1}},   {"short", {'I', 2}},
-      {"int16", {'I', 2}},  {"ushort", {'U', 2}},  {"uint16", {'U', 2}}, {"int", {'I', 4}},    {"int32", {'I', 4}},
-      {"uint", {'U', 4}},   {"uint32", {'U', 4}},  {"float", {'F', 4}}, {"float32", {'F', 4}}, {"double", {'F', 8}},
-      {"float64", {'F', 8}}};
+      {"char", {'I', 1}},  {"int8", {'I', 1}},    {"uchar", {'U', 1}},  {"uint8", {'U', 1}},
+      {"short", {'I', 2}}, {"int16", {'I', 2}},   {"ushort", {'U', 2}}, {"uint16", {'U', 2}},
+      {"int", {'I', 4}},   {"int32", {'I', 4}},   {"uint", {'U', 4}},   {"uint32", {'U', 4}},
+      {"float", {'F', 4}}, {"float32", {'F', 4}}, {"double", {'F', 8}}, {"float64", {'F', 8}}};
   for (const auto& [n, t] : table)
     if (n == name) {
       s = t;
@@ -298,7 +331,8 @@ PointCloud readPly(const std::string& path, std::string_view data) {
       format = std::string(t[1]);
     } else if (t[0] == "element") {
       Element e;
-      if (t.size() != 3 || !parseCount(t[2], e.count)) corrupt(path, "bad PLY element line '" + std::string(line) + "'");
+      if (t.size() != 3 || !parseCount(t[2], e.count))
+        corrupt(path, "bad PLY element line '" + std::string(line) + "'");
       e.name = std::string(t[1]);
       elements.push_back(e);
     } else if (t[0] == "property") {
@@ -308,7 +342,8 @@ PointCloud readPly(const std::string& path, std::string_view data) {
         continue;
       }
       Scalar s;
-      if (t.size() != 3 || !plyType(t[1], s)) corrupt(path, "bad PLY property line '" + std::string(line) + "'");
+      if (t.size() != 3 || !plyType(t[1], s))
+        corrupt(path, "bad PLY property line '" + std::string(line) + "'");
       elements.back().props.emplace_back(std::string(t[2]), s);
     } else {
       corrupt(path, "unknown PLY header keyword '" + std::string(t[0]) + "'");
@@ -326,7 +361,8 @@ PointCloud readPly(const std::string& path, std::string_view data) {
       vertex = &e;
       break;
     }
-    if (e.has_list) corrupt(path, "PLY element '" + e.name + "' with list properties before the vertices is not supported");
+    if (e.has_list)
+      corrupt(path, "PLY element '" + e.name + "' with list properties before the vertices is not supported");
     for (const auto& p : e.props) skip_bytes += static_cast<std::size_t>(p.second.size) * e.count;
     skip_lines += e.count;
   }
@@ -354,11 +390,13 @@ PointCloud readPly(const std::string& path, std::string_view data) {
     if (!littleEndianHost()) corrupt(path, "little-endian PLY on a big-endian host is not supported");
     const std::size_t need = skip_bytes + vertex->count * stride;
     if (data.size() - pos < need)
-      corrupt(path, "truncated binary PLY data (" + std::to_string(data.size() - pos) + " of " + std::to_string(need) + " bytes)");
+      corrupt(path, "truncated binary PLY data (" + std::to_string(data.size() - pos) + " of " +
+                        std::to_string(need) + " bytes)");
     const char* base = data.data() + pos + skip_bytes;
     for (std::size_t i = 0; i < vertex->count; ++i) {
       const char* rec = base + i * stride;
-      keep(cloud, readScalar(rec + off[0], type[0]), readScalar(rec + off[1], type[1]), readScalar(rec + off[2], type[2]));
+      keep(cloud, readScalar(rec + off[0], type[0]), readScalar(rec + off[1], type[1]),
+           readScalar(rec + off[2], type[2]));
     }
   } else {
     for (std::size_t i = 0; i < skip_lines && pos < data.size(); ++i) nextLine(data, pos);
@@ -367,16 +405,18 @@ PointCloud readPly(const std::string& path, std::string_view data) {
       const auto t = tokens(nextLine(data, pos));
       if (t.empty()) continue;
       if (t.size() != vertex->props.size())
-        corrupt(path, "PLY vertex " + std::to_string(read) + " has " + std::to_string(t.size()) + " values, expected " +
-                          std::to_string(vertex->props.size()));
+        corrupt(path, "PLY vertex " + std::to_string(read) + " has " + std::to_string(t.size()) +
+                          " values, expected " + std::to_string(vertex->props.size()));
       double v[3];
       for (int a = 0; a < 3; ++a)
-        if (!parseDouble(t[idx[a]], v[a])) corrupt(path, "PLY vertex " + std::to_string(read) + " has a non-numeric value");
+        if (!parseDouble(t[idx[a]], v[a]))
+          corrupt(path, "PLY vertex " + std::to_string(read) + " has a non-numeric value");
       keep(cloud, v[0], v[1], v[2]);
       ++read;
     }
     if (read < vertex->count)
-      corrupt(path, "truncated ASCII PLY data (" + std::to_string(read) + " of " + std::to_string(vertex->count) + " vertices)");
+      corrupt(path, "truncated ASCII PLY data (" + std::to_string(read) + " of " +
+                        std::to_string(vertex->count) + " vertices)");
   }
   if (cloud.empty()) corrupt(path, "holds no valid points");
   return cloud;
@@ -395,7 +435,8 @@ PointCloud readText(const std::string& path, std::string_view data) {
     if (t[0] == "NODE") {
       // OctoMap's scan-graph text format starts a scan with "NODE x y z roll pitch yaw"; a single
       // scan is read in its own frame, several would need their poses applied
-      if (points > 0) corrupt(path, "line " + std::to_string(line_no) + ": a second NODE (scan graphs are not supported)");
+      if (points > 0)
+        corrupt(path, "line " + std::to_string(line_no) + ": a second NODE (scan graphs are not supported)");
       continue;
     }
     if (t.size() < 3) corrupt(path, "line " + std::to_string(line_no) + " has fewer than three numbers");
@@ -415,7 +456,8 @@ PointCloud readText(const std::string& path, std::string_view data) {
 PointCloud readPointCloud(const std::string& path) {
   std::string data = readAll(path);
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   const bool bz_magic = startsWith(data, "BZh");
   if (ext == ".bz2" && !bz_magic) corrupt(path, "is not bzip2 data");
   if (bz_magic) data = bunzip(path, data);

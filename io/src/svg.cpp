@@ -60,12 +60,15 @@ double tickStep(double span, int target) {
 std::string encodePng(const RgbImage& image) {
   if (image.width <= 0 || image.height <= 0) throw InputError("cannot encode an empty image");
   std::string out;
-  if (!stbi_write_png_to_func(appendBytes, &out, image.width, image.height, 3, image.rgb.data(), image.width * 3))
+  if (!stbi_write_png_to_func(appendBytes, &out, image.width, image.height, 3, image.rgb.data(),
+                              image.width * 3))
     throw InputError("PNG encoding failed");
   return out;
 }
 
-void writePng(const std::string& path, const RgbImage& image) { writeText(path, encodePng(image)); }
+void writePng(const std::string& path, const RgbImage& image) {
+  writeText(path, encodePng(image));
+}
 
 std::string base64(const std::string& bytes) {
   static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -73,7 +76,8 @@ std::string base64(const std::string& bytes) {
   out.reserve((bytes.size() + 2) / 3 * 4);
   std::size_t i = 0;
   for (; i + 2 < bytes.size(); i += 3) {
-    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) |
+                       (static_cast<unsigned char>(bytes[i + 1]) << 8) |
                        static_cast<unsigned char>(bytes[i + 2]);
     out += table[(v >> 18) & 63];
     out += table[(v >> 12) & 63];
@@ -93,14 +97,22 @@ std::string base64(const std::string& bytes) {
 
 void viridisRgb(double t, std::uint8_t& r, std::uint8_t& g, std::uint8_t& b) {
   // Nine control points of matplotlib's viridis, linearly interpolated.
-  static const std::array<std::array<double, 3>, 9> k = {{{68, 1, 84}, {71, 44, 122}, {59, 81, 139}, {44, 113, 142},
-                                                          {33, 144, 141}, {39, 173, 129}, {92, 200, 99},
-                                                          {170, 220, 50}, {253, 231, 37}}};
+  static const std::array<std::array<double, 3>, 9> k = {{{68, 1, 84},
+                                                          {71, 44, 122},
+                                                          {59, 81, 139},
+                                                          {44, 113, 142},
+                                                          {33, 144, 141},
+                                                          {39, 173, 129},
+                                                          {92, 200, 99},
+                                                          {170, 220, 50},
+                                                          {253, 231, 37}}};
   if (!std::isfinite(t)) t = 0.0;
   t = std::clamp(t, 0.0, 1.0) * 8.0;
   const int i = std::min(7, static_cast<int>(t));
   const double f = t - i;
-  auto mix = [&](int c) { return static_cast<std::uint8_t>(std::lround(k[i][c] + f * (k[i + 1][c] - k[i][c]))); };
+  auto mix = [&](int c) {
+    return static_cast<std::uint8_t>(std::lround(k[i][c] + f * (k[i + 1][c] - k[i][c])));
+  };
   r = mix(0);
   g = mix(1);
   b = mix(2);
@@ -118,11 +130,20 @@ std::string xmlEscape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -135,21 +156,26 @@ SvgDocument::SvgDocument(const Aabb& view, int width_px) : view_(view), width_px
   height_px_ = static_cast<int>(std::ceil(h * scale_));
 }
 
-double SvgDocument::sx(double x) const { return (x - view_.min.x()) * scale_; }
-double SvgDocument::sy(double y) const { return (view_.max.y() - y) * scale_; }
+double SvgDocument::sx(double x) const {
+  return (x - view_.min.x()) * scale_;
+}
+double SvgDocument::sy(double y) const {
+  return (view_.max.y() - y) * scale_;
+}
 
-void SvgDocument::rect(double x0, double y0, double x1, double y1, const std::string& fill, const std::string& stroke,
-                       double stroke_width_m, double opacity) {
+void SvgDocument::rect(double x0, double y0, double x1, double y1, const std::string& fill,
+                       const std::string& stroke, double stroke_width_m, double opacity) {
   body_ << "<rect x=\"" << px(sx(std::min(x0, x1))) << "\" y=\"" << px(sy(std::max(y0, y1))) << "\" width=\""
-        << px(std::abs(x1 - x0) * scale_) << "\" height=\"" << px(std::abs(y1 - y0) * scale_) << "\" fill=\"" << fill
-        << "\" stroke=\"" << stroke << "\" stroke-width=\"" << px(stroke_width_m * scale_) << "\" opacity=\""
-        << num(opacity) << "\"/>\n";
+        << px(std::abs(x1 - x0) * scale_) << "\" height=\"" << px(std::abs(y1 - y0) * scale_) << "\" fill=\""
+        << fill << "\" stroke=\"" << stroke << "\" stroke-width=\"" << px(stroke_width_m * scale_)
+        << "\" opacity=\"" << num(opacity) << "\"/>\n";
 }
 
 void SvgDocument::circle(double x, double y, double r, const std::string& fill, const std::string& stroke,
                          double stroke_width_m) {
-  body_ << "<circle cx=\"" << px(sx(x)) << "\" cy=\"" << px(sy(y)) << "\" r=\"" << px(r * scale_) << "\" fill=\""
-        << fill << "\" stroke=\"" << stroke << "\" stroke-width=\"" << px(stroke_width_m * scale_) << "\"/>\n";
+  body_ << "<circle cx=\"" << px(sx(x)) << "\" cy=\"" << px(sy(y)) << "\" r=\"" << px(r * scale_)
+        << "\" fill=\"" << fill << "\" stroke=\"" << stroke << "\" stroke-width=\""
+        << px(stroke_width_m * scale_) << "\"/>\n";
 }
 
 void SvgDocument::polyline(const std::vector<std::pair<double, double>>& pts, const std::string& stroke,
@@ -175,9 +201,9 @@ void SvgDocument::caption(double x, double y, const std::string& s, double size_
 
 void SvgDocument::image(double x0, double y0, double x1, double y1, const RgbImage& img, double opacity) {
   body_ << "<image x=\"" << px(sx(x0)) << "\" y=\"" << px(sy(y1)) << "\" width=\"" << px((x1 - x0) * scale_)
-        << "\" height=\"" << px((y1 - y0) * scale_) << "\" preserveAspectRatio=\"none\" opacity=\"" << num(opacity)
-        << "\" style=\"image-rendering:pixelated\" href=\"data:image/png;base64," << base64(encodePng(img))
-        << "\"/>\n";
+        << "\" height=\"" << px((y1 - y0) * scale_) << "\" preserveAspectRatio=\"none\" opacity=\""
+        << num(opacity) << "\" style=\"image-rendering:pixelated\" href=\"data:image/png;base64,"
+        << base64(encodePng(img)) << "\"/>\n";
 }
 
 std::string SvgDocument::str() const {
@@ -189,7 +215,9 @@ std::string SvgDocument::str() const {
   return out.str();
 }
 
-void SvgDocument::write(const std::string& path) const { writeText(path, str()); }
+void SvgDocument::write(const std::string& path) const {
+  writeText(path, str());
+}
 
 std::string lineChartSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
                          const std::vector<ChartSeries>& series, double y_min, double y_max) {
@@ -209,8 +237,9 @@ std::string lineChartSvg(const std::string& title, const std::string& x_label, c
   auto Y = [&](double y) { return H - bottom - (y - y_min) / (y_max - y_min) * (H - top - bottom); };
 
   std::ostringstream o;
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W
-    << ' ' << H << "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n";
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 "
+    << W << ' ' << H
+    << "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n";
   o << "<text x=\"" << W / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" << xmlEscape(title)
     << "</text>\n";
   const double xs = tickStep(x_max - x_min, 8), ys = tickStep(y_max - y_min, 5);
@@ -224,8 +253,8 @@ std::string lineChartSvg(const std::string& title, const std::string& x_label, c
       << "\" text-anchor=\"end\" font-size=\"11\">" << num(y) << "</text>\n";
   o << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << W - left - right << "\" height=\""
     << H - top - bottom << "\" fill=\"none\" stroke=\"#444\"/>\n";
-  o << "<text x=\"" << (left + W - right) / 2 << "\" y=\"" << H - 12 << "\" text-anchor=\"middle\" font-size=\"12\">"
-    << xmlEscape(x_label) << "</text>\n";
+  o << "<text x=\"" << (left + W - right) / 2 << "\" y=\"" << H - 12
+    << "\" text-anchor=\"middle\" font-size=\"12\">" << xmlEscape(x_label) << "</text>\n";
   o << "<text transform=\"translate(16," << (top + H - bottom) / 2
     << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"12\">" << xmlEscape(y_label) << "</text>\n";
   double legend_y = top + 16;
@@ -234,11 +263,11 @@ std::string lineChartSvg(const std::string& title, const std::string& x_label, c
     for (const auto& p : s.points) o << px(X(p.first)) << ',' << px(Y(p.second)) << ' ';
     o << "\"/>\n";
     for (const auto& p : s.points)
-      o << "<circle cx=\"" << px(X(p.first)) << "\" cy=\"" << px(Y(p.second)) << "\" r=\"3\" fill=\"" << s.colour
-        << "\"/>\n";
-    o << "<line x1=\"" << left + 12 << "\" y1=\"" << legend_y << "\" x2=\"" << left + 32 << "\" y2=\"" << legend_y
-      << "\" stroke=\"" << s.colour << "\" stroke-width=\"2\"/><text x=\"" << left + 38 << "\" y=\"" << legend_y + 4
-      << "\" font-size=\"11\">" << xmlEscape(s.label) << "</text>\n";
+      o << "<circle cx=\"" << px(X(p.first)) << "\" cy=\"" << px(Y(p.second)) << "\" r=\"3\" fill=\""
+        << s.colour << "\"/>\n";
+    o << "<line x1=\"" << left + 12 << "\" y1=\"" << legend_y << "\" x2=\"" << left + 32 << "\" y2=\""
+      << legend_y << "\" stroke=\"" << s.colour << "\" stroke-width=\"2\"/><text x=\"" << left + 38
+      << "\" y=\"" << legend_y + 4 << "\" font-size=\"11\">" << xmlEscape(s.label) << "</text>\n";
     legend_y += 16;
   }
   o << "</svg>\n";

@@ -15,19 +15,23 @@ GainKind parseGainKind(const std::string& name) {
 
 const char* gainKindName(GainKind kind) noexcept {
   switch (kind) {
-    case GainKind::OcclusionAware: return "oa";
-    case GainKind::RearSideEntropy: return "rse";
+    case GainKind::OcclusionAware:
+      return "oa";
+    case GainKind::RearSideEntropy:
+      return "rse";
   }
   return "?";
 }
 
 void validate(const GainParams& params) {
   if (!std::isfinite(params.min_visibility) || params.min_visibility < 0.0 || params.min_visibility > 1.0)
-    throw InputError("minimum visibility must be a number in [0, 1], got " + std::to_string(params.min_visibility));
+    throw InputError("minimum visibility must be a number in [0, 1], got " +
+                     std::to_string(params.min_visibility));
   if (!std::isfinite(params.unknown_low) || !std::isfinite(params.unknown_high) ||
       params.unknown_low > params.unknown_high || params.unknown_low < 0.0 || params.unknown_high > 1.0)
     throw InputError("unknown band must satisfy 0 <= low <= high <= 1");
-  if (!std::isfinite(params.occupied_threshold) || params.occupied_threshold <= 0.0 || params.occupied_threshold >= 1.0)
+  if (!std::isfinite(params.occupied_threshold) || params.occupied_threshold <= 0.0 ||
+      params.occupied_threshold >= 1.0)
     throw InputError("occupancy threshold must lie in (0, 1)");
 }
 

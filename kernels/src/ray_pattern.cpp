@@ -26,7 +26,8 @@ RayPattern::RayPattern(const RayPatternOptions& options) : options_(options) {
       options.max_elevation_deg > 90.0)
     throw InputError("elevation range must satisfy -90 <= min < max <= 90 degrees");
   if (!std::isfinite(options.max_range) || options.max_range <= 0.0)
-    throw InputError("max range must be a positive number of metres, got " + std::to_string(options.max_range));
+    throw InputError("max range must be a positive number of metres, got " +
+                     std::to_string(options.max_range));
 
   n_elevation_ = stepsIn(options.max_elevation_deg - options.min_elevation_deg, step);
   n_azimuth_ = stepsIn(360.0, step);

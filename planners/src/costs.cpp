@@ -59,8 +59,10 @@ bool TerminationRule::shouldStop(double u_best, double first_u_best) const noexc
   return false;
 }
 
-HorizontalNearest::HorizontalNearest(const std::vector<Eigen::Vector2d>& points, double cutoff) : cutoff_(cutoff) {
-  if (!std::isfinite(cutoff) || !(cutoff > 0.0)) throw InputError("HorizontalNearest: cut-off must be positive and finite");
+HorizontalNearest::HorizontalNearest(const std::vector<Eigen::Vector2d>& points, double cutoff)
+    : cutoff_(cutoff) {
+  if (!std::isfinite(cutoff) || !(cutoff > 0.0))
+    throw InputError("HorizontalNearest: cut-off must be positive and finite");
   for (const auto& p : points) {
     if (!p.allFinite() || std::abs(p.x()) > 1e9 || std::abs(p.y()) > 1e9) continue;
     buckets_[bucketKey(bucket(p.x()), bucket(p.y()))].push_back(p);
@@ -82,17 +84,21 @@ HorizontalNearest HorizontalNearest::fromPoses(const std::vector<Pose2>& poses, 
   return HorizontalNearest(xy, cutoff);
 }
 
-std::int64_t HorizontalNearest::bucket(double v) const noexcept { return static_cast<std::int64_t>(std::floor(v / cutoff_)); }
+std::int64_t HorizontalNearest::bucket(double v) const noexcept {
+  return static_cast<std::int64_t>(std::floor(v / cutoff_));
+}
 
 double HorizontalNearest::distance(double x, double y) const noexcept {
-  if (!std::isfinite(x) || !std::isfinite(y) || buckets_.empty()) return std::numeric_limits<double>::infinity();
+  if (!std::isfinite(x) || !std::isfinite(y) || buckets_.empty())
+    return std::numeric_limits<double>::infinity();
   const std::int64_t bx = bucket(x), by = bucket(y);
   double best2 = std::numeric_limits<double>::infinity();
   for (std::int64_t j = by - 1; j <= by + 1; ++j) {
     for (std::int64_t i = bx - 1; i <= bx + 1; ++i) {
       const auto it = buckets_.find(bucketKey(i, j));
       if (it == buckets_.end()) continue;
-      for (const auto& p : it->second) best2 = std::min(best2, (p.x() - x) * (p.x() - x) + (p.y() - y) * (p.y() - y));
+      for (const auto& p : it->second)
+        best2 = std::min(best2, (p.x() - x) * (p.x() - x) + (p.y() - y) * (p.y() - y));
     }
   }
   const double d = std::sqrt(best2);

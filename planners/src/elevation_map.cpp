@@ -62,7 +62,8 @@ struct BinRule {
 void updateFloor(Tile& tile, std::size_t column, const Bin& bin, const BinRule& rule) {
   if (bin.count < rule.floor_points || bin.iz > tile.floor_iz[column]) return;
   tile.floor_iz[column] = bin.iz;
-  tile.ceiling_iz[column] = static_cast<std::int32_t>(std::floor((static_cast<double>(bin.zmin) + rule.clearance) / rule.bin_height));
+  tile.ceiling_iz[column] = static_cast<std::int32_t>(
+      std::floor((static_cast<double>(bin.zmin) + rule.clearance) / rule.bin_height));
 }
 
 void addToColumn(Tile& tile, std::size_t column, std::int32_t iz, float z, const BinRule& rule) {
@@ -140,7 +141,8 @@ struct StoreImpl {
   }
   /// The tile holding column (ix, iy) and the column's index in it; nullptr when no tile.
   [[nodiscard]] const Tile* find(std::int64_t ix, std::int64_t iy, std::size_t& column) const {
-    const auto it = tiles.find(tileKey(ix >> kTileBits, iy >> kTileBits));  // arithmetic shift floors negatives
+    const auto it =
+        tiles.find(tileKey(ix >> kTileBits, iy >> kTileBits));  // arithmetic shift floors negatives
     if (it == tiles.end()) return nullptr;
     column = static_cast<std::size_t>(((iy & kTileMask) << kTileBits) | (ix & kTileMask));
     return it->second.get();
@@ -156,54 +158,63 @@ std::size_t columnOf(std::int64_t ix, std::int64_t iy) noexcept {
 /// in the same order as a serial insert: the store is identical for any thread count. (A sweep's
 /// returns reach columns at random, so the insert is bound by memory latency, which parts overlap.)
 template <class Keep>
-std::uint64_t insertPoints(StoreImpl& store, const ElevationMapOptions& o, const PointCloud& points, const Keep& keep) {
+std::uint64_t insertPoints(StoreImpl& store, const ElevationMapOptions& o, const PointCloud& points,
+                           const Keep& keep) {
   const BinRule rule{static_cast<std::uint32_t>(std::max(1, o.min_floor_points)), o.clearance, o.bin_height};
   const double inv = 1.0 / o.cell;
-  const auto bin = [&](float z) { return static_cast<std::int32_t>(std::floor(static_cast<double>(z) / o.bin_height)); };
+  const auto bin = [&](float z) {
+    return static_cast<std::int32_t>(std::floor(static_cast<double>(z) / o.bin_height));
+  };
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(tbb::this_task_arena::max_concurrency());
   const int parts = (threads > 1 && points.size() >= 65536) ? std::min(threads, 64) : 1;
   if (parts == 1) {
     std::uint64_t count = 0;
     for (const auto& p : points) {
       if (!keep(p)) continue;
-      const auto ix = static_cast<std::int64_t>(std::floor(p.x() * inv)), iy = static_cast<std::int64_t>(std::floor(p.y() * inv));
+      const auto ix = static_cast<std::int64_t>(std::floor(p.x() * inv)),
+                 iy = static_cast<std::int64_t>(std::floor(p.y() * inv));
       addToColumn(store.tile(ix >> kTileBits, iy >> kTileBits), columnOf(ix, iy), bin(p.z()), p.z(), rule);
       ++count;
     }
     return count;
   }
-  std::vector<std::unordered_map<std::uint64_t, std::unique_ptr<Tile>>> fresh(static_cast<std::size_t>(parts));
+  std::vector<std::unordered_map<std::uint64_t, std::unique_ptr<Tile>>> fresh(
+      static_cast<std::size_t>(parts));
   std::vector<std::uint64_t> counts(static_cast<std::size_t>(parts), 0);
   tbb::task_arena arena(parts);
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, parts, 1), [&](const tbb::blocked_range<int>& r) {
-      for (int part = r.begin(); part < r.end(); ++part) {
-        auto& mine = fresh[static_cast<std::size_t>(part)];
-        std::uint64_t last_key = ~0ull, count = 0;
-        Tile* last = nullptr;
-        for (const auto& p : points) {
-          if (!keep(p)) continue;
-          const auto ix = static_cast<std::int64_t>(std::floor(p.x() * inv)), iy = static_cast<std::int64_t>(std::floor(p.y() * inv));
-          const std::int64_t tx = ix >> kTileBits, ty = iy >> kTileBits;
-          if (((tx % parts) + parts) % parts != part) continue;
-          const std::uint64_t key = tileKey(tx, ty);
-          if (key != last_key || !last) {  // tile (-1, -1) has the key ~0, the cache's "none"
-            const auto it = store.tiles.find(key);  // read only while parts run
-            if (it != store.tiles.end()) {
-              last = it->second.get();
-            } else {
-              auto& slot = mine[key];
-              if (!slot) slot = std::make_unique<Tile>();
-              last = slot.get();
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, parts, 1),
+        [&](const tbb::blocked_range<int>& r) {
+          for (int part = r.begin(); part < r.end(); ++part) {
+            auto& mine = fresh[static_cast<std::size_t>(part)];
+            std::uint64_t last_key = ~0ull, count = 0;
+            Tile* last = nullptr;
+            for (const auto& p : points) {
+              if (!keep(p)) continue;
+              const auto ix = static_cast<std::int64_t>(std::floor(p.x() * inv)),
+                         iy = static_cast<std::int64_t>(std::floor(p.y() * inv));
+              const std::int64_t tx = ix >> kTileBits, ty = iy >> kTileBits;
+              if (((tx % parts) + parts) % parts != part) continue;
+              const std::uint64_t key = tileKey(tx, ty);
+              if (key != last_key || !last) {           // tile (-1, -1) has the key ~0, the cache's "none"
+                const auto it = store.tiles.find(key);  // read only while parts run
+                if (it != store.tiles.end()) {
+                  last = it->second.get();
+                } else {
+                  auto& slot = mine[key];
+                  if (!slot) slot = std::make_unique<Tile>();
+                  last = slot.get();
+                }
+                last_key = key;
+              }
+              addToColumn(*last, columnOf(ix, iy), bin(p.z()), p.z(), rule);
+              ++count;
             }
-            last_key = key;
+            counts[static_cast<std::size_t>(part)] = count;
           }
-          addToColumn(*last, columnOf(ix, iy), bin(p.z()), p.z(), rule);
-          ++count;
-        }
-        counts[static_cast<std::size_t>(part)] = count;
-      }
-    }, tbb::simple_partitioner());
+        },
+        tbb::simple_partitioner());
   });
   for (auto& mine : fresh)
     for (auto& [key, tile] : mine) store.tiles.emplace(key, std::move(tile));  // disjoint keys
@@ -218,13 +229,16 @@ std::uint64_t insertPoints(StoreImpl& store, const ElevationMapOptions& o, const
 
 struct ElevationMap::Store : StoreImpl {};
 
-ElevationMap::ElevationMap(ElevationMapOptions options) : options_(options), store_(std::make_unique<Store>()) {
+ElevationMap::ElevationMap(ElevationMapOptions options)
+    : options_(options), store_(std::make_unique<Store>()) {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (!positive(options_.length) || !positive(options_.cell) || !positive(options_.bin_height) ||
-      !(std::isfinite(options_.clearance) && options_.clearance >= 0.0) || !(std::isfinite(options_.max_gap) && options_.max_gap >= 0.0) ||
-      !(options_.max_distance > 0.0) || options_.threads < 0 || options_.threads > 1024)
+      !(std::isfinite(options_.clearance) && options_.clearance >= 0.0) ||
+      !(std::isfinite(options_.max_gap) && options_.max_gap >= 0.0) || !(options_.max_distance > 0.0) ||
+      options_.threads < 0 || options_.threads > 1024)
     throw InputError("ElevationMap: length, cell and bin_height must be positive and finite, clearance >= 0");
-  if (options_.length / options_.cell > 20000.0) throw InputError("ElevationMap: window of more than 20000 cells a side");
+  if (options_.length / options_.cell > 20000.0)
+    throw InputError("ElevationMap: window of more than 20000 cells a side");
   size_ = static_cast<int>(std::ceil(options_.length / options_.cell - 1e-9));
   window_.assign(static_cast<std::size_t>(size_) * size_, std::numeric_limits<float>::quiet_NaN());
   filled_.assign(window_.size(), 0);
@@ -242,7 +256,8 @@ std::int64_t ElevationMap::latticeIndex(double v) const noexcept {
 void ElevationMap::insertPoint(double x, double y, double z) {
   const std::int64_t ix = latticeIndex(x), iy = latticeIndex(y);
   Tile& tile = store_->tile(ix >> kTileBits, iy >> kTileBits);
-  const BinRule rule{static_cast<std::uint32_t>(std::max(1, options_.min_floor_points)), options_.clearance, options_.bin_height};
+  const BinRule rule{static_cast<std::uint32_t>(std::max(1, options_.min_floor_points)), options_.clearance,
+                     options_.bin_height};
   addToColumn(tile, static_cast<std::size_t>(((iy & kTileMask) << kTileBits) | (ix & kTileMask)),
               static_cast<std::int32_t>(std::floor(z / options_.bin_height)), static_cast<float>(z), rule);
   ++point_count_;
@@ -325,7 +340,8 @@ void ElevationMap::fillSmallHoles() {
         border = border || i == 0 || j == 0 || i == s - 1 || j == s - 1;
         const std::array<std::pair<int, int>, 4> next{{{i - 1, j}, {i + 1, j}, {i, j - 1}, {i, j + 1}}};
         for (const auto& [a, b] : next) {
-          if (a < 0 || b < 0 || a >= s || b >= s || seen[at(a, b)] || !std::isnan(window_[at(a, b)])) continue;
+          if (a < 0 || b < 0 || a >= s || b >= s || seen[at(a, b)] || !std::isnan(window_[at(a, b)]))
+            continue;
           seen[at(a, b)] = 1;
           stack.emplace_back(a, b);
         }
@@ -336,7 +352,8 @@ void ElevationMap::fillSmallHoles() {
         for (int i = std::max(0, imin - 1); i <= std::min(s - 1, imax + 1); ++i) {
           if (std::isnan(window_[at(i, j)]) || filled_[at(i, j)]) continue;
           bool adjacent = false;  // 8-adjacent to a cell of this hole
-          for (const auto& [a, b] : component) adjacent = adjacent || (std::abs(a - i) <= 1 && std::abs(b - j) <= 1);
+          for (const auto& [a, b] : component)
+            adjacent = adjacent || (std::abs(a - i) <= 1 && std::abs(b - j) <= 1);
           if (adjacent) rim.emplace_back(i, j);
         }
       if (rim.empty()) continue;
@@ -365,7 +382,8 @@ std::optional<double> ElevationMap::height(double x, double y) const {
 }
 
 Eigen::Vector2d ElevationMap::cellCentre(int i, int j) const noexcept {
-  return {(static_cast<double>(origin_ix_ + i) + 0.5) * options_.cell, (static_cast<double>(origin_iy_ + j) + 0.5) * options_.cell};
+  return {(static_cast<double>(origin_ix_ + i) + 0.5) * options_.cell,
+          (static_cast<double>(origin_iy_ + j) + 0.5) * options_.cell};
 }
 
 bool ElevationMap::cellOf(double x, double y, int& i, int& j) const noexcept {
@@ -378,7 +396,8 @@ bool ElevationMap::cellOf(double x, double y, int& i, int& j) const noexcept {
 }
 
 std::size_t ElevationMap::knownCells() const noexcept {
-  return static_cast<std::size_t>(std::count_if(window_.begin(), window_.end(), [](float h) { return !std::isnan(h); }));
+  return static_cast<std::size_t>(
+      std::count_if(window_.begin(), window_.end(), [](float h) { return !std::isnan(h); }));
 }
 
 }  // namespace vantage::planners

@@ -85,10 +85,12 @@ class GridNearestNeighbors final : public ompl::NearestNeighbors<T> {
 
   static std::pair<std::int64_t, std::int64_t> bucketOf(const T& m) {
     const auto* s = m->state->template as<ompl::base::SE2StateSpace::StateType>();
-    return {static_cast<std::int64_t>(std::floor(s->getX() / kBucket)), static_cast<std::int64_t>(std::floor(s->getY() / kBucket))};
+    return {static_cast<std::int64_t>(std::floor(s->getX() / kBucket)),
+            static_cast<std::int64_t>(std::floor(s->getY() / kBucket))};
   }
   static std::uint64_t key(std::int64_t bx, std::int64_t by) {
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(bx)) << 32) | static_cast<std::uint32_t>(by);
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(bx)) << 32) |
+           static_cast<std::uint32_t>(by);
   }
 
   void search(const T& q, std::size_t k, double radius, std::vector<T>& nbh) const {
@@ -112,7 +114,8 @@ class GridNearestNeighbors final : public ompl::NearestNeighbors<T> {
       if (best.size() >= k) bound = std::min(bound, best.front().first.first);
     };
     const auto [qx, qy] = bucketOf(q);
-    const std::int64_t max_ring = std::max({qx - min_bx_, max_bx_ - qx, qy - min_by_, max_by_ - qy, std::int64_t{0}});
+    const std::int64_t max_ring =
+        std::max({qx - min_bx_, max_bx_ - qx, qy - min_by_, max_by_ - qy, std::int64_t{0}});
     for (std::int64_t ring = 0; ring <= max_ring; ++ring) {
       // Every point of a bucket in ring r lies at least (r − 1) buckets away horizontally.
       if (ring >= 1 && static_cast<double>(ring - 1) * kBucket > bound) break;

@@ -105,7 +105,9 @@ class SeededRRT final : public og::RRT {
 /// OMPL's RRT* with its goal-bias stream seeded.
 class SeededRRTstar final : public og::RRTstar {
  public:
-  SeededRRTstar(const ob::SpaceInformationPtr& si, std::uint32_t seed) : og::RRTstar(si) { rng_.setLocalSeed(seed); }
+  SeededRRTstar(const ob::SpaceInformationPtr& si, std::uint32_t seed) : og::RRTstar(si) {
+    rng_.setLocalSeed(seed);
+  }
 };
 
 void validate(const Pose2& p, const char* what) {
@@ -114,9 +116,13 @@ void validate(const Pose2& p, const char* what) {
 }
 
 void validate(const PlannerOptions& o) {
-  if (!(std::isfinite(o.rewire_factor) && o.rewire_factor > 0.0) || !(std::isfinite(o.range) && o.range >= 0.0) || !(std::isfinite(o.motion_resolution) && o.motion_resolution > 0.0 && o.motion_resolution <= 1.0) ||
+  if (!(std::isfinite(o.rewire_factor) && o.rewire_factor > 0.0) ||
+      !(std::isfinite(o.range) && o.range >= 0.0) ||
+      !(std::isfinite(o.motion_resolution) && o.motion_resolution > 0.0 && o.motion_resolution <= 1.0) ||
       !(std::isfinite(o.yaw_weight) && o.yaw_weight >= 0.0))
-    throw InputError("planner: range >= 0, motion_resolution in (0, 1], yaw_weight >= 0 and rewire_factor > 0 are required");
+    throw InputError(
+        "planner: range >= 0, motion_resolution in (0, 1], yaw_weight >= 0 and rewire_factor > 0 are "
+        "required");
 }
 
 /// SE(2) space over the map's window with the seeded sampler, validity by footprint, and motion checks
@@ -137,7 +143,8 @@ ob::SpaceInformationPtr makeSpace(const TraversabilityMap& map, const PlannerOpt
   auto allocated = std::make_shared<std::uint64_t>(0);
   space->setStateSamplerAllocator([seed, allocated](const ob::StateSpace* s) -> ob::StateSamplerPtr {
     const auto k = (*allocated)++;
-    return std::make_shared<SeededSE2Sampler>(s, static_cast<std::uint32_t>(splitMix64((static_cast<std::uint64_t>(seed) << 20) ^ k)));
+    return std::make_shared<SeededSE2Sampler>(
+        s, static_cast<std::uint32_t>(splitMix64((static_cast<std::uint64_t>(seed) << 20) ^ k)));
   });
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker([&map](const ob::State* state) {
@@ -192,16 +199,20 @@ std::vector<Pose2> shortcut(const ob::SpaceInformationPtr& si, const std::vector
 std::vector<Pose2> ScanCandidates::branch(std::size_t k) const {
   if (k >= poses.size()) throw InputError("ScanCandidates::branch: node index out of range");
   std::vector<Pose2> out;
-  for (int n = static_cast<int>(k); n >= 0; n = parent[static_cast<std::size_t>(n)]) out.push_back(poses[static_cast<std::size_t>(n)]);
+  for (int n = static_cast<int>(k); n >= 0; n = parent[static_cast<std::size_t>(n)])
+    out.push_back(poses[static_cast<std::size_t>(n)]);
   out.push_back(root);
   return {out.rbegin(), out.rend()};
 }
 
-double ScanCandidates::branchLength(std::size_t k) const { return horizontalLength(branch(k)); }
+double ScanCandidates::branchLength(std::size_t k) const {
+  return horizontalLength(branch(k));
+}
 
 double horizontalLength(const std::vector<Pose2>& poses) noexcept {
   double len = 0.0;
-  for (std::size_t k = 1; k < poses.size(); ++k) len += std::hypot(poses[k].x - poses[k - 1].x, poses[k].y - poses[k - 1].y);
+  for (std::size_t k = 1; k < poses.size(); ++k)
+    len += std::hypot(poses[k].x - poses[k - 1].x, poses[k].y - poses[k - 1].y);
   return len;
 }
 
@@ -238,9 +249,8 @@ ScanCandidates growCandidates(const TraversabilityMap& map, const Pose2& robot, 
 
   const std::size_t target = options.candidates + 1;  // the root is a tree node but not a candidate
   std::uint64_t iterations = 0;
-  const ob::PlannerTerminationCondition ptc([&] {
-    return rrt->nodes() >= target || iterations++ >= options.candidate_max_iterations;
-  });
+  const ob::PlannerTerminationCondition ptc(
+      [&] { return rrt->nodes() >= target || iterations++ >= options.candidate_max_iterations; });
   (void)rrt->solve(ptc);  // never solved by construction; the tree is the result
 
   std::vector<Pose2> poses;
@@ -251,12 +261,13 @@ ScanCandidates growCandidates(const TraversabilityMap& map, const Pose2& robot, 
     out.poses.push_back(poses[k]);
     out.parent.push_back(parent[k] - 1);
   }
-  out.status = out.poses.size() == options.candidates ? ScanCandidates::Status::kComplete : ScanCandidates::Status::kIncomplete;
+  out.status = out.poses.size() == options.candidates ? ScanCandidates::Status::kComplete
+                                                      : ScanCandidates::Status::kIncomplete;
   return out;
 }
 
-PlannedPath planPath(const TraversabilityMap& map, const Pose2& start, const Pose2& goal, const PlannerOptions& options,
-                     std::uint32_t seed, const std::vector<Pose2>* hint) {
+PlannedPath planPath(const TraversabilityMap& map, const Pose2& start, const Pose2& goal,
+                     const PlannerOptions& options, std::uint32_t seed, const std::vector<Pose2>* hint) {
   validate(start, "start");
   validate(goal, "goal");
   validate(options);
@@ -318,7 +329,8 @@ PlannedPath planPath(const TraversabilityMap& map, const Pose2& start, const Pos
   return out;
 }
 
-bool isMotionValid(const TraversabilityMap& map, const Pose2& a, const Pose2& b, const PlannerOptions& options) {
+bool isMotionValid(const TraversabilityMap& map, const Pose2& a, const Pose2& b,
+                   const PlannerOptions& options) {
   validate(a, "motion start");
   validate(b, "motion end");
   validate(options);

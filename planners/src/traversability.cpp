@@ -33,12 +33,15 @@ std::vector<Offset> discOffsets(double radius, double cell) {
   return out;
 }
 
-double term(double x, double critical) noexcept { return x < critical ? 1.0 - x / critical : 0.0; }
+double term(double x, double critical) noexcept {
+  return x < critical ? 1.0 - x / critical : 0.0;
+}
 
 /// Felzenszwalb & Huttenlocher's 1-D squared distance transform: d[q] = min_p (q − p)² + f[p]. "No
 /// sample" is a large finite f (kFar), which keeps the parabola intersections finite.
 constexpr double kFar = 1e20;
-void distanceTransform1d(const std::vector<double>& f, std::vector<double>& d, std::vector<int>& v, std::vector<double>& z) {
+void distanceTransform1d(const std::vector<double>& f, std::vector<double>& d, std::vector<int>& v,
+                         std::vector<double>& z) {
   const int n = static_cast<int>(f.size());
   int k = 0;
   v[0] = 0;
@@ -68,19 +71,25 @@ void forEachRow(int rows, int threads, const Body& body) {
   // partition nor the thread count can change a result.
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, rows, 8), [&](const tbb::blocked_range<int>& r) {
-      for (int j = r.begin(); j < r.end(); ++j) body(j);
-    }, tbb::simple_partitioner());
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, rows, 8),
+        [&](const tbb::blocked_range<int>& r) {
+          for (int j = r.begin(); j < r.end(); ++j) body(j);
+        },
+        tbb::simple_partitioner());
   });
 }
 
 }  // namespace
 
-TraversabilityMap::TraversabilityMap(const ElevationMap& map, TraversabilityOptions options) : options_(options) {
+TraversabilityMap::TraversabilityMap(const ElevationMap& map, TraversabilityOptions options)
+    : options_(options) {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (!positive(options_.slope_critical) || !positive(options_.step_critical) || !positive(options_.roughness_critical) ||
-      !positive(options_.surface_radius) || !positive(options_.step_first_radius) || !positive(options_.step_second_radius) ||
-      !positive(options_.slope_limit) || !(std::isfinite(options_.footprint_radius) && options_.footprint_radius >= 0.0) ||
+  if (!positive(options_.slope_critical) || !positive(options_.step_critical) ||
+      !positive(options_.roughness_critical) || !positive(options_.surface_radius) ||
+      !positive(options_.step_first_radius) || !positive(options_.step_second_radius) ||
+      !positive(options_.slope_limit) ||
+      !(std::isfinite(options_.footprint_radius) && options_.footprint_radius >= 0.0) ||
       !std::isfinite(options_.safe_threshold) || options_.step_critical_cells <= 0 || options_.threads < 0 ||
       options_.threads > 1024)
     throw InputError("TraversabilityMap: critical values, radii and limits must be positive and finite");
@@ -162,21 +171,26 @@ TraversabilityMap::TraversabilityMap(const ElevationMap& map, TraversabilityOpti
         step_max = std::max(step_max, static_cast<double>(v));
         if (v > options_.step_critical) ++critical;
       }
-      const double stp = std::min(step_max, static_cast<double>(critical) / options_.step_critical_cells * step_max);
+      const double stp =
+          std::min(step_max, static_cast<double>(critical) / options_.step_critical_cells * step_max);
       step_[c] = static_cast<float>(stp);
       const double ts = term(slope_[c], options_.slope_critical);
       const double tp = term(stp, options_.step_critical);
       const double tr = term(rough_[c], options_.roughness_critical);
       const double t = (ts + tp + tr) / 3.0;
       trav_[c] = static_cast<float>(t);
-      safe_[c] = (t >= options_.safe_threshold && ts > 0.0 && tp > 0.0 && tr > 0.0 && slope_[c] <= options_.slope_limit) ? 1 : 0;
+      safe_[c] = (t >= options_.safe_threshold && ts > 0.0 && tp > 0.0 && tr > 0.0 &&
+                  slope_[c] <= options_.slope_limit)
+                     ? 1
+                     : 0;
     }
   });
 
   // Clearance of every cell centre: distance to the nearest unsafe cell centre or out-of-window centre
   // (exact Euclidean distance transform), so that most footprint tests are one lookup.
   {
-    std::vector<double> grid(n), f(static_cast<std::size_t>(s)), d(static_cast<std::size_t>(s)), z(static_cast<std::size_t>(s) + 1);
+    std::vector<double> grid(n), f(static_cast<std::size_t>(s)), d(static_cast<std::size_t>(s)),
+        z(static_cast<std::size_t>(s) + 1);
     std::vector<int> v(static_cast<std::size_t>(s));
     for (std::size_t c = 0; c < n; ++c) grid[c] = safe_[c] ? kFar : 0.0;
     for (int j = 0; j < s; ++j) {
@@ -194,7 +208,8 @@ TraversabilityMap::TraversabilityMap(const ElevationMap& map, TraversabilityOpti
       for (int i = 0; i < s; ++i) {
         const double border = std::min({i + 1, j + 1, s - i, s - j});
         const double g = grid[index(i, j)];
-        clearance_[index(i, j)] = static_cast<float>(std::min(g >= 0.5 * kFar ? border : std::sqrt(g), border) * cell_);
+        clearance_[index(i, j)] =
+            static_cast<float>(std::min(g >= 0.5 * kFar ? border : std::sqrt(g), border) * cell_);
       }
   }
 
@@ -240,7 +255,8 @@ bool TraversabilityMap::insideFootprint(int i, int j, double x, double y) const 
 
 bool TraversabilityMap::isPoseValid(double x, double y) const noexcept {
   int ic = 0, jc = 0;
-  if (!cellOf(x, y, ic, jc) || !safe(ic, jc)) return false;  // the cell under the centre is always in the footprint
+  if (!cellOf(x, y, ic, jc) || !safe(ic, jc))
+    return false;  // the cell under the centre is always in the footprint
   const double r = options_.footprint_radius;
   // (x, y) is within half a cell diagonal of its cell's centre, so the triangle inequality decides
   // from the centre's clearance unless the footprint's rim is within that distance of an unsafe centre.

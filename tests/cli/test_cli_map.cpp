@@ -28,7 +28,8 @@ TEST_CASE("vantage map builds OctoMap's tree from a real scan", "[integration]")
   REQUIRE(ref.write((dir / "ref.ot").string()));
   CHECK(vantage::test::readFile(dir / "m.ot") == vantage::test::readFile(dir / "ref.ot"));
 
-  const auto b = runCli("map --cloud \"" + scan.string() + "\" --resolution 0.2 --threads 1 --out \"" + (dir / "m.bt").string() + "\"",
+  const auto b = runCli("map --cloud \"" + scan.string() + "\" --resolution 0.2 --threads 1 --out \"" +
+                            (dir / "m.bt").string() + "\"",
                         "map-bt");
   REQUIRE(b.status == 0);
   const auto bt = vantage::OccupancyMap::load((dir / "m.bt").string());
@@ -42,8 +43,10 @@ TEST_CASE("vantage map rejects bad arguments and files in one line with status 2
   const std::string ok = "\"" + (dir / "ok.txt").string() + "\"";
   const std::string out = "\"" + (dir / "m.ot").string() + "\"";
   for (const std::string& args :
-       {"map --cloud \"" + (dir / "missing.pcd").string() + "\" --out " + out, "map --cloud \"" + (dir / "bad.pcd").string() + "\" --out " + out,
-        "map --cloud " + ok + " --out \"" + (dir / "m.txt").string() + "\"", "map --cloud " + ok + " --origin 1,2 --out " + out,
+       {"map --cloud \"" + (dir / "missing.pcd").string() + "\" --out " + out,
+        "map --cloud \"" + (dir / "bad.pcd").string() + "\" --out " + out,
+        "map --cloud " + ok + " --out \"" + (dir / "m.txt").string() + "\"",
+        "map --cloud " + ok + " --origin 1,2 --out " + out,
         "map --cloud " + ok + " --resolution -1 --out " + out, "map --out " + out}) {
     const auto r = runCli(args, "map-bad");
     INFO(args << " -> " << r.err);

@@ -26,12 +26,13 @@ void checkOneLineError(const std::string& args, const std::string& tag) {
 
 }  // namespace
 
-TEST_CASE("vantage scan writes a car sweep, its processed sweep and map, and coverage scores it", "[integration]") {
+TEST_CASE("vantage scan writes a car sweep, its processed sweep and map, and coverage scores it",
+          "[integration]") {
   const auto dir = vantage::test::scratchDir("cli-scan") / "out";  // created by the command
   // 4 m from the car's right side (y = -0.9), facing it: one side of the car is seen.
-  const auto r = runCli("scan --scene car --pose 0,-4.9,1.5707963267948966 --seed 7 --threads 2 --out \"" +
-                            dir.string() + "\"",
-                        "scan-car");
+  const auto r = runCli(
+      "scan --scene car --pose 0,-4.9,1.5707963267948966 --seed 7 --threads 2 --out \"" + dir.string() + "\"",
+      "scan-car");
   INFO(r.err);
   REQUIRE(r.status == 0);
   for (const char* f : {"sweep.ply", "processed.ply", "scan.json", "map.ot", "map.bt"})
@@ -41,7 +42,8 @@ TEST_CASE("vantage scan writes a car sweep, its processed sweep and map, and cov
   CHECK(j["scene"] == "car");
   CHECK(j["seed"] == 7);
   CHECK(j["pose"]["y"].get<double>() == Approx(-4.9));
-  const std::int64_t rays = j["rays"], returns = j["returns"], voids = j["void_rays"], processed = j["processed_points"];
+  const std::int64_t rays = j["rays"], returns = j["returns"], voids = j["void_rays"],
+                     processed = j["processed_points"];
   CHECK(rays == 1152000);
   CHECK(returns + voids == rays);
   CHECK(returns > 0);
@@ -57,7 +59,8 @@ TEST_CASE("vantage scan writes a car sweep, its processed sweep and map, and cov
   CHECK(j["roi"]["max"][1].get<double>() == Approx(1.9).margin(0.05));
 
   // The files hold what the summary counts.
-  CHECK(vantage::io::readPointCloud((dir / "sweep.ply").string()).size() == static_cast<std::size_t>(returns));
+  CHECK(vantage::io::readPointCloud((dir / "sweep.ply").string()).size() ==
+        static_cast<std::size_t>(returns));
   const auto cloud = vantage::io::readPointCloud((dir / "processed.ply").string());
   CHECK(cloud.size() == static_cast<std::size_t>(processed));
 
@@ -69,13 +72,14 @@ TEST_CASE("vantage scan writes a car sweep, its processed sweep and map, and cov
   CHECK(map.probability({0.025, -0.975, 0.925}) > 0.5);
   CHECK(map.probability({0.0, -1.5, -0.025}) > 0.5);  // the ground between robot and car
   CHECK(map.probability({0.0, -1.5, 0.7}) < 0.5);     // free air in front of the car
-  CHECK_FALSE(map.isKnown({0.0, 0.0, 0.7}));         // inside the car: never reached
-  CHECK_FALSE(map.isKnown({0.0, -3.5, 0.7}));        // outside the ROI: never updated
+  CHECK_FALSE(map.isKnown({0.0, 0.0, 0.7}));          // inside the car: never reached
+  CHECK_FALSE(map.isKnown({0.0, -3.5, 0.7}));         // outside the ROI: never updated
   const auto bt = vantage::OccupancyMap::load((dir / "map.bt").string());
   CHECK(bt.leafCount() == map.leafCount());
   CHECK(bt.occupiedLeafCount() == map.occupiedLeafCount());
 
-  const auto c = runCli("coverage --scene car --cloud \"" + (dir / "processed.ply").string() + "\"", "coverage-car");
+  const auto c =
+      runCli("coverage --scene car --cloud \"" + (dir / "processed.ply").string() + "\"", "coverage-car");
   INFO(c.err);
   REQUIRE(c.status == 0);
   const double cp = std::stod(c.out);
@@ -114,18 +118,19 @@ TEST_CASE("vantage scan and coverage reject bad input in one line with status 2"
     checkOneLineError(args, "scan-bad");
   CHECK_FALSE(std::filesystem::exists(dir / "out"));  // nothing written before the input was checked
 
-  const auto ok = runCli("coverage --scene car --cloud \"" + (dir / "ok.txt").string() + "\"", "coverage-one");
+  const auto ok =
+      runCli("coverage --scene car --cloud \"" + (dir / "ok.txt").string() + "\"", "coverage-one");
   REQUIRE(ok.status == 0);
   const double cp = std::stod(ok.out);
-  CHECK(cp > 0.0);     // one point on the car's side observes the samples around it
+  CHECK(cp > 0.0);  // one point on the car's side observes the samples around it
   CHECK(cp < 0.001);
 }
 
 TEST_CASE("vantage scan writes the same files for 1 and 2 threads", "[determinism]") {
   const auto dir = vantage::test::scratchDir("cli-scan-threads");
   for (const char* t : {"1", "2"}) {
-    const auto r = runCli(std::string("scan --scene car --pose -4.5,1,-0.3 --seed 3 --threads ") + t + " --out \"" +
-                              (dir / t).string() + "\"",
+    const auto r = runCli(std::string("scan --scene car --pose -4.5,1,-0.3 --seed 3 --threads ") + t +
+                              " --out \"" + (dir / t).string() + "\"",
                           std::string("scan-threads-") + t);
     INFO(r.err);
     REQUIRE(r.status == 0);

@@ -36,7 +36,8 @@ TriangleMesh unitBox() {
 
 }  // namespace
 
-TEST_CASE("surface sampling has one point per 2 cm x 2 cm, on the surface, for any thread count", "[determinism]") {
+TEST_CASE("surface sampling has one point per 2 cm x 2 cm, on the surface, for any thread count",
+          "[determinism]") {
   const TriangleMesh box = unitBox();
   const PointCloud a = vantage::sampleSurface(box, 0.02, 7, 1);
   const PointCloud b = vantage::sampleSurface(box, 0.02, 7, 2);

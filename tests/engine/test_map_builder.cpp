@@ -48,8 +48,8 @@ void requireSameTree(const OccupancyMap& a, const OccupancyMap& b) {
   std::size_t nodes = 0, mismatches = 0;
   for (; ia != ea && ib != eb; ++ia, ++ib, ++nodes) {
     const float la = ia->getLogOdds(), lb = ib->getLogOdds();
-    if (!(ia.getKey() == ib.getKey()) || ia.getDepth() != ib.getDepth() || std::memcmp(&la, &lb, sizeof la) != 0 ||
-        ia.isLeaf() != ib.isLeaf())
+    if (!(ia.getKey() == ib.getKey()) || ia.getDepth() != ib.getDepth() ||
+        std::memcmp(&la, &lb, sizeof la) != 0 || ia.isLeaf() != ib.isLeaf())
       ++mismatches;
   }
   CHECK(ia == ea);

@@ -6,8 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <filesystem>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -56,10 +56,10 @@ MissionResult runCar(const MissionConfig& c, std::string* map_bytes = nullptr) {
 std::string describe(const ScanRecord& s) {
   std::ostringstream o;
   o.precision(17);
-  o << s.index << ' ' << s.pose.x << ' ' << s.pose.y << ' ' << s.pose.yaw << ' ' << s.coverage << ' ' << s.returns
-    << ' ' << s.processed << ' ' << s.decided << ' ' << s.candidates << ' ' << s.u_best << ' ' << s.gain << ' '
-    << s.position_cost << ' ' << s.traversal_cost << ' ' << s.next.x << ' ' << s.next.y << ' ' << s.next.yaw << ' '
-    << s.path_length;
+  o << s.index << ' ' << s.pose.x << ' ' << s.pose.y << ' ' << s.pose.yaw << ' ' << s.coverage << ' '
+    << s.returns << ' ' << s.processed << ' ' << s.decided << ' ' << s.candidates << ' ' << s.u_best << ' '
+    << s.gain << ' ' << s.position_cost << ' ' << s.traversal_cost << ' ' << s.next.x << ' ' << s.next.y
+    << ' ' << s.next.yaw << ' ' << s.path_length;
   return o.str();
 }
 
@@ -76,7 +76,8 @@ std::vector<std::string> describe(const MissionResult& r) {
 
 }  // namespace
 
-TEST_CASE("a short mission on the car raises coverage, walks valid paths and ends by itself", "[integration]") {
+TEST_CASE("a short mission on the car raises coverage, walks valid paths and ends by itself",
+          "[integration]") {
   const MissionResult r = runCar(smallConfig(4, 0));
   REQUIRE(r.scans.size() == 4);
   CHECK(r.terminated_by == "scan_budget");
@@ -124,7 +125,8 @@ TEST_CASE("a mission is identical for 1 and 2 threads and for two missions in on
   CHECK(describe(runCar(other)) != describe(a));
 }
 
-TEST_CASE("mission configuration: the printed defaults read back, keys override, unknown keys fail", "[unit]") {
+TEST_CASE("mission configuration: the printed defaults read back, keys override, unknown keys fail",
+          "[unit]") {
   const MissionConfig defaults;
   const std::string text = vantage::describeMissionConfig(defaults);
   CHECK_THAT(text, Catch::Contains("ig:") && Catch::Contains("angular_step_deg: 1") &&
@@ -136,7 +138,9 @@ TEST_CASE("mission configuration: the printed defaults read back, keys override,
 
   MissionConfig c;
   vantage::applyMissionConfig(
-      vantage::io::ConfigTree::fromString("ig:\n  gain: rse\n  max_range: 12.5\nmission:\n  max_scans: 9\n", "o.yaml"), c);
+      vantage::io::ConfigTree::fromString("ig:\n  gain: rse\n  max_range: 12.5\nmission:\n  max_scans: 9\n",
+                                          "o.yaml"),
+      c);
   CHECK(c.mission.ig.gain == vantage::kernels::GainKind::RearSideEntropy);
   CHECK(c.mission.ig.rays.max_range == 12.5);
   CHECK(c.mission.max_scans == 9);
@@ -171,16 +175,18 @@ TEST_CASE("Mission rejects bad options and input", "[unit]") {
   CHECK_THROWS_AS(vantage::parsePlannerKind("greedy"), vantage::InputError);
 }
 
-TEST_CASE("vantage simulate writes the report, the same files for 1 and 2 threads, and runs on a fixture scene",
-          "[integration]") {
+TEST_CASE(
+    "vantage simulate writes the report, the same files for 1 and 2 threads, and runs on a fixture scene",
+    "[integration]") {
   const auto dir = vantage::test::scratchDir("cli-simulate");
-  vantage::test::writeFile(dir / "small.yaml",
-                           "mission:\n  max_scans: 2\nig:\n  angular_step_deg: 3\nrrt:\n  candidates: 30\n"
-                           "  path_iterations: 200\nlidar:\n  revolutions: 10\n  firings_per_revolution: 900\n");
+  vantage::test::writeFile(
+      dir / "small.yaml",
+      "mission:\n  max_scans: 2\nig:\n  angular_step_deg: 3\nrrt:\n  candidates: 30\n"
+      "  path_iterations: 200\nlidar:\n  revolutions: 10\n  firings_per_revolution: 900\n");
   const std::string config = " --config \"" + (dir / "small.yaml").string() + "\"";
   for (const char* t : {"1", "2"}) {
-    const auto r = vantage::test::runCli("simulate --scene car --seed 5 --threads " + std::string(t) + config +
-                                             " --out \"" + (dir / t).string() + "\"",
+    const auto r = vantage::test::runCli("simulate --scene car --seed 5 --threads " + std::string(t) +
+                                             config + " --out \"" + (dir / t).string() + "\"",
                                          std::string("simulate-") + t);
     INFO(r.err);
     REQUIRE(r.status == 0);
@@ -215,7 +221,8 @@ TEST_CASE("vantage simulate writes the report, the same files for 1 and 2 thread
     }
     return out;
   };
-  CHECK_THAT(vantage::test::readFile(dir / "1" / "scans.csv"), Catch::Contains("path_length,t_nbv,t_planning\n"));
+  CHECK_THAT(vantage::test::readFile(dir / "1" / "scans.csv"),
+             Catch::Contains("path_length,t_nbv,t_planning\n"));
   CHECK(untimed("1") == untimed("2"));
   for (const char* f : {"map.ot", "map.bt", "path.csv", "path.ply", "cloud.ply"}) {
     INFO(f);
@@ -223,11 +230,11 @@ TEST_CASE("vantage simulate writes the report, the same files for 1 and 2 thread
   }
 
   // A scene file made from a mesh fixture (the Gazebo SUV, as `vantage scene export` writes it).
-  const auto exported = vantage::test::runCli("scene export suv --out \"" + (dir / "suv" / "suv.yaml").string() + "\"",
-                                              "simulate-export");
+  const auto exported = vantage::test::runCli(
+      "scene export suv --out \"" + (dir / "suv" / "suv.yaml").string() + "\"", "simulate-export");
   REQUIRE(exported.status == 0);
-  const auto suv = vantage::test::runCli("simulate --scene \"" + (dir / "suv" / "suv.yaml").string() + "\"" + config +
-                                             " --quiet --out \"" + (dir / "suv-out").string() + "\"",
+  const auto suv = vantage::test::runCli("simulate --scene \"" + (dir / "suv" / "suv.yaml").string() + "\"" +
+                                             config + " --quiet --out \"" + (dir / "suv-out").string() + "\"",
                                          "simulate-suv");
   INFO(suv.err);
   REQUIRE(suv.status == 0);

@@ -49,7 +49,8 @@ MissionResult sample() {
 TEST_CASE("mission report writes every file with the result's numbers", "[unit]") {
   const auto dir = test::scratchDir("mission-report");
   writeMissionReport(sample(), dir.string());
-  for (const char* f : {"metrics.json", "scans.csv", "path.csv", "path.ply", "coverage.svg", "topdown.svg", "report.html"})
+  for (const char* f :
+       {"metrics.json", "scans.csv", "path.csv", "path.ply", "coverage.svg", "topdown.svg", "report.html"})
     CHECK(std::filesystem::file_size(dir / f) > 0);
   const auto j = nlohmann::json::parse(test::readFile(dir / "metrics.json"));
   CHECK(j["scene"] == "box");

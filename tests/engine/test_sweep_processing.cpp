@@ -26,8 +26,9 @@ PointCloud randomCloud(std::size_t n, unsigned seed) {
 PointCloud bruteVoxel(const PointCloud& pts, double leaf) {
   std::map<std::tuple<long, long, long>, std::pair<Eigen::Vector3d, int>> voxels;  // key (z, y, x)
   for (const auto& p : pts) {
-    auto& v = voxels[{static_cast<long>(std::floor(p.z() / leaf)), static_cast<long>(std::floor(p.y() / leaf)),
-                      static_cast<long>(std::floor(p.x() / leaf))}];
+    auto& v =
+        voxels[{static_cast<long>(std::floor(p.z() / leaf)), static_cast<long>(std::floor(p.y() / leaf)),
+                static_cast<long>(std::floor(p.x() / leaf))}];
     if (v.second == 0) v.first.setZero();
     v.first += p.cast<double>();
     ++v.second;
@@ -66,9 +67,9 @@ TEST_CASE("voxel-grid downsampling gives PCL's centroid per voxel in (z, y, x) v
 
 TEST_CASE("radius outlier removal keeps points with at least k other points within r", "[property]") {
   PointCloud c = randomCloud(3000, 5);
-  c.push_back({5.0f, 5.0f, 5.0f});    // isolated
-  c.push_back({5.05f, 5.0f, 5.0f});   // a pair: one neighbour each
-  c.push_back({-5.0f, 0.0f, 0.0f});   // a triple at exactly 0.1 m spacing: inclusive radius
+  c.push_back({5.0f, 5.0f, 5.0f});   // isolated
+  c.push_back({5.05f, 5.0f, 5.0f});  // a pair: one neighbour each
+  c.push_back({-5.0f, 0.0f, 0.0f});  // a triple at exactly 0.1 m spacing: inclusive radius
   c.push_back({-5.1f, 0.0f, 0.0f});
   c.push_back({-5.0f, 0.1f, 0.0f});
   SweepProcessingOptions o;

@@ -21,8 +21,8 @@ namespace {
 std::string bzip(const std::string& raw) {
   std::vector<char> out(raw.size() + raw.size() / 100 + 1000);
   auto len = static_cast<unsigned>(out.size());
-  REQUIRE(BZ2_bzBuffToBuffCompress(out.data(), &len, const_cast<char*>(raw.data()), static_cast<unsigned>(raw.size()),
-                                   9, 0, 0) == BZ_OK);
+  REQUIRE(BZ2_bzBuffToBuffCompress(out.data(), &len, const_cast<char*>(raw.data()),
+                                   static_cast<unsigned>(raw.size()), 9, 0, 0) == BZ_OK);
   return std::string(out.data(), len);
 }
 
@@ -69,7 +69,8 @@ TEST_CASE("PCD ASCII with extra fields and COUNT, PLY ASCII and binary, text rou
   const auto dir = scratchDir("pcio-formats");
   // x y z at non-leading offsets, a 3-wide normal field, a double field, NaN and a zero point dropped
   writeFile(dir / "a.pcd",
-            "# .PCD v0.7\nVERSION 0.7\nFIELDS intensity x y z normal\nSIZE 4 4 4 8 4\nTYPE U F F F F\nCOUNT 1 1 1 1 3\n"
+            "# .PCD v0.7\nVERSION 0.7\nFIELDS intensity x y z normal\nSIZE 4 4 4 8 4\nTYPE U F F F F\nCOUNT "
+            "1 1 1 1 3\n"
             "WIDTH 4\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\nDATA ascii\n"
             "7 1 2 3 0 0 1\n8 nan 2 3 0 0 1\n9 0 0 0 0 0 1\n10 -4.5 5 6.25 0 1 0\n");
   PointCloud a = readPointCloud((dir / "a.pcd").string());
@@ -77,7 +78,9 @@ TEST_CASE("PCD ASCII with extra fields and COUNT, PLY ASCII and binary, text rou
   CHECK(a[1] == Eigen::Vector3f(-4.5f, 5.0f, 6.25f));
 
   // binary PCD with double x y z and a uint8 field between them
-  std::string bin = "VERSION 0.7\nFIELDS x ring y z\nSIZE 8 1 8 8\nTYPE F U F F\nCOUNT 1 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\n";
+  std::string bin =
+      "VERSION 0.7\nFIELDS x ring y z\nSIZE 8 1 8 8\nTYPE F U F F\nCOUNT 1 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS "
+      "2\nDATA binary\n";
   for (const double v : {1.5, 2.5}) {
     double xyz[3] = {v, -v, 2 * v};
     bin.append(reinterpret_cast<const char*>(&xyz[0]), 8);
@@ -90,7 +93,8 @@ TEST_CASE("PCD ASCII with extra fields and COUNT, PLY ASCII and binary, text rou
   CHECK(b[1] == Eigen::Vector3f(2.5f, -2.5f, 5.0f));
 
   writeFile(dir / "c.ply",
-            "ply\nformat ascii 1.0\ncomment x\nelement vertex 3\nproperty double x\nproperty uchar red\nproperty double y\n"
+            "ply\nformat ascii 1.0\ncomment x\nelement vertex 3\nproperty double x\nproperty uchar "
+            "red\nproperty double y\n"
             "property double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
             "1 255 2 3\n4 0 5 6\n0 0 0 0\n3 0 1 2\n");
   PointCloud c = readPointCloud((dir / "c.ply").string());
@@ -113,8 +117,11 @@ TEST_CASE("corrupt, truncated, empty and wrong-format point clouds give one-line
   const auto dir = scratchDir("pcio-bad");
   CHECK_THROWS_AS(readPointCloud((dir / "missing.pcd").string()), vantage::FileError);
 
-  const std::string pcd_head = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA binary\n";
-  const std::string ply_head = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  const std::string pcd_head =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA binary\n";
+  const std::string ply_head =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty "
+      "float z\nend_header\n";
   const std::string nine = binaryFloats({1, 2, 3, 4, 5, 6, 7, 8, 9});
   const std::string real = vantage::test::readFile(dataDir() / "lidar_octomap_scan" / "scan.dat.bz2");
   const struct {
@@ -125,19 +132,35 @@ TEST_CASE("corrupt, truncated, empty and wrong-format point clouds give one-line
       {"empty.pcd", "", "is empty"},
       {"blank.txt", "\n\n# nothing\n", "is empty"},
       {"trunc.pcd", pcd_head + nine.substr(0, 20), "truncated binary PCD"},
-      {"trunc-ascii.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA ascii\n1 2 3\n", "truncated ASCII PCD"},
+      {"trunc-ascii.pcd",
+       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA ascii\n1 2 3\n",
+       "truncated ASCII PCD"},
       {"noheader.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4", "no DATA line"},
-      {"noz.pcd", "VERSION 0.7\nFIELDS x y i\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n", "lack x, y or z"},
-      {"mismatch.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n", "different lengths"},
-      {"compressed.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA binary_compressed\n", "not supported"},
+      {"noz.pcd",
+       "VERSION 0.7\nFIELDS x y i\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+       "lack x, y or z"},
+      {"mismatch.pcd",
+       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+       "different lengths"},
+      {"compressed.pcd",
+       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA binary_compressed\n",
+       "not supported"},
       {"trunc.ply", ply_head + nine.substr(0, 30), "truncated binary PLY"},
-      {"bigend.ply", "ply\nformat binary_big_endian 1.0\nelement vertex 1\nproperty float x\nend_header\n", "not supported"},
+      {"bigend.ply", "ply\nformat binary_big_endian 1.0\nelement vertex 1\nproperty float x\nend_header\n",
+       "not supported"},
       {"nohead.ply", "ply\nformat ascii 1.0\nelement vertex 1\n", "no end_header"},
-      {"noverts.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n", "no vertices"},
+      {"noverts.ply",
+       "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float "
+       "z\nend_header\n",
+       "no vertices"},
       {"zeros.ply", ply_head + binaryFloats({0, 0, 0, 0, 0, 0, 0, 0, 0}), "no valid points"},
       {"words.txt", "hello world again\n", "not 'x y z'"},
       {"short.txt", "1 2\n", "fewer than three"},
-      {"binary.dat", std::string("\x7f" "ELF\0\0\x01\x02", 8), "unknown format"},
+      {"binary.dat",
+       std::string("\x7f"
+                   "ELF\0\0\x01\x02",
+                   8),
+       "unknown format"},
       {"notbz.txt.bz2", "1 2 3\n", "not bzip2"},
       {"trunc.dat.bz2", real.substr(0, real.size() / 2), "corrupt or truncated bzip2"},
       {"garbled.dat.bz2", std::string("BZh91AY&SY") + std::string(200, 'x'), "corrupt or truncated bzip2"},

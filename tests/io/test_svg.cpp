@@ -34,7 +34,8 @@ TEST_CASE("SVG maps metric coordinates with y up", "[unit]") {
 }
 
 TEST_CASE("line chart holds its title, labels and every point", "[unit]") {
-  const auto svg = lineChartSvg("Coverage", "scan", "c_p (%)", {{"OA", "#1f77b4", {{1, 10}, {2, 40}, {3, 55}}}}, 0, 100);
+  const auto svg =
+      lineChartSvg("Coverage", "scan", "c_p (%)", {{"OA", "#1f77b4", {{1, 10}, {2, 40}, {3, 55}}}}, 0, 100);
   CHECK_THAT(svg, Catch::Contains("Coverage"));
   CHECK_THAT(svg, Catch::Contains("c_p (%)"));
   std::size_t circles = 0;

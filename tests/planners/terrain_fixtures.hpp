@@ -18,8 +18,8 @@ using HeightField = std::function<double(double, double)>;
 
 /// `per_cell` jittered samples per 5 cm cell over [-half, half]², z noise uniform in ±noise (SPEC §1's
 /// ±3 cm range noise, applied vertically). Fixed seed: the fixture is the same every run.
-inline PointCloud sampleTerrain(const HeightField& h, double half = 6.5, int per_cell = 4, double noise = 0.03,
-                                unsigned seed = 7) {
+inline PointCloud sampleTerrain(const HeightField& h, double half = 6.5, int per_cell = 4,
+                                double noise = 0.03, unsigned seed = 7) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0), n(-noise, noise);
   const double c = 0.05;
@@ -31,7 +31,8 @@ inline PointCloud sampleTerrain(const HeightField& h, double half = 6.5, int per
         const double x = -half + (i + u(rng)) * c, y = -half + (j + u(rng)) * c;
         const double z = h(x, y);
         if (std::isnan(z)) continue;
-        out.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z + (noise > 0 ? n(rng) : 0.0)));
+        out.emplace_back(static_cast<float>(x), static_cast<float>(y),
+                         static_cast<float>(z + (noise > 0 ? n(rng) : 0.0)));
       }
   return out;
 }
@@ -41,13 +42,15 @@ inline void addPost(PointCloud& cloud, double x, double y, double side, double z
   for (double z = z0; z <= z1; z += 0.01)
     for (double a = -0.5; a <= 0.5; a += 0.25)
       for (double b = -0.5; b <= 0.5; b += 0.25)
-        cloud.emplace_back(static_cast<float>(x + a * side), static_cast<float>(y + b * side), static_cast<float>(z));
+        cloud.emplace_back(static_cast<float>(x + a * side), static_cast<float>(y + b * side),
+                           static_cast<float>(z));
 }
 
 /// A horizontal slab of points (an overhang's underside) over [x0, x1] × [y0, y1] at height z.
 inline void addSlab(PointCloud& cloud, double x0, double x1, double y0, double y1, double z) {
   for (double y = y0; y <= y1; y += 0.02)
-    for (double x = x0; x <= x1; x += 0.02) cloud.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
+    for (double x = x0; x <= x1; x += 0.02)
+      cloud.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
 }
 
 inline planners::ElevationMap buildMap(const PointCloud& cloud, double cx = 0.0, double cy = 0.0) {

@@ -20,19 +20,20 @@ TEST_CASE("proximity falloff f(d; d_thres) of Eq. 8", "[unit]") {
 }
 
 TEST_CASE("position cost is the larger of the visited and object terms", "[unit]") {
-  const CostOptions o;  // 2.0 m visited, 1.0 m object
-  CHECK(positionCost(1.0, 0.8, o) == Approx(0.5));   // max(0.5, 0.2)
-  CHECK(positionCost(1.8, 0.25, o) == Approx(0.75)); // max(0.1, 0.75)
-  CHECK(positionCost(std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), o) == 0.0);
+  const CostOptions o;                                // 2.0 m visited, 1.0 m object
+  CHECK(positionCost(1.0, 0.8, o) == Approx(0.5));    // max(0.5, 0.2)
+  CHECK(positionCost(1.8, 0.25, o) == Approx(0.75));  // max(0.1, 0.75)
+  CHECK(positionCost(std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), o) ==
+        0.0);
 }
 
 TEST_CASE("behind-the-robot test and traversal cost of Eq. 9", "[unit]") {
   const Pose2 robot{0.0, 0.0, 0.0};
   CHECK_FALSE(isBehind(robot, {1.0, 0.0, 0.0}));
-  CHECK_FALSE(isBehind(robot, {1.0, 0.99, 0.0}));   // 44.7 deg
-  CHECK(isBehind(robot, {-1.0, 0.1, 0.0}));         // ~174 deg
-  CHECK(isBehind(robot, {-0.01, 1.0, 0.0}));        // just past 90 deg
-  CHECK_FALSE(isBehind(robot, {0.0, 0.0, 0.0}));    // no bearing
+  CHECK_FALSE(isBehind(robot, {1.0, 0.99, 0.0}));  // 44.7 deg
+  CHECK(isBehind(robot, {-1.0, 0.1, 0.0}));        // ~174 deg
+  CHECK(isBehind(robot, {-0.01, 1.0, 0.0}));       // just past 90 deg
+  CHECK_FALSE(isBehind(robot, {0.0, 0.0, 0.0}));   // no bearing
   const Pose2 facing_west{0.0, 0.0, M_PI};
   CHECK_FALSE(isBehind(facing_west, {-1.0, -0.1, 0.0}));  // heading wraps around +-pi
   CHECK(isBehind(facing_west, {1.0, 0.0, 0.0}));

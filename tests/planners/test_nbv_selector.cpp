@@ -16,7 +16,8 @@ TEST_CASE("cut-off horizontal nearest distance equals a brute-force scan", "[pro
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> u(-5.0, 5.0);
   PointCloud pts;
-  for (int k = 0; k < 500; ++k) pts.emplace_back(static_cast<float>(u(rng)), static_cast<float>(u(rng)), static_cast<float>(u(rng)));
+  for (int k = 0; k < 500; ++k)
+    pts.emplace_back(static_cast<float>(u(rng)), static_cast<float>(u(rng)), static_cast<float>(u(rng)));
   const auto near = HorizontalNearest::fromPoints(pts, 1.0);
   CHECK(near.size() == 500);
   int finite = 0;
@@ -68,7 +69,9 @@ TEST_CASE("NBV decision: costs, utilities, choice and termination by hand", "[un
 
   // Second decision through the gain interface: U_best 6.5 < 0.1 * 70 -> the relative rule ends the mission;
   // candidates 0 and 1 tie at 6.5, the lower index wins.
-  const GainFunction gain = [](const std::vector<Pose2>& poses) { return std::vector<double>(poses.size(), 6.5); };
+  const GainFunction gain = [](const std::vector<Pose2>& poses) {
+    return std::vector<double>(poses.size(), 6.5);
+  };
   const std::vector<Pose2> far{{5.0, 1.0, 0.0}, {5.0, -1.0, 0.0}};
   const auto d2 = selector.decide(far, gain, robot, visited, occupied);
   REQUIRE(d2.best == 0u);
@@ -93,7 +96,8 @@ TEST_CASE("absolute termination and the default thresholds of Eq. 8", "[unit]") 
   const Pose2 robot{0.0, 0.0, 0.0};
   const std::vector<Pose2> c{{1.5, 0.0, 0.0}};
   // d_visited 1.5 with the 2 m threshold -> 0.25; d_object 0.25 with the 1 m threshold -> 0.75.
-  const auto d = selector.decide(c, std::vector<double>{8.0}, robot, {robot}, PointCloud{{1.5f, 0.25f, 0.0f}});
+  const auto d =
+      selector.decide(c, std::vector<double>{8.0}, robot, {robot}, PointCloud{{1.5f, 0.25f, 0.0f}});
   CHECK(d.position_costs[0] == Approx(0.75));
   CHECK(d.utilities[0] == Approx(2.0));
   CHECK(d.terminate);  // 2 < 5

@@ -18,8 +18,8 @@ namespace {
 const ElevationMap& courseMap() {
   static const ElevationMap map = [] {
     auto cloud = vantage::test::sampleTerrain([](double x, double y) {
-      if (std::abs(x + 2.5) < 0.5 && std::abs(y - 1.5) < 1.0) return kNaN;      // stairwell
-      if (x > 1.5 && x < 2.0 && y > -4.0) return 0.25;                           // kerb strip
+      if (std::abs(x + 2.5) < 0.5 && std::abs(y - 1.5) < 1.0) return kNaN;  // stairwell
+      if (x > 1.5 && x < 2.0 && y > -4.0) return 0.25;                      // kerb strip
       return 0.0;
     });
     vantage::test::addPost(cloud, -1.0, -2.0, 0.05, 0.0, 1.1);
@@ -29,8 +29,16 @@ const ElevationMap& courseMap() {
 }
 
 const TraversabilityMap& courseTraversability(int threads = 1) {
-  static const TraversabilityMap one(courseMap(), [] { TraversabilityOptions o; o.threads = 1; return o; }());
-  static const TraversabilityMap two(courseMap(), [] { TraversabilityOptions o; o.threads = 2; return o; }());
+  static const TraversabilityMap one(courseMap(), [] {
+    TraversabilityOptions o;
+    o.threads = 1;
+    return o;
+  }());
+  static const TraversabilityMap two(courseMap(), [] {
+    TraversabilityOptions o;
+    o.threads = 2;
+    return o;
+  }());
   return threads == 2 ? two : one;
 }
 
@@ -88,7 +96,8 @@ TEST_CASE("RRT* paths are valid and never longer than the RRT branch to the same
     CHECK(p.length <= c.branchLength(k) + 1e-12);
     CHECK(p.length >= std::hypot(c.poses[k].x, c.poses[k].y) - 1e-9);  // no shorter than the straight line
     for (const auto& s : p.states) CHECK(t.isPoseValid(s.x, s.y));
-    for (std::size_t m = 0; m + 1 < p.states.size(); ++m) CHECK(isMotionValid(t, p.states[m], p.states[m + 1], o));
+    for (std::size_t m = 0; m + 1 < p.states.size(); ++m)
+      CHECK(isMotionValid(t, p.states[m], p.states[m + 1], o));
     // RRT* alone (no hint) is also valid, and on this course it is at most the branch's length.
     const auto raw = planPath(t, robot, c.poses[k], o, deriveSeed(5, k, 1));
     REQUIRE(raw.status == PlannedPath::Status::kFound);
@@ -127,7 +136,8 @@ TEST_CASE("planners report invalid starts, goals and unreachable goals as values
   CHECK_THROWS_AS(planPath(t, {0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, bad, 1u), InputError);
 }
 
-TEST_CASE("same seed, same candidates and paths: run to run, 1 and 2 threads, missions in sequence", "[determinism]") {
+TEST_CASE("same seed, same candidates and paths: run to run, 1 and 2 threads, missions in sequence",
+          "[determinism]") {
   const Pose2 robot{0.2, -0.1, 1.0};
   const PlannerOptions o;
   struct Result {

@@ -59,7 +59,8 @@ TEST_CASE("elevation map: max-below-clearance height rule, unknown cells, re-cen
   map.insert(cloud);
   map.recenter(0.0, 0.0);
   REQUIRE(map.height(0.02, 0.02).has_value());
-  CHECK(*map.height(0.02, 0.02) == Approx(0.25f));  // top of the kerb; 1.5 m is an overhang above 0.9 m clearance
+  CHECK(*map.height(0.02, 0.02) ==
+        Approx(0.25f));  // top of the kerb; 1.5 m is an overhang above 0.9 m clearance
   CHECK(*map.height(1.02, 0.02) == Approx(0.11f));
   CHECK_FALSE(map.height(0.07, 0.02).has_value());  // neighbour column: no data
   int i = 0, j = 0;
@@ -95,11 +96,12 @@ TEST_CASE("elevation heights equal the height rule applied to all raw points of 
     const int n = 1 + static_cast<int>(u(rng) * 30);
     for (int k = 0; k < n; ++k) {
       double z = ground + 0.03 * (u(rng) - 0.5);
-      if (kind == 1 && u(rng) < 0.5) z = ground + 4.0 * u(rng);                  // wall
-      if (kind == 2 && u(rng) < 0.3) z = ground + 1.2 + 0.5 * u(rng);            // overhang
-      if (kind == 3 && u(rng) < 0.3) z = ground + 0.3 + 0.8 * u(rng);            // skirt / clutter
-      if (kind == 4 && k == 0) z = ground - 1.0 - u(rng);                        // a stray below ground
-      cloud.emplace_back(static_cast<float>(x + 0.04 * (u(rng) - 0.5)), static_cast<float>(y + 0.04 * (u(rng) - 0.5)), static_cast<float>(z));
+      if (kind == 1 && u(rng) < 0.5) z = ground + 4.0 * u(rng);        // wall
+      if (kind == 2 && u(rng) < 0.3) z = ground + 1.2 + 0.5 * u(rng);  // overhang
+      if (kind == 3 && u(rng) < 0.3) z = ground + 0.3 + 0.8 * u(rng);  // skirt / clutter
+      if (kind == 4 && k == 0) z = ground - 1.0 - u(rng);              // a stray below ground
+      cloud.emplace_back(static_cast<float>(x + 0.04 * (u(rng) - 0.5)),
+                         static_cast<float>(y + 0.04 * (u(rng) - 0.5)), static_cast<float>(z));
     }
   }
   std::shuffle(cloud.begin(), cloud.end(), rng);
@@ -112,16 +114,24 @@ TEST_CASE("elevation heights equal the height rule applied to all raw points of 
     // Reference: bins from every raw point of the column.
     std::map<int, std::array<double, 3>> bins;  // iz -> count, zmin, zmax
     for (const auto& p : cloud) {
-      if (std::floor(p.x() / o.cell) != std::floor(x / o.cell) || std::floor(p.y() / o.cell) != std::floor(y / o.cell)) continue;
+      if (std::floor(p.x() / o.cell) != std::floor(x / o.cell) ||
+          std::floor(p.y() / o.cell) != std::floor(y / o.cell))
+        continue;
       const int iz = static_cast<int>(std::floor(static_cast<double>(p.z()) / o.bin_height));
       auto it = bins.find(iz);
-      if (it == bins.end()) bins[iz] = {1.0, p.z(), p.z()};
-      else it->second = {it->second[0] + 1.0, std::min<double>(it->second[1], p.z()), std::max<double>(it->second[2], p.z())};
+      if (it == bins.end())
+        bins[iz] = {1.0, p.z(), p.z()};
+      else
+        it->second = {it->second[0] + 1.0, std::min<double>(it->second[1], p.z()),
+                      std::max<double>(it->second[2], p.z())};
     }
     REQUIRE(!bins.empty());
     auto floor = bins.begin();
     for (auto it = bins.begin(); it != bins.end(); ++it)
-      if (it->second[0] >= o.min_floor_points) { floor = it; break; }
+      if (it->second[0] >= o.min_floor_points) {
+        floor = it;
+        break;
+      }
     double h = floor->second[2];
     for (auto it = std::next(floor); it != bins.end(); ++it)
       if (it->second[1] <= static_cast<float>(floor->second[1]) + o.clearance) h = std::max(h, it->second[2]);
@@ -199,9 +209,8 @@ TEST_CASE("traversability: a 0.25 m kerb is unsafe at its edge and safe a footpr
 
 TEST_CASE("traversability: a stairwell hole is unknown and not traversable", "[unit]") {
   // A 1 m × 2 m hole in the deck, nothing seen inside it.
-  const auto map = buildMap(sampleTerrain([](double x, double y) {
-    return (std::abs(x - 2.0) < 0.5 && std::abs(y) < 1.0) ? kNaN : 0.0;
-  }));
+  const auto map = buildMap(sampleTerrain(
+      [](double x, double y) { return (std::abs(x - 2.0) < 0.5 && std::abs(y) < 1.0) ? kNaN : 0.0; }));
   const TraversabilityMap t(map);
   int i = 0, j = 0;
   REQUIRE(t.cellOf(2.0, 0.0, i, j));
@@ -212,9 +221,8 @@ TEST_CASE("traversability: a stairwell hole is unknown and not traversable", "[u
   CHECK(t.isPoseValid(2.0 - 0.5 - 0.5, 0.0));
   CHECK(t.isPoseValid(2.0, 1.0 + 0.5));
   // The same hole seen to its bottom 3 m below: a drop, unsafe at the rim.
-  const auto deep = buildMap(sampleTerrain([](double x, double y) {
-    return (std::abs(x - 2.0) < 0.5 && std::abs(y) < 1.0) ? -3.0 : 0.0;
-  }));
+  const auto deep = buildMap(sampleTerrain(
+      [](double x, double y) { return (std::abs(x - 2.0) < 0.5 && std::abs(y) < 1.0) ? -3.0 : 0.0; }));
   const TraversabilityMap td(deep);
   CHECK_FALSE(td.safeAt(1.52, 0.0));
   CHECK_FALSE(td.safeAt(1.47, 0.0));
@@ -267,11 +275,13 @@ TEST_CASE("traversability: overhangs above the clearance are walked under, a low
 
 TEST_CASE("elevation map fills pinholes up to max_gap from their rim and nothing larger", "[unit]") {
   // Ground at 0.1 m with a 0.15 m pinhole at (1, 1), a 0.5 m hole at (-2, 0) and a step under a pinhole.
-  const auto cloud = sampleTerrain([](double x, double y) {
-    if (std::abs(x - 1.0) < 0.075 && std::abs(y - 1.0) < 0.075) return kNaN;
-    if (std::abs(x + 2.0) < 0.25 && std::abs(y) < 0.25) return kNaN;
-    return 0.1;
-  }, 6.5, 4, 0.0);
+  const auto cloud = sampleTerrain(
+      [](double x, double y) {
+        if (std::abs(x - 1.0) < 0.075 && std::abs(y - 1.0) < 0.075) return kNaN;
+        if (std::abs(x + 2.0) < 0.25 && std::abs(y) < 0.25) return kNaN;
+        return 0.1;
+      },
+      6.5, 4, 0.0);
   const auto map = buildMap(cloud);
   int i = 0, j = 0;
   REQUIRE(map.cellOf(1.0, 1.0, i, j));
@@ -344,7 +354,8 @@ TEST_CASE("footprint test by row prefix sums equals the cell-by-cell reference",
 }
 
 TEST_CASE("elevation store is identical for 1 and 2 insert threads", "[determinism]") {
-  auto cloud = sampleTerrain([](double x, double y) { return 0.2 * std::sin(x) + (y > 2.0 ? 0.25 : 0.0); }, 9.0, 2);
+  auto cloud =
+      sampleTerrain([](double x, double y) { return 0.2 * std::sin(x) + (y > 2.0 ? 0.25 : 0.0); }, 9.0, 2);
   vantage::test::addPost(cloud, 2.0, 1.0, 0.05, 0.0, 3.0);
   vantage::test::addSlab(cloud, -3.0, -1.0, -2.0, 0.0, 1.4);
   std::shuffle(cloud.begin(), cloud.end(), std::mt19937(4));
@@ -396,7 +407,8 @@ TEST_CASE("parallel elevation insert starting in tile (-1, -1) equals the serial
 }
 
 TEST_CASE("traversability is bitwise identical for 1 and 2 threads", "[determinism]") {
-  auto cloud = sampleTerrain([](double x, double y) { return 0.1 * std::sin(x) * std::cos(2 * y) + (x > 1.0 ? 0.2 : 0.0); });
+  auto cloud = sampleTerrain(
+      [](double x, double y) { return 0.1 * std::sin(x) * std::cos(2 * y) + (x > 1.0 ? 0.2 : 0.0); });
   vantage::test::addPost(cloud, 2.0, 1.0, 0.05, 0.0, 1.1);
   const auto map = buildMap(cloud);
   TraversabilityOptions o1, o2;

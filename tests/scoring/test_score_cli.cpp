@@ -3,17 +3,21 @@
 
 #include <algorithm>
 
+#include <octomap/OcTree.h>
 #include "test_util.hpp"
 #include "vantage/engine/occupancy_map.hpp"
-#include <octomap/OcTree.h>
 
 using vantage::test::runCli;
 
 namespace {
 
-std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+std::size_t lines(const std::string& s) {
+  return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
+}
 
-std::string mapPath() { return "\"" + (vantage::test::dataDir() / "octree_bt" / "geb079.bt").string() + "\""; }
+std::string mapPath() {
+  return "\"" + (vantage::test::dataDir() / "octree_bt" / "geb079.bt").string() + "\"";
+}
 
 std::string writeCandidates(const std::string& dir, const std::string& name, const std::string& text) {
   const auto path = vantage::test::scratchDir(dir) / name;
@@ -28,12 +32,14 @@ const char* kCandidates =
 
 TEST_CASE("vantage score writes one round-trip CSV row per candidate", "[integration]") {
   const auto cands = writeCandidates("score-format", "c.csv", kCandidates);
-  const auto r = runCli("score --map " + mapPath() + " --candidates " + cands + " --step 6 --gain rse", "score-format");
+  const auto r =
+      runCli("score --map " + mapPath() + " --candidates " + cands + " --step 6 --gain rse", "score-format");
   INFO(r.err);
   REQUIRE(r.status == 0);
   CHECK(r.err.empty());
   CHECK(lines(r.out) == 7);
-  CHECK_THAT(r.out, Catch::StartsWith("index,x,y,z,yaw,gain,gain_per_ray,rays\n0,0,0,0.69999999999999996,0,"));
+  CHECK_THAT(r.out,
+             Catch::StartsWith("index,x,y,z,yaw,gain,gain_per_ray,rays\n0,0,0,0.69999999999999996,0,"));
   CHECK_THAT(r.out, Catch::Contains(",1080\n"));  // 6° step: 18 × 60 rays
   // A non-trivial gain for the candidate next to the building.
   const auto row = r.out.substr(r.out.find("\n1,") + 1);
@@ -50,8 +56,8 @@ std::string smallMapPath() {
     octomap::Pointcloud cloud;
     for (float u = -8.0f; u <= 8.0f; u += 0.05f)
       for (float z = 0.0f; z <= 3.0f; z += 0.05f) {
-        cloud.push_back(u, 8.0f, z);  // wall at y = 8
-        cloud.push_back(12.0f, u, z); // wall at x = 12
+        cloud.push_back(u, 8.0f, z);   // wall at y = 8
+        cloud.push_back(12.0f, u, z);  // wall at x = 12
       }
     for (float x = -4.0f; x <= 12.0f; x += 0.1f)
       for (float y = -4.0f; y <= 8.0f; y += 0.1f) cloud.push_back(x, y, 0.0f);  // floor
@@ -62,8 +68,9 @@ std::string smallMapPath() {
 }
 
 TEST_CASE("vantage score output is identical for 1, 2 and 4 threads and run to run", "[determinism]") {
-  const auto cands = writeCandidates("score-determinism", "c.csv",
-                                     "x,y,z,yaw\n0,0,0.7,0\n5,2,1.0,1.2\n9,5,0.5,3\n-2,4,1.1,-0.5\n10.5,7.25,0.9,2.2\n3,6,1.4,0.1\n");
+  const auto cands = writeCandidates(
+      "score-determinism", "c.csv",
+      "x,y,z,yaw\n0,0,0.7,0\n5,2,1.0,1.2\n9,5,0.5,3\n-2,4,1.1,-0.5\n10.5,7.25,0.9,2.2\n3,6,1.4,0.1\n");
   const std::string map = smallMapPath();
   for (const std::string gain : {"oa", "rse"}) {
     std::string first;
@@ -78,12 +85,15 @@ TEST_CASE("vantage score output is identical for 1, 2 and 4 threads and run to r
     }
     CHECK(lines(first) == 7);
     CHECK_THAT(first, Catch::Contains(",9900\n"));  // 2° step: 55 × 180 rays
-    if (gain == "oa") CHECK(first.find(",0,0,9900\n") == std::string::npos);  // OA sees something from every candidate
+    if (gain == "oa")
+      CHECK(first.find(",0,0,9900\n") == std::string::npos);  // OA sees something from every candidate
   }
   // --out writes the same bytes as stdout.
   const auto dir = vantage::test::scratchDir("score-out");
   const auto out = dir / "scores.csv";
-  const auto a = runCli("score --map " + map + " --candidates " + cands + " --step 4 --out \"" + out.string() + "\"", "score-out");
+  const auto a =
+      runCli("score --map " + map + " --candidates " + cands + " --step 4 --out \"" + out.string() + "\"",
+             "score-out");
   const auto b = runCli("score --map " + map + " --candidates " + cands + " --step 4", "score-out2");
   REQUIRE(a.status == 0);
   CHECK(a.out.empty());

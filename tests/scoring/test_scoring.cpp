@@ -1,15 +1,15 @@
 // Information-gain scoring (SPEC §2): the shared accumulator, the reference walk against closed
 // forms, and the production Scorer against the reference walk on random, adversarial and real maps.
-#include <catch2/catch.hpp>
 #include <octomap/OcTree.h>
+#include <catch2/catch.hpp>
 
 #include <cmath>
 #include <random>
 
 #include "test_util.hpp"
-#include "vantage/vantage.hpp"
 #include "vantage/kernels/reference_walk.hpp"
 #include "vantage/kernels/voxel_walk.hpp"
+#include "vantage/vantage.hpp"
 
 using namespace vantage;
 using kernels::GainKind;
@@ -36,7 +36,8 @@ std::vector<double> referenceScores(const OccupancyMap& map, const ScoreOptions&
   const kernels::RayPattern pattern(o.rays);
   kernels::GainParams p = paramsOf(o.gain, o.min_visibility);
   std::vector<double> out;
-  for (const auto& c : cands) out.push_back(kernels::referenceCandidateGain(map.tree(), pattern, c.origin, c.yaw, roi, p).gain);
+  for (const auto& c : cands)
+    out.push_back(kernels::referenceCandidateGain(map.tree(), pattern, c.origin, c.yaw, roi, p).gain);
   return out;
 }
 
@@ -54,9 +55,9 @@ void compareWithReference(const OccupancyMap& map, const std::vector<CandidateVi
       const auto ref = referenceScores(map, o, roi, cands);
       const double tol = cutoff == 0.0 ? 1e-9 : 1e-5;
       for (std::size_t i = 0; i < cands.size(); ++i) {
-        INFO(what << " gain=" << kernels::gainKindName(kind) << " cutoff=" << cutoff << " candidate " << i << " at "
-                  << cands[i].origin.transpose() << " yaw " << cands[i].yaw << ": fast " << fast[i].gain << " ref "
-                  << ref[i]);
+        INFO(what << " gain=" << kernels::gainKindName(kind) << " cutoff=" << cutoff << " candidate " << i
+                  << " at " << cands[i].origin.transpose() << " yaw " << cands[i].yaw << ": fast "
+                  << fast[i].gain << " ref " << ref[i]);
         CHECK(relDiff(fast[i].gain, ref[i]) <= tol);
         CHECK(fast[i].rays == kernels::RayPattern(o.rays).size());
       }
@@ -73,7 +74,8 @@ OccupancyMap randomMap(std::uint32_t seed, int n, double res) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const float shared[] = {-2.0f, -1.2f, -0.405465f, 0.0f, 0.405465f, 0.85f, 3.5f};
-  const double cx = n * res * (0.3 + 0.4 * u(rng)), cy = n * res * (0.3 + 0.4 * u(rng)), cz = n * res * (0.3 + 0.4 * u(rng));
+  const double cx = n * res * (0.3 + 0.4 * u(rng)), cy = n * res * (0.3 + 0.4 * u(rng)),
+               cz = n * res * (0.3 + 0.4 * u(rng));
   const double radius = n * res * (0.15 + 0.2 * u(rng));
   std::function<void(int, int, int, int)> fill = [&](int x, int y, int z, int size) {
     const double r = u(rng);
@@ -83,11 +85,13 @@ OccupancyMap randomMap(std::uint32_t seed, int n, double res) {
       return;
     }
     if (r < 0.6) return;  // unknown hole
-    float value = (u(rng) < 0.7) ? shared[static_cast<int>(u(rng) * 7) % 7] : static_cast<float>(-2.0 + 5.5 * u(rng));
+    float value =
+        (u(rng) < 0.7) ? shared[static_cast<int>(u(rng) * 7) % 7] : static_cast<float>(-2.0 + 5.5 * u(rng));
     for (int i = 0; i < size; ++i)
       for (int j = 0; j < size; ++j)
         for (int k = 0; k < size; ++k) {
-          const octomap::OcTreeKey key(static_cast<octomap::key_type>(32768 + x + i), static_cast<octomap::key_type>(32768 + y + j),
+          const octomap::OcTreeKey key(static_cast<octomap::key_type>(32768 + x + i),
+                                       static_cast<octomap::key_type>(32768 + y + j),
                                        static_cast<octomap::key_type>(32768 + z + k));
           tree.setNodeValue(key, value);
         }
@@ -101,7 +105,8 @@ OccupancyMap randomMap(std::uint32_t seed, int n, double res) {
       for (int z = 0; z < n; ++z) {
         const double px = (x + 0.5) * res - cx, py = (y + 0.5) * res - cy, pz = (z + 0.5) * res - cz;
         if (std::abs(std::sqrt(px * px + py * py + pz * pz) - radius) < 0.5 * res && u(rng) < 0.8) {
-          const octomap::OcTreeKey key(static_cast<octomap::key_type>(32768 + x), static_cast<octomap::key_type>(32768 + y),
+          const octomap::OcTreeKey key(static_cast<octomap::key_type>(32768 + x),
+                                       static_cast<octomap::key_type>(32768 + y),
                                        static_cast<octomap::key_type>(32768 + z));
           tree.setNodeValue(key, 2.0f);
         }
@@ -236,7 +241,8 @@ TEST_CASE("a ray through uniform free space follows the geometric series", "[uni
   for (int x = -16; x < 16; ++x)
     for (int y = -16; y < 16; ++y)
       for (int z = -16; z < 16; ++z)
-        map.tree().setNodeValue(octomap::OcTreeKey(static_cast<octomap::key_type>(32768 + x), static_cast<octomap::key_type>(32768 + y),
+        map.tree().setNodeValue(octomap::OcTreeKey(static_cast<octomap::key_type>(32768 + x),
+                                                   static_cast<octomap::key_type>(32768 + y),
                                                    static_cast<octomap::key_type>(32768 + z)),
                                 logodds);
   map.tree().updateInnerOccupancy();
@@ -298,11 +304,15 @@ TEST_CASE("production kernel matches the reference walk on adversarial cases", "
     compareWithReference(m, {{{10.5 * res, 11.5 * res, 12.5 * res}, 0.4}}, o, full, "inside occupied");
   }
   SECTION("candidate outside the ROI") {
-    compareWithReference(map, {{{-0.7, 0.4, 0.6}, 0.2}, {{side + 0.5, side + 0.3, side + 0.2}, 2.0}}, o, full, "outside ROI");
+    compareWithReference(map, {{{-0.7, 0.4, 0.6}, 0.2}, {{side + 0.5, side + 0.3, side + 0.2}, 2.0}}, o, full,
+                         "outside ROI");
   }
   SECTION("origin on voxel faces, edges and corners") {
     compareWithReference(map,
-                         {{{0.40, 0.4123, 0.70}, 0.0}, {{0.40, 0.45, 0.7123}, 0.1}, {{0.40, 0.45, 0.70}, 0.7}, {{0.40, 0.45, 0.70}, 0.0}},
+                         {{{0.40, 0.4123, 0.70}, 0.0},
+                          {{0.40, 0.45, 0.7123}, 0.1},
+                          {{0.40, 0.45, 0.70}, 0.7},
+                          {{0.40, 0.45, 0.70}, 0.0}},
                          o, full, "origin on faces");
   }
   SECTION("ROI clipping: an ROI smaller than the map, not aligned to voxels") {
@@ -318,12 +328,15 @@ TEST_CASE("production kernel matches the reference walk on adversarial cases", "
     for (int x = 0; x < n; ++x)
       for (int y = 0; y < n; ++y)
         for (int z = 0; z < n; ++z)
-          uniform.tree().setNodeValue(octomap::OcTreeKey(static_cast<octomap::key_type>(32768 + x), static_cast<octomap::key_type>(32768 + y),
+          uniform.tree().setNodeValue(octomap::OcTreeKey(static_cast<octomap::key_type>(32768 + x),
+                                                         static_cast<octomap::key_type>(32768 + y),
                                                          static_cast<octomap::key_type>(32768 + z)),
                                       -0.4f);
     uniform.tree().updateInnerOccupancy();
-    const std::vector<CandidateView> cands = {{{0.40, 0.40, 0.40}, -half}, {{0.40, 0.40, 0.40}, -half + 0.78539816339744831},
-                                              {{0.40, 0.4321, 0.40}, -half}, {{0.40, 0.40, 0.40}, 0.0}};
+    const std::vector<CandidateView> cands = {{{0.40, 0.40, 0.40}, -half},
+                                              {{0.40, 0.40, 0.40}, -half + 0.78539816339744831},
+                                              {{0.40, 0.4321, 0.40}, -half},
+                                              {{0.40, 0.40, 0.40}, 0.0}};
     compareWithReference(uniform, cands, o, full, "boundary rays, uniform map");
     compareWithReference(OccupancyMap(res), cands, o, full, "boundary rays, unknown map");
   }
@@ -332,14 +345,16 @@ TEST_CASE("production kernel matches the reference walk on adversarial cases", "
 TEST_CASE("production kernel matches the reference walk on geb079.bt", "[integration]") {
   const OccupancyMap map = OccupancyMap::load((test::dataDir() / "octree_bt" / "geb079.bt").string());
   const Aabb roi = *map.knownBounds();
-  const std::vector<CandidateView> cands = {{{0.0, 0.0, 0.7}, 0.0}, {{5.0, 2.0, 1.0}, 1.2}, {{15.0, -3.0, 0.5}, 3.0}};
+  const std::vector<CandidateView> cands = {
+      {{0.0, 0.0, 0.7}, 0.0}, {{5.0, 2.0, 1.0}, 1.2}, {{15.0, -3.0, 0.5}, 3.0}};
   compareWithReference(map, cands, coarseOptions(3.0, 20.0), roi, "geb079");
 }
 
 TEST_CASE("scores do not depend on the thread count or the progress callback", "[determinism]") {
   const OccupancyMap map = randomMap(5, 32, 0.05);
   std::vector<CandidateView> cands;
-  for (int i = 0; i < 20; ++i) cands.push_back({Eigen::Vector3d(0.05 + 0.07 * i, 0.8, 0.3 + 0.05 * i), 0.3 * i});
+  for (int i = 0; i < 20; ++i)
+    cands.push_back({Eigen::Vector3d(0.05 + 0.07 * i, 0.8, 0.3 + 0.05 * i), 0.3 * i});
   std::vector<std::vector<CandidateScore>> results;
   for (int threads : {1, 2, 4}) {
     ScoreOptions o = coarseOptions(3.0, 3.0);

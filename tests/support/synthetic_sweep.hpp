@@ -47,8 +47,9 @@ inline double castRay(const SyntheticWorld& w, const Eigen::Vector3d& o, const E
 
 /// One revolution set of a 16-beam sensor at `origin`: beams at -15..+15 deg every 2 deg, `azimuths`
 /// firings per revolution, repeated over `rolls` roll angles spread across +-roll_deg (about x).
-inline Sweep syntheticSweep(const SyntheticWorld& w, const Eigen::Vector3d& origin, int azimuths, int rolls = 1,
-                            double roll_deg = 0.0, double noise_sigma = 0.0, unsigned seed = 1) {
+inline Sweep syntheticSweep(const SyntheticWorld& w, const Eigen::Vector3d& origin, int azimuths,
+                            int rolls = 1, double roll_deg = 0.0, double noise_sigma = 0.0,
+                            unsigned seed = 1) {
   Sweep s;
   s.origin = origin;
   std::mt19937 rng(seed);

@@ -23,7 +23,8 @@ struct CoverageOptions {
 /// more with probability frac(A_t / s²), placed uniformly (square-root barycentric rule), all drawn
 /// from a stream seeded by (seed, t) — so the samples do not depend on the thread count.
 /// Throws vantage::InputError for a non-positive spacing or a mesh with out-of-range indices.
-[[nodiscard]] PointCloud sampleSurface(const TriangleMesh& mesh, double spacing, std::uint64_t seed = 0, int threads = 0);
+[[nodiscard]] PointCloud sampleSurface(const TriangleMesh& mesh, double spacing, std::uint64_t seed = 0,
+                                       int threads = 0);
 
 /// c_p = N_O / N_GT over a fixed ground-truth sampling, with a k-d tree (nanoflann) over the samples.
 /// Use coverage(cloud) for a one-off cloud, or addPoints() sweep by sweep during a mission: each

@@ -10,11 +10,12 @@
 namespace vantage {
 
 struct InsertOptions {
-  double max_range = -1.0;        ///< OctoMap's maxrange: < 0 means unlimited (OctoMap default)
-  bool clear_void_rays = false;   ///< `map.clear_void_rays` (SPEC default false: void rays do not update the map)
-  double void_ray_range = 10.0;   ///< `map.void_ray_range`, m: free space cleared along void rays when enabled
-  bool lazy_eval = false;         ///< OctoMap's lazy_eval: skip inner-node updates (then call updateInnerOccupancy)
-  int threads = 0;                ///< <= 0: all hardware threads; the resulting tree does not depend on it
+  double max_range = -1.0;  ///< OctoMap's maxrange: < 0 means unlimited (OctoMap default)
+  bool clear_void_rays =
+      false;  ///< `map.clear_void_rays` (SPEC default false: void rays do not update the map)
+  double void_ray_range = 10.0;  ///< `map.void_ray_range`, m: free space cleared along void rays when enabled
+  bool lazy_eval = false;  ///< OctoMap's lazy_eval: skip inner-node updates (then call updateInnerOccupancy)
+  int threads = 0;         ///< <= 0: all hardware threads; the resulting tree does not depend on it
 };
 
 /// Inserts sweep.points from sweep.origin into map; bit-identical (keys, log-odds bits, structure,

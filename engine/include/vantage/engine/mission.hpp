@@ -33,16 +33,16 @@ enum class PlannerKind {
 
 /// Every knob of the loop except the sensor. Defaults are SPEC's; each carries its source.
 struct MissionOptions {
-  std::uint64_t seed = 1;             ///< `mission.seed`: every random stream derives from it (SPEC §5)
-  int threads = 0;                    ///< `mission.threads`: <= 0 all hardware threads; outputs do not depend on it
-  int max_scans = 40;                 ///< `mission.max_scans`: scan budget (issue default 40)
+  std::uint64_t seed = 1;  ///< `mission.seed`: every random stream derives from it (SPEC §5)
+  int threads = 0;         ///< `mission.threads`: <= 0 all hardware threads; outputs do not depend on it
+  int max_scans = 40;      ///< `mission.max_scans`: scan budget (issue default 40)
   PlannerKind planner = PlannerKind::kNbv;  ///< `mission.planner`
-  double circle_radius = 0.0;         ///< `mission.circle.radius`, m; 0: ROI half-diagonal (xy) + 1 m
-  int circle_scans = 8;               ///< `mission.circle.scans`: waypoints on the circle
-  double sensor_height = 0.70;        ///< `mission.sensor_height`, m above the ground (SPEC §1 step 1)
-  double object_min_height = 0.30;    ///< `cost.position.object_min_height`, m: occupied voxels this far above the
-                                      ///< robot's ground count as the object for d_object (the ground inside the
-                                      ///< ROI is occupied too and must not repel every candidate)
+  double circle_radius = 0.0;               ///< `mission.circle.radius`, m; 0: ROI half-diagonal (xy) + 1 m
+  int circle_scans = 8;                     ///< `mission.circle.scans`: waypoints on the circle
+  double sensor_height = 0.70;              ///< `mission.sensor_height`, m above the ground (SPEC §1 step 1)
+  double object_min_height = 0.30;  ///< `cost.position.object_min_height`, m: occupied voxels this far above
+                                    ///< the robot's ground count as the object for d_object (the ground
+                                    ///< inside the ROI is occupied too and must not repel every candidate)
   /// `elevation.stance_radius`, m: ground the robot knows it stands on, added to the elevation map at each
   /// scan pose at the feet's height. The LiDAR cannot see it: along the roll axis the nearest ground return
   /// is ~2.6 m ahead (0.70 m / tan 15°), sideways ~0.5 m. 0.8 m = the 0.45 m footprint plus the
@@ -52,22 +52,22 @@ struct MissionOptions {
   /// `rrt.recovery_radius`, m: when the map calls the standing pose invalid, plan from the nearest valid
   /// pose this close (a sidestep), instead of ending the mission.
   double recovery_radius = 1.0;
-  double map_resolution = 0.05;       ///< `map.resolution`, m (SPEC §1 step 3)
-  SweepProcessingOptions processing;  ///< `processing.*` (SPEC §1 step 2)
-  InsertOptions insert;               ///< `map.*` (SPEC §1 step 3)
-  ScoreOptions ig;                    ///< `ig.*` (SPEC §2)
-  planners::ElevationMapOptions elevation;          ///< `elevation.*` (SPEC §1 step 4)
-  planners::TraversabilityOptions traversability;   ///< `traversability.*` (SPEC §1 step 5)
-  planners::PlannerOptions planning;                ///< `rrt.*` (SPEC §1 steps 6, 9)
-  planners::CostOptions cost;                       ///< `cost.*` (SPEC §3)
+  double map_resolution = 0.05;                    ///< `map.resolution`, m (SPEC §1 step 3)
+  SweepProcessingOptions processing;               ///< `processing.*` (SPEC §1 step 2)
+  InsertOptions insert;                            ///< `map.*` (SPEC §1 step 3)
+  ScoreOptions ig;                                 ///< `ig.*` (SPEC §2)
+  planners::ElevationMapOptions elevation;         ///< `elevation.*` (SPEC §1 step 4)
+  planners::TraversabilityOptions traversability;  ///< `traversability.*` (SPEC §1 step 5)
+  planners::PlannerOptions planning;               ///< `rrt.*` (SPEC §1 steps 6, 9)
+  planners::CostOptions cost;                      ///< `cost.*` (SPEC §3)
   /// `termination.*` (Eq. 10). Relative form by default so one value serves objects of every size:
   /// stop when U_best falls below 5 % of the first decision's. With Rear Side Entropy U_best falls that
   /// far once the object's sides are seen; a higher fraction stopped the helicopter at 7 scans and 75 %
   /// coverage (docs/RESULTS.md). Occlusion Aware keeps a floor from the entropy of observed free space in
   /// the ROI, so OA missions usually end on the scan budget.
   planners::TerminationRule termination{0.0, 0.05};
-  double walk_speed = 0.5;            ///< `time.walk_speed`, m/s (SPEC §4)
-  double scan_duration = 20.0;        ///< `time.scan_duration`, s per scan action (SPEC §4)
+  double walk_speed = 0.5;      ///< `time.walk_speed`, m/s (SPEC §4)
+  double scan_duration = 20.0;  ///< `time.scan_duration`, s per scan action (SPEC §4)
 };
 
 /// What the mission decided after a scan.
@@ -81,8 +81,8 @@ struct MissionStep {
   };
   Outcome outcome = Outcome::kNoCandidates;
   Pose2 goal;
-  std::vector<Pose2> path;           ///< from the robot's pose to goal, both included
-  ScanRecord record;                 ///< this scan and its decision (coverage left NaN)
+  std::vector<Pose2> path;  ///< from the robot's pose to goal, both included
+  ScanRecord record;        ///< this scan and its decision (coverage left NaN)
   std::vector<CandidateRecord> candidates;
   [[nodiscard]] bool done() const noexcept { return outcome != Outcome::kGoal; }
 };

@@ -12,22 +12,22 @@ namespace vantage {
 
 /// One scan action and the decision that followed it.
 struct ScanRecord {
-  int index = 0;                 ///< 1-based scan number
-  Pose2 pose;                    ///< standing pose of the scan
-  double coverage = 0.0;         ///< c_p after inserting this scan (0–1); NaN when not evaluated
-  std::size_t returns = 0;       ///< returns of the raw sweep
-  std::size_t processed = 0;     ///< points inserted after processing
+  int index = 0;              ///< 1-based scan number
+  Pose2 pose;                 ///< standing pose of the scan
+  double coverage = 0.0;      ///< c_p after inserting this scan (0–1); NaN when not evaluated
+  std::size_t returns = 0;    ///< returns of the raw sweep
+  std::size_t processed = 0;  ///< points inserted after processing
   // Decision after this scan (absent for the last one when the mission ended).
   bool decided = false;
   std::size_t candidates = 0;
-  double u_best = 0.0;           ///< utility of the chosen NBV (Eq. 1)
-  double gain = 0.0;             ///< G_c of the chosen NBV (Eq. 2)
-  double position_cost = 0.0;    ///< P_c of the chosen NBV (Eq. 8)
-  double traversal_cost = 0.0;   ///< T_c of the chosen NBV (Eq. 9)
-  Pose2 next;                    ///< the chosen NBV
-  double path_length = 0.0;      ///< length of the RRT* path walked to it, m
-  double t_nbv_s = 0.0;          ///< rays, gains, costs and choice (SPEC §4)
-  double t_planning_s = 0.0;     ///< the whole planning step: elevation, traversability, RRT, scoring, RRT*
+  double u_best = 0.0;          ///< utility of the chosen NBV (Eq. 1)
+  double gain = 0.0;            ///< G_c of the chosen NBV (Eq. 2)
+  double position_cost = 0.0;   ///< P_c of the chosen NBV (Eq. 8)
+  double traversal_cost = 0.0;  ///< T_c of the chosen NBV (Eq. 9)
+  Pose2 next;                   ///< the chosen NBV
+  double path_length = 0.0;     ///< length of the RRT* path walked to it, m
+  double t_nbv_s = 0.0;         ///< rays, gains, costs and choice (SPEC §4)
+  double t_planning_s = 0.0;    ///< the whole planning step: elevation, traversability, RRT, scoring, RRT*
 };
 
 /// A scan candidate of one decision, for the pictures.
@@ -48,25 +48,25 @@ struct TerrainLayer {
 
 struct MissionResult {
   std::string scene;
-  std::string gain;              ///< "oa", "rse", ...
-  std::string planner;           ///< "nbv", "random", "circle"
+  std::string gain;     ///< "oa", "rse", ...
+  std::string planner;  ///< "nbv", "random", "circle"
   std::uint64_t seed = 0;
   int threads = 0;
   std::vector<ScanRecord> scans;
-  std::vector<Pose2> path;       ///< every state walked, in order
-  double distance_m = 0.0;       ///< d_t
-  double coverage = 0.0;         ///< final c_p (0–1)
-  std::string terminated_by;     ///< "utility_threshold", "scan_budget", "no_candidates", "no_path"
-  double t_all_s = 0.0;          ///< walking + scan actions + measured computation (SPEC §4)
-  double t_compute_s = 0.0;      ///< measured computation only
-  double t_nbv_s = 0.0;          ///< mean per decision
-  double t_planning_s = 0.0;     ///< mean per decision, whole planning step
+  std::vector<Pose2> path;    ///< every state walked, in order
+  double distance_m = 0.0;    ///< d_t
+  double coverage = 0.0;      ///< final c_p (0–1)
+  std::string terminated_by;  ///< "utility_threshold", "scan_budget", "no_candidates", "no_path"
+  double t_all_s = 0.0;       ///< walking + scan actions + measured computation (SPEC §4)
+  double t_compute_s = 0.0;   ///< measured computation only
+  double t_nbv_s = 0.0;       ///< mean per decision
+  double t_planning_s = 0.0;  ///< mean per decision, whole planning step
   std::size_t rays_per_candidate = 0;
-  std::size_t candidates = 0;    ///< candidates per decision (configured N)
+  std::size_t candidates = 0;                    ///< candidates per decision (configured N)
   std::vector<CandidateRecord> last_candidates;  ///< of the last decision
-  TerrainLayer terrain;          ///< final elevation/traversability
+  TerrainLayer terrain;                          ///< final elevation/traversability
   Aabb roi;
-  TriangleMesh object;           ///< ground truth object, for its outline
+  TriangleMesh object;  ///< ground truth object, for its outline
 };
 
 /// Writes metrics.json, scans.csv, path.csv, path.ply, coverage.svg, topdown.svg and report.html into

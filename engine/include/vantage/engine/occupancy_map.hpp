@@ -19,11 +19,11 @@ namespace vantage {
 
 /// OctoMap's sensor model. Defaults are OctoMap's own (OcTree constructor), as SPEC §1 step 3 fixes.
 struct SensorModel {
-  double prob_hit = 0.7;              ///< OctoMap default
-  double prob_miss = 0.4;             ///< OctoMap default
-  double clamping_min = 0.1192;       ///< OctoMap default
-  double clamping_max = 0.971;        ///< OctoMap default
-  double occupancy_threshold = 0.5;   ///< OctoMap default
+  double prob_hit = 0.7;             ///< OctoMap default
+  double prob_miss = 0.4;            ///< OctoMap default
+  double clamping_min = 0.1192;      ///< OctoMap default
+  double clamping_max = 0.971;       ///< OctoMap default
+  double occupancy_threshold = 0.5;  ///< OctoMap default
 };
 
 /// Occupancy map over an octomap::OcTree. Unknown space is space without a node (P_o = 0.5).

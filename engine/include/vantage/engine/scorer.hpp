@@ -22,12 +22,13 @@ using kernels::GainKind;
 /// Options of the scorer. Defaults are SPEC §2's (`ig.*` keys).
 struct ScoreOptions {
   GainKind gain = GainKind::OcclusionAware;  ///< `ig.gain` (SPEC §2; the paper evaluates OA and RSE)
-  kernels::RayPatternOptions rays;           ///< `ig.angular_step_deg` 1°, ±55°, `ig.max_range` 20 m (SPEC §2)
-  double min_visibility = 1e-4;              ///< `ig.min_visibility` (SPEC §2 default; 0 disables the cutoff)
-  double unknown_low = 0.2;                  ///< `ig.unknown_band` (Isler et al.'s reference code)
+  kernels::RayPatternOptions rays;  ///< `ig.angular_step_deg` 1°, ±55°, `ig.max_range` 20 m (SPEC §2)
+  double min_visibility = 1e-4;     ///< `ig.min_visibility` (SPEC §2 default; 0 disables the cutoff)
+  double unknown_low = 0.2;         ///< `ig.unknown_band` (Isler et al.'s reference code)
   double unknown_high = 0.8;
-  std::optional<Aabb> roi;                   ///< gain is counted inside this box; default: the map's roi(), else its knownBounds()
-  int threads = 0;                           ///< <= 0: all hardware threads; results do not depend on it (SPEC §5)
+  std::optional<Aabb>
+      roi;          ///< gain is counted inside this box; default: the map's roi(), else its knownBounds()
+  int threads = 0;  ///< <= 0: all hardware threads; results do not depend on it (SPEC §5)
 };
 
 /// One scan candidate: sensor origin (map frame, metres) and heading (radians).
@@ -78,9 +79,9 @@ class Scorer {
 
   /// Statistics of the current scene (for benchmarks and diagnostics).
   struct SceneStats {
-    std::size_t leaves = 0;       ///< octree leaves inside the ROI
-    std::size_t boxes = 0;        ///< homogeneous boxes after merging
-    double build_seconds = 0.0;   ///< wall time of the last setMap()
+    std::size_t leaves = 0;      ///< octree leaves inside the ROI
+    std::size_t boxes = 0;       ///< homogeneous boxes after merging
+    double build_seconds = 0.0;  ///< wall time of the last setMap()
   };
   [[nodiscard]] SceneStats sceneStats() const noexcept;
   /// The ROI in use (set by setMap()); nullopt before, or when the map is empty and has no ROI.

@@ -8,10 +8,11 @@ namespace vantage {
 
 /// Defaults are SPEC §1 step 2's.
 struct SweepProcessingOptions {
-  double voxel_leaf = 0.02;       ///< voxel-grid leaf, m (SPEC default 0.02 m); <= 0 disables downsampling
-  double outlier_radius = 0.10;   ///< radius outlier removal radius, m (SPEC default 0.10 m); <= 0 disables
-  int outlier_min_neighbours = 2; ///< points with fewer neighbours within the radius are dropped (SPEC default 2)
-  int threads = 0;                ///< <= 0: all hardware threads; results do not depend on it
+  double voxel_leaf = 0.02;      ///< voxel-grid leaf, m (SPEC default 0.02 m); <= 0 disables downsampling
+  double outlier_radius = 0.10;  ///< radius outlier removal radius, m (SPEC default 0.10 m); <= 0 disables
+  int outlier_min_neighbours =
+      2;            ///< points with fewer neighbours within the radius are dropped (SPEC default 2)
+  int threads = 0;  ///< <= 0: all hardware threads; results do not depend on it
 };
 
 /// Downsamples then removes outliers.

@@ -22,7 +22,8 @@ struct RgbImage {
   RgbImage(int w, int h, std::uint8_t fill = 255)
       : width(w), height(h), rgb(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3, fill) {}
   void set(int x, int y, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
-    const std::size_t i = (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
+    const std::size_t i =
+        (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
     rgb[i] = r;
     rgb[i + 1] = g;
     rgb[i + 2] = b;
@@ -46,8 +47,8 @@ class SvgDocument {
   /// `view` is the metric area drawn; `width_px` the picture's width (height follows the aspect).
   SvgDocument(const Aabb& view, int width_px);
 
-  void rect(double x0, double y0, double x1, double y1, const std::string& fill, const std::string& stroke = "none",
-            double stroke_width_m = 0.0, double opacity = 1.0);
+  void rect(double x0, double y0, double x1, double y1, const std::string& fill,
+            const std::string& stroke = "none", double stroke_width_m = 0.0, double opacity = 1.0);
   void circle(double x, double y, double r, const std::string& fill, const std::string& stroke = "none",
               double stroke_width_m = 0.0);
   void polyline(const std::vector<std::pair<double, double>>& pts, const std::string& stroke, double width_m,
@@ -78,8 +79,9 @@ struct ChartSeries {
 };
 
 /// A line chart with axes, ticks, labels and a legend, as an SVG document string.
-[[nodiscard]] std::string lineChartSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
-                                       const std::vector<ChartSeries>& series, double y_min, double y_max);
+[[nodiscard]] std::string lineChartSvg(const std::string& title, const std::string& x_label,
+                                       const std::string& y_label, const std::vector<ChartSeries>& series,
+                                       double y_min, double y_max);
 
 /// Escapes text for XML/HTML.
 [[nodiscard]] std::string xmlEscape(const std::string& s);

@@ -27,10 +27,10 @@ enum class GainKind {
 /// Parameters of the per-ray semantics. Defaults are SPEC §2's.
 struct GainParams {
   GainKind kind = GainKind::OcclusionAware;  ///< `ig.gain` (SPEC §2; the paper evaluates both)
-  double min_visibility = 1e-4;              ///< `ig.min_visibility` (SPEC §2 default; 0 disables the cutoff)
-  double unknown_low = 0.2;                  ///< `ig.unknown_band` lower end (Isler et al.'s reference code)
-  double unknown_high = 0.8;                 ///< `ig.unknown_band` upper end (Isler et al.'s reference code)
-  double occupied_threshold = 0.5;           ///< P_o above this is occupied (OctoMap's default threshold)
+  double min_visibility = 1e-4;     ///< `ig.min_visibility` (SPEC §2 default; 0 disables the cutoff)
+  double unknown_low = 0.2;         ///< `ig.unknown_band` lower end (Isler et al.'s reference code)
+  double unknown_high = 0.8;        ///< `ig.unknown_band` upper end (Isler et al.'s reference code)
+  double occupied_threshold = 0.5;  ///< P_o above this is occupied (OctoMap's default threshold)
 };
 
 /// Validates params; throws vantage::InputError for a negative or non-finite cutoff or an empty band.

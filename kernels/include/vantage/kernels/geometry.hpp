@@ -13,7 +13,9 @@ struct Aabb {
   Eigen::Vector3d min = Eigen::Vector3d::Zero();
   Eigen::Vector3d max = Eigen::Vector3d::Zero();
 
-  [[nodiscard]] bool valid() const noexcept { return (min.array() <= max.array()).all() && min.allFinite() && max.allFinite(); }
+  [[nodiscard]] bool valid() const noexcept {
+    return (min.array() <= max.array()).all() && min.allFinite() && max.allFinite();
+  }
   [[nodiscard]] bool contains(const Eigen::Vector3d& p) const noexcept {
     return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
   }
@@ -53,7 +55,7 @@ using PointCloud = std::vector<Eigen::Vector3f>;
 /// (no return within range).
 struct Sweep {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-  PointCloud points;                          ///< returns
+  PointCloud points;                             ///< returns
   std::vector<Eigen::Vector3f> void_directions;  ///< unit directions of rays with no return
 };
 

@@ -11,10 +11,10 @@ namespace vantage::kernels {
 
 /// Parameters of the ray pattern. Defaults are SPEC §2's (`ig.*` keys).
 struct RayPatternOptions {
-  double angular_step_deg = 1.0;    ///< Δ, `ig.angular_step_deg` (SPEC §2 default 1.0°)
-  double min_elevation_deg = -55.0; ///< scan action's effective vertical FOV (paper Sec. III-A, ±55°)
+  double angular_step_deg = 1.0;     ///< Δ, `ig.angular_step_deg` (SPEC §2 default 1.0°)
+  double min_elevation_deg = -55.0;  ///< scan action's effective vertical FOV (paper Sec. III-A, ±55°)
   double max_elevation_deg = 55.0;
-  double max_range = 20.0;          ///< r_max in metres, `ig.max_range` (SPEC §2 default 20 m)
+  double max_range = 20.0;  ///< r_max in metres, `ig.max_range` (SPEC §2 default 20 m)
 };
 
 /// Unit ray directions in structure-of-arrays form.

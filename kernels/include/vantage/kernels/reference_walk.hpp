@@ -19,8 +19,8 @@ namespace vantage::kernels {
 
 /// Result of walking one or more rays.
 struct WalkResult {
-  double gain = 0.0;         ///< Σ over the rays of Σ_v I(v)  (Eq. 2)
-  std::size_t voxels = 0;    ///< voxels visited (work measure for voxels/s)
+  double gain = 0.0;       ///< Σ over the rays of Σ_v I(v)  (Eq. 2)
+  std::size_t voxels = 0;  ///< voxels visited (work measure for voxels/s)
 };
 
 /// Gain of the single ray o + t·d (d unit), t ∈ [0, max_range], clipped to roi.

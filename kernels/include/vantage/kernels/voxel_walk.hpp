@@ -54,19 +54,21 @@ inline constexpr double kFaceNudge = 1e-6;
 
 /// Voxel containing p.
 [[nodiscard]] inline VoxelIndex voxelOf(const Eigen::Vector3d& p, double res) noexcept {
-  return {static_cast<std::int64_t>(std::floor(p.x() / res)), static_cast<std::int64_t>(std::floor(p.y() / res)),
+  return {static_cast<std::int64_t>(std::floor(p.x() / res)),
+          static_cast<std::int64_t>(std::floor(p.y() / res)),
           static_cast<std::int64_t>(std::floor(p.z() / res))};
 }
 
 /// First and last voxel of the clipped segment [t0, t1] (SPEC §2's δ rule). The last voxel is
 /// never behind the first along any axis (a segment shorter than 2δ stays in one voxel).
-inline void segmentEndVoxels(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t0, double t1, double res,
-                             VoxelIndex& first, VoxelIndex& last) noexcept {
+inline void segmentEndVoxels(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t0, double t1,
+                             double res, VoxelIndex& first, VoxelIndex& last) noexcept {
   const double delta = kFaceNudge * res;
   first = voxelOf(o + (t0 + delta) * d, res);
   last = voxelOf(o + (t1 - delta) * d, res);
   for (int a = 0; a < 3; ++a)
-    if ((d[a] > 0.0 && last[a] < first[a]) || (d[a] < 0.0 && last[a] > first[a]) || d[a] == 0.0) last[a] = first[a];
+    if ((d[a] > 0.0 && last[a] < first[a]) || (d[a] < 0.0 && last[a] > first[a]) || d[a] == 0.0)
+      last[a] = first[a];
 }
 
 /// Number of voxels a DDA visits from voxel a to voxel b inclusive (each step changes one axis by 1).
@@ -78,8 +80,8 @@ inline void segmentEndVoxels(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
 /// in order until it returns false. Terminates on the step count, so rounding in the t values can
 /// never make it overshoot `last`. Returns the number of voxels visited.
 template <class Visit>
-std::int64_t walkVoxels(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res, const VoxelIndex& first,
-                        const VoxelIndex& last, Visit&& visit) {
+std::int64_t walkVoxels(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res,
+                        const VoxelIndex& first, const VoxelIndex& last, Visit&& visit) {
   VoxelIndex c = first;
   std::int64_t step[3];
   double t_max[3], t_delta[3];

@@ -17,8 +17,9 @@ namespace vantage::planners {
 /// Options of the cost terms. Defaults are SPEC §3's (`cost.*` keys).
 struct CostOptions {
   double visited_threshold = 2.0;  ///< d_thres for visited scan poses, m (`cost.position.visited_threshold`)
-  double object_threshold = 1.0;   ///< d_thres for the object's occupied voxels, m (`cost.position.object_threshold`)
-  double behind = 0.3;             ///< added to T_c when c lies behind the robot (`cost.behind`)
+  double object_threshold =
+      1.0;              ///< d_thres for the object's occupied voxels, m (`cost.position.object_threshold`)
+  double behind = 0.3;  ///< added to T_c when c lies behind the robot (`cost.behind`)
 };
 
 /// f(d; d_thres) = 1 - d / d_thres for 0 <= d <= d_thres, else 0 (Eq. 8).
@@ -26,7 +27,8 @@ struct CostOptions {
 
 /// Position cost (Eq. 8): P_c = max(f(d_visited; visited_threshold), f(d_object; object_threshold)).
 /// Pass +infinity for a distance that does not exist (no visited pose, no occupied voxel yet).
-[[nodiscard]] double positionCost(double d_visited, double d_object, const CostOptions& options = {}) noexcept;
+[[nodiscard]] double positionCost(double d_visited, double d_object,
+                                  const CostOptions& options = {}) noexcept;
 
 /// True when c lies behind the robot: |bearing(robot -> c) - heading| > 90°. A candidate at the
 /// robot's own position has no bearing and is not behind.

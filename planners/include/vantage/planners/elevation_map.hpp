@@ -122,10 +122,14 @@ class ElevationMap {
   /// Window cell containing (x, y); false when outside the window.
   [[nodiscard]] bool cellOf(double x, double y, int& i, int& j) const noexcept;
   /// Height of window cell (i, j); NaN when unknown. Row-major, i fastest: heights()[j * size() + i].
-  [[nodiscard]] float windowHeight(int i, int j) const noexcept { return window_[static_cast<std::size_t>(j) * size_ + i]; }
+  [[nodiscard]] float windowHeight(int i, int j) const noexcept {
+    return window_[static_cast<std::size_t>(j) * size_ + i];
+  }
   [[nodiscard]] const std::vector<float>& windowHeights() const noexcept { return window_; }
   /// Whether window cell (i, j) was an unknown cell filled as part of a small hole.
-  [[nodiscard]] bool windowFilled(int i, int j) const noexcept { return filled_[static_cast<std::size_t>(j) * size_ + i] != 0; }
+  [[nodiscard]] bool windowFilled(int i, int j) const noexcept {
+    return filled_[static_cast<std::size_t>(j) * size_ + i] != 0;
+  }
   /// Number of window cells with a height.
   [[nodiscard]] std::size_t knownCells() const noexcept;
 

@@ -39,12 +39,12 @@ class NbvSelector {
   /// ROI map (only x, y are used). `reachable` (optional, same length) marks candidates a valid path
   /// reaches; RRT nodes all are, which is the default.
   [[nodiscard]] NbvDecision decide(const std::vector<Pose2>& candidates, const std::vector<double>& gains,
-                                   const Pose2& robot, const std::vector<Pose2>& visited, const PointCloud& occupied,
-                                   const std::vector<bool>* reachable = nullptr);
+                                   const Pose2& robot, const std::vector<Pose2>& visited,
+                                   const PointCloud& occupied, const std::vector<bool>* reachable = nullptr);
   /// Same, with the gains from `gain` (called once with all candidates).
-  [[nodiscard]] NbvDecision decide(const std::vector<Pose2>& candidates, const GainFunction& gain, const Pose2& robot,
-                                   const std::vector<Pose2>& visited, const PointCloud& occupied,
-                                   const std::vector<bool>* reachable = nullptr);
+  [[nodiscard]] NbvDecision decide(const std::vector<Pose2>& candidates, const GainFunction& gain,
+                                   const Pose2& robot, const std::vector<Pose2>& visited,
+                                   const PointCloud& occupied, const std::vector<bool>* reachable = nullptr);
 
   /// U_best of the first decision, once there was one with a candidate.
   [[nodiscard]] std::optional<double> firstBestUtility() const noexcept { return first_best_; }

@@ -15,7 +15,8 @@ namespace vantage::planners {
 
 /// Options shared by both planners.
 struct PlannerOptions {
-  /// Scan candidates per decision (SPEC §1 step 6 default; paper Sec. IV: 150 in simulation, 75 on the robot).
+  /// Scan candidates per decision (SPEC §1 step 6 default; paper Sec. IV: 150 in simulation, 75 on the
+  /// robot).
   std::size_t candidates = 150;
   /// The RRT stops when this many iterations did not give `candidates` nodes (a robot boxed in by unsafe
   /// terrain); an iteration count, never wall time (SPEC §5).
@@ -66,14 +67,14 @@ struct ScanCandidates {
 /// A path from the robot to a goal (SPEC §1 step 9).
 struct PlannedPath {
   enum class Status {
-    kFound,         ///< states run from the start to the goal, every state and motion valid
-    kNotFound,      ///< the iteration budget ran out (and no valid hint was given)
+    kFound,     ///< states run from the start to the goal, every state and motion valid
+    kNotFound,  ///< the iteration budget ran out (and no valid hint was given)
     kInvalidStart,
     kInvalidGoal,
   };
   Status status = Status::kNotFound;
   std::vector<Pose2> states;
-  double length = 0.0;  ///< horizontal length, m
+  double length = 0.0;     ///< horizontal length, m
   bool from_hint = false;  ///< the (simplified) hint was shorter than the RRT* path, or RRT* found none
 };
 
@@ -82,7 +83,8 @@ struct PlannedPath {
 
 /// A 32-bit seed for one planner call, derived from the mission seed and a call's identity (e.g. the
 /// decision index and 0 for candidates, 1 for the path) by SplitMix64, so streams never overlap by accident.
-[[nodiscard]] std::uint32_t deriveSeed(std::uint64_t mission_seed, std::uint64_t step, std::uint64_t purpose) noexcept;
+[[nodiscard]] std::uint32_t deriveSeed(std::uint64_t mission_seed, std::uint64_t step,
+                                       std::uint64_t purpose) noexcept;
 
 /// OMPL RRT in SE(2) over the valid poses of `map`, grown from `robot` with a goal that is never satisfied
 /// until it has `options.candidates` nodes. Deterministic for a seed. Throws vantage::InputError for a
@@ -98,7 +100,8 @@ struct PlannedPath {
                                    const PlannerOptions& options, std::uint32_t seed,
                                    const std::vector<Pose2>* hint = nullptr);
 
-/// Whether the straight motion a → b is valid on `map` at `options.motion_resolution` (the planners' own test).
+/// Whether the straight motion a → b is valid on `map` at `options.motion_resolution` (the planners' own
+/// test).
 [[nodiscard]] bool isMotionValid(const TraversabilityMap& map, const Pose2& a, const Pose2& b,
                                  const PlannerOptions& options = {});
 

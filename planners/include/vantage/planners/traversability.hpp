@@ -16,9 +16,9 @@ namespace vantage::planners {
 /// roughness 0.05 m, combined by an equally weighted normalised sum, i.e. the mean). Windows are scaled
 /// to our 0.05 m cells by keeping them a few cells wide.
 struct TraversabilityOptions {
-  double slope_critical = 1.0;       ///< rad; t_slope = 1 − slope / crit, 0 beyond (slopeFilter critical_value)
-  double step_critical = 0.12;       ///< m; stepFilter critical_value
-  int step_critical_cells = 4;       ///< stepFilter critical_cell_number
+  double slope_critical = 1.0;  ///< rad; t_slope = 1 − slope / crit, 0 beyond (slopeFilter critical_value)
+  double step_critical = 0.12;  ///< m; stepFilter critical_value
+  int step_critical_cells = 4;  ///< stepFilter critical_cell_number
   double roughness_critical = 0.05;  ///< m; roughnessFilter critical_value
   /// Radius of the disc over which the plane is fitted (PCA normal → slope; residual std → roughness), m.
   /// 0.15 m = 3 cells (29 cells): under ±3 cm range noise the slope error is then ~1° (measured on the
@@ -74,9 +74,13 @@ class TraversabilityMap {
   [[nodiscard]] bool cellOf(double x, double y, int& i, int& j) const noexcept;
   /// Mean traversability of cell (i, j) in [0, 1]; NaN when unknown.
   [[nodiscard]] float traversability(int i, int j) const noexcept { return trav_[index(i, j)]; }
-  [[nodiscard]] float slope(int i, int j) const noexcept { return slope_[index(i, j)]; }          ///< rad, NaN unknown
-  [[nodiscard]] float step(int i, int j) const noexcept { return step_[index(i, j)]; }            ///< m, NaN unknown
-  [[nodiscard]] float roughness(int i, int j) const noexcept { return rough_[index(i, j)]; }      ///< m, NaN unknown
+  [[nodiscard]] float slope(int i, int j) const noexcept {
+    return slope_[index(i, j)];
+  }                                                                                     ///< rad, NaN unknown
+  [[nodiscard]] float step(int i, int j) const noexcept { return step_[index(i, j)]; }  ///< m, NaN unknown
+  [[nodiscard]] float roughness(int i, int j) const noexcept {
+    return rough_[index(i, j)];
+  }  ///< m, NaN unknown
   [[nodiscard]] bool safe(int i, int j) const noexcept { return safe_[index(i, j)] != 0; }
   /// Whether the cell containing (x, y) is safe (false outside the window).
   [[nodiscard]] bool safeAt(double x, double y) const noexcept;
@@ -93,7 +97,9 @@ class TraversabilityMap {
   [[nodiscard]] bool isPoseValidBruteForce(double x, double y) const noexcept;
 
  private:
-  [[nodiscard]] std::size_t index(int i, int j) const noexcept { return static_cast<std::size_t>(j) * size_ + i; }
+  [[nodiscard]] std::size_t index(int i, int j) const noexcept {
+    return static_cast<std::size_t>(j) * size_ + i;
+  }
   [[nodiscard]] bool insideFootprint(int i, int j, double x, double y) const noexcept;
 
   TraversabilityOptions options_;
