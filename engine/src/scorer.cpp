@@ -69,6 +69,10 @@ constexpr unsigned kNoBox = std::numeric_limits<unsigned>::max();
 constexpr std::size_t kRayBlock =
     1024;  // rays per task: ~40 tasks per default candidate, enough to balance 2–8 threads
 constexpr std::size_t kCacheSize = 64;  // boxes of the previous ray's chain kept for the coherence cache
+// Chain entries tried per step, from the hint on, before asking Embree: a ray that has left the previous
+// ray's chain would otherwise test all 64 on every step. Which box is found does not depend on it (the
+// box containing the current point is unique), only how fast.
+constexpr std::size_t kCacheWindow = 4;
 
 // A homogeneous box of voxels [lo, hi) in voxel index space (index = floor(p / res)).
 struct Box {
@@ -618,7 +622,8 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
           // the last match. A box that contains the current point is the unique closest box (see
           // the design note).
           id = kNoBox;
-          for (std::size_t j = 0; j < cache_n; ++j) {
+          const std::size_t window = std::min(cache_n, kCacheWindow);
+          for (std::size_t j = 0; j < window; ++j) {
             const std::size_t k = (hint + j) % cache_n;  // from the hint on, wrapping
             double a, b;
             if (slab(boxes[cache[k]], ray, res, a, b) && a <= t_cur && t_cur < b && a < t_end) {
