@@ -216,10 +216,16 @@ inline VoxelIndex clampToBox(VoxelIndex c, const Box& b) noexcept {
 // Voxel of the point at t. Multiplies by 1/res instead of dividing (3 divisions per call are the
 // hot spot otherwise); the result is clamped into a box whose faces are >= δ away, so it can only
 // differ from floor(p / res) for a point within an ulp of an interior voxel face.
+// floor(x) as an integer, exact for finite |x| < 2^63 (voxel indices are far smaller). std::floor is a
+// libm call without SSE4.1 in the baseline ISA, and this runs six times per box step.
+inline std::int64_t floorToInt(double x) noexcept {
+  const auto i = static_cast<std::int64_t>(x);  // truncates towards zero
+  return i - static_cast<std::int64_t>(static_cast<double>(i) > x);
+}
+
 inline VoxelIndex voxelAt(const RayD& r, double t, double inv_res) noexcept {
-  return {static_cast<std::int64_t>(std::floor((r.o[0] + t * r.d[0]) * inv_res)),
-          static_cast<std::int64_t>(std::floor((r.o[1] + t * r.d[1]) * inv_res)),
-          static_cast<std::int64_t>(std::floor((r.o[2] + t * r.d[2]) * inv_res))};
+  return {floorToInt((r.o[0] + t * r.d[0]) * inv_res), floorToInt((r.o[1] + t * r.d[1]) * inv_res),
+          floorToInt((r.o[2] + t * r.d[2]) * inv_res)};
 }
 
 // Sort-and-sweep merge along axis a: boxes with equal probability bits, equal extents on the
