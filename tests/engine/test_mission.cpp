@@ -161,6 +161,14 @@ TEST_CASE("mission configuration: the printed defaults read back, keys override,
   CHECK_THAT(message("ig:\n  max_range: far\n"), Catch::Contains("ig.max_range"));
 }
 
+TEST_CASE("docs/config.yaml is the printed default configuration", "[unit]") {
+  // The shipped, documented file must not drift from the code: regenerate it with
+  // `vantage simulate --print-config > docs/config.yaml`.
+  const auto shipped = vantage::test::readFile(vantage::test::dataDir() / ".." / ".." / "docs" / "config.yaml");
+  CHECK(shipped == vantage::describeMissionConfig(MissionConfig{}));
+  CHECK_THAT(shipped, Catch::Contains("unknown_low: 0.2  #"));  // shortest round-trip numbers
+}
+
 TEST_CASE("Mission rejects bad options and input", "[unit]") {
   const vantage::Aabb roi{{-1, -1, -1}, {1, 1, 1}};
   vantage::MissionOptions o;
