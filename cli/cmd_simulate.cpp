@@ -21,6 +21,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
+const CLI::Validator kNonNegative(
+    [](std::string& text) {
+      return !text.empty() && text[0] != '-' ? std::string() : std::string("must be a non-negative integer, got ") + text;
+    },
+    "INT>=0");
+
 struct SimulateArgs {
   std::string scene = "facade";  // the paper's headline site
   std::string gain;
@@ -99,9 +105,10 @@ Command addSimulateCommand(CLI::App& root) {
   app->add_option("--gain", a->gain,
                   "Information gain: oa (Occlusion Aware) or rse (Rear Side Entropy); default oa");
   app->add_option("--planner", a->planner, "nbv (default), or a baseline: random, circle");
-  app->add_option("--seed", a->seed, "Mission seed (default 1)");
-  app->add_option("--threads", a->threads, "Worker threads (default: all); outputs do not depend on it");
-  app->add_option("--max-scans", a->max_scans, "Scan budget (default 40)");
+  app->add_option("--seed", a->seed, "Mission seed (default 1)")->check(kNonNegative);
+  app->add_option("--threads", a->threads, "Worker threads (default: all); outputs do not depend on it")
+      ->check(CLI::Range(0, 1024));
+  app->add_option("--max-scans", a->max_scans, "Scan budget (default 40)")->check(CLI::Range(1, 100000));
   app->add_option("--config", a->config, "YAML file overriding configuration keys (see --print-config)");
   app->add_option("--out", a->out, "Output directory (default results/<scene>-<gain>-<planner>)");
   app->add_flag("--print-config", a->print_config,
@@ -148,10 +155,11 @@ Command addExperimentsCommand(CLI::App& root) {
   auto a = std::make_shared<Args>();
   table1->add_option("--out", a->out, "Output directory (default results/table1)");
   table1->add_option("--config", a->config, "YAML file overriding configuration keys");
-  table1->add_option("--seed", a->seed, "Mission seed (default 1)");
-  table1->add_option("--threads", a->threads, "Worker threads (default: all)");
+  table1->add_option("--seed", a->seed, "Mission seed (default 1)")->check(kNonNegative);
+  table1->add_option("--threads", a->threads, "Worker threads (default: all)")->check(CLI::Range(0, 1024));
   table1->add_option("--max-scans", a->max_scans,
-                     "Scan budget of every run (default: the paper's n_s + 2 per row)");
+                     "Scan budget of every run (default: the paper's n_s + 2 per row)")
+      ->check(CLI::Range(1, 100000));
   table1->add_flag("!--no-baselines", a->baselines, "Skip the random and circle baselines");
   return {app, [a] {
             struct Paper {

@@ -253,7 +253,7 @@ TEST_CASE(
   // Bad input: one line, status 2, nothing run.
   for (const std::string& args : std::vector<std::string>{
            "simulate --scene atlantis", "simulate --gain xyz", "simulate --planner greedy",
-           "simulate --config \"" + (dir / "missing.yaml").string() + "\"", "simulate --threads -3 --seed"}) {
+           "simulate --config \"" + (dir / "missing.yaml").string() + "\"", "simulate --threads -3", "simulate --max-scans 0", "simulate --seed -1", "simulate --seed"}) {
     const auto r = vantage::test::runCli(args, "simulate-bad");
     INFO(args << ": " << r.err);
     CHECK(r.status == 2);
