@@ -263,3 +263,24 @@ TEST_CASE(
   REQUIRE(printed.status == 0);
   CHECK_THAT(printed.out, Catch::Contains("gain: rse"));
 }
+
+TEST_CASE("vantage experiments table1 writes the paper's table with its numbers beside ours", "[integration]") {
+  const auto dir = vantage::test::scratchDir("cli-table1");
+  vantage::test::writeFile(dir / "tiny.yaml",
+                           "ig:\n  angular_step_deg: 6\nrrt:\n  candidates: 10\n  path_iterations: 50\n"
+                           "lidar:\n  revolutions: 4\n  firings_per_revolution: 600\n");
+  const auto r = vantage::test::runCli("experiments table1 --max-scans 2 --config \"" + (dir / "tiny.yaml").string() +
+                                           "\" --out \"" + (dir / "t").string() + "\"",
+                                       "table1");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const std::string table = vantage::test::readFile(dir / "t" / "table1.md");
+  CHECK_THAT(table, Catch::StartsWith("| Object | Planner | IG | c_p % |"));
+  // 4 scenes x {OA, RSE} plus random and circle for each OA row, after the header and its rule.
+  CHECK(std::count(table.begin(), table.end(), '\n') == 2 + 4 * 4);
+  for (const char* row : {"| car | nbv | oa |", "| house | nbv | rse |", "| facade | circle | oa |",
+                          "| helicopter | random | oa |"})
+    CHECK_THAT(table, Catch::Contains(row));
+  CHECK_THAT(table, Catch::Contains("| 69.69 | 35.39 | 8 | 08:02 | 2.70 |"));  // the paper's car OA row
+  CHECK(std::filesystem::is_regular_file(dir / "t" / "helicopter-rse-nbv" / "report.html"));
+}
