@@ -103,7 +103,7 @@ Command addSimulateCommand(CLI::App& root) {
   app->add_option("--scene", a->scene,
                   "Built-in scene name (see 'vantage scene list') or a scene file (default facade)");
   app->add_option("--gain", a->gain,
-                  "Information gain: oa (Occlusion Aware) or rse (Rear Side Entropy); default oa");
+                  "Information gain: oa (Occlusion Aware, default), rse (Rear Side Entropy), uv (Unobserved Voxel), rsv (Rear Side Voxel)");
   app->add_option("--planner", a->planner, "nbv (default), or a baseline: random, circle");
   app->add_option("--seed", a->seed, "Mission seed (default 1)")->check(kNonNegative);
   app->add_option("--threads", a->threads, "Worker threads (default: all); outputs do not depend on it")

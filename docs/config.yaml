@@ -26,7 +26,7 @@ map:
   void_ray_range: 1e+01  # how far void rays clear, m
 
 ig:
-  gain: oa  # information gain: oa (Eq. 4) or rse (Eq. 7)
+  gain: oa  # information gain: oa (Eq. 4), rse (Eq. 7), uv (Unobserved Voxel) or rsv (Rear Side Voxel)
   angular_step_deg: 1  # candidate ray grid step, degrees (SPEC §2: 1.0)
   max_range: 2e+01  # candidate ray length, m (SPEC §2: 20)
   min_visibility: 0.0001  # visibility cutoff (SPEC §2: 1e-4); 0 disables

@@ -379,7 +379,7 @@ void Scorer::Impl::build(const OccupancyMap& map) {
     ent.resize(prob.size());
     log_q.resize(prob.size());
     for (std::size_t i = 0; i < prob.size(); ++i) {
-      ent[i] = kernels::entropy(prob[i]);
+      ent[i] = kernels::voxelInformation(params, prob[i]);  // H(p) for OA/RSE, the unknown indicator for UV/RSV
       log_q[i] = std::log1p(-prob[i]);
     }
   }
@@ -509,7 +509,7 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
   const double range = pattern.options().max_range;
   const double delta = kernels::kFaceNudge * res;
   const double inv_res = 1.0 / res;
-  const double h_unknown = kernels::entropy(0.5);
+  const double h_unknown = kernels::voxelInformation(params, 0.5);
   QueryContext ctx;
   rtcInitIntersectContext(&ctx.base);
   ctx.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // neighbouring rays of one candidate

@@ -10,7 +10,9 @@ namespace vantage::kernels {
 GainKind parseGainKind(const std::string& name) {
   if (name == "oa") return GainKind::OcclusionAware;
   if (name == "rse") return GainKind::RearSideEntropy;
-  throw InputError("unknown gain '" + name + "' (expected 'oa' or 'rse')");
+  if (name == "uv") return GainKind::UnobservedVoxel;
+  if (name == "rsv") return GainKind::RearSideVoxel;
+  throw InputError("unknown gain '" + name + "' (expected oa, rse, uv or rsv)");
 }
 
 const char* gainKindName(GainKind kind) noexcept {
@@ -19,6 +21,10 @@ const char* gainKindName(GainKind kind) noexcept {
       return "oa";
     case GainKind::RearSideEntropy:
       return "rse";
+    case GainKind::UnobservedVoxel:
+      return "uv";
+    case GainKind::RearSideVoxel:
+      return "rsv";
   }
   return "?";
 }

@@ -37,7 +37,7 @@ WalkResult referenceRayGain(const octomap::OcTree& tree, const Eigen::Vector3d& 
     octomap::OcTreeKey key;
     const octomap::OcTreeNode* node = toKey(c, key) ? tree.search(key) : nullptr;
     const double p = node ? node->getOccupancy() : 0.5;  // no node: never observed, P_o = 0.5
-    return acc.add(p, entropy(p), 1);
+    return acc.add(p, voxelInformation(params, p), 1);
   });
   out.gain = acc.gain();
   out.voxels = static_cast<std::size_t>(visited);

@@ -41,10 +41,11 @@ std::vector<double> referenceScores(const OccupancyMap& map, const ScoreOptions&
   return out;
 }
 
-// Compares the Scorer with the reference walk for both gains and both cutoffs (SPEC §2 tolerances).
+// Compares the Scorer with the reference walk for every gain and both cutoffs (SPEC §2 tolerances).
 void compareWithReference(const OccupancyMap& map, const std::vector<CandidateView>& cands, ScoreOptions o,
                           const Aabb& roi, const std::string& what) {
-  for (GainKind kind : {GainKind::OcclusionAware, GainKind::RearSideEntropy}) {
+  for (GainKind kind : {GainKind::OcclusionAware, GainKind::RearSideEntropy, GainKind::UnobservedVoxel,
+                        GainKind::RearSideVoxel}) {
     for (double cutoff : {0.0, 1e-4}) {
       o.gain = kind;
       o.min_visibility = cutoff;
@@ -130,6 +131,11 @@ TEST_CASE("gain kinds parse and print", "[unit]") {
   CHECK(kernels::parseGainKind("oa") == GainKind::OcclusionAware);
   CHECK(kernels::parseGainKind("rse") == GainKind::RearSideEntropy);
   CHECK(std::string(kernels::gainKindName(GainKind::RearSideEntropy)) == "rse");
+  CHECK(kernels::parseGainKind("uv") == GainKind::UnobservedVoxel);
+  CHECK(kernels::parseGainKind("rsv") == GainKind::RearSideVoxel);
+  for (GainKind k : {GainKind::OcclusionAware, GainKind::RearSideEntropy, GainKind::UnobservedVoxel,
+                     GainKind::RearSideVoxel})
+    CHECK(kernels::parseGainKind(kernels::gainKindName(k)) == k);
   CHECK_THROWS_AS(kernels::parseGainKind("OA"), InputError);
   CHECK_THROWS_AS(kernels::parseGainKind(""), InputError);
 }
@@ -138,8 +144,10 @@ TEST_CASE("a run of k voxels equals k single voxels in the accumulator", "[prope
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int trial = 0; trial < 400; ++trial) {
-    const GainKind kind = trial % 2 ? GainKind::RearSideEntropy : GainKind::OcclusionAware;
-    const double cutoff = (trial / 2) % 2 ? 1e-4 : 0.0;
+    const GainKind kinds[] = {GainKind::OcclusionAware, GainKind::RearSideEntropy, GainKind::UnobservedVoxel,
+                              GainKind::RearSideVoxel};
+    const GainKind kind = kinds[trial % 4];
+    const double cutoff = (trial / 4) % 2 ? 1e-4 : 0.0;
     kernels::RayGainAccumulator runs(paramsOf(kind, cutoff)), single(paramsOf(kind, cutoff));
     bool runs_live = true, single_live = true;
     const int n_runs = 1 + static_cast<int>(u(rng) * 8);
@@ -227,11 +235,19 @@ TEST_CASE("all-unknown space gives 2 ln2 (1 - 2^-n) per ray", "[unit]") {
   const double ref = referenceScores(map, o, roi, {c})[0];
   CHECK(relDiff(ref, expect) <= 1e-12);
   CHECK(relDiff(s[0].gain_per_ray, expect / static_cast<double>(pattern.size())) <= 1e-12);
-  // Rear Side Entropy: every ray is void, so nothing.
-  o.gain = GainKind::RearSideEntropy;
-  Scorer rse(o);
-  rse.setMap(map);
-  CHECK(rse.score({c})[0].gain == 0.0);
+  // Rear Side Entropy and Rear Side Voxel: every ray is void, so nothing.
+  for (GainKind kind : {GainKind::RearSideEntropy, GainKind::RearSideVoxel}) {
+    o.gain = kind;
+    Scorer rear(o);
+    rear.setMap(map);
+    CHECK(rear.score({c})[0].gain == 0.0);
+  }
+  // Unobserved Voxel: each unknown voxel adds its visibility 2^-i, so 2 (1 - 2^-n) per ray = OA / ln 2.
+  o.gain = GainKind::UnobservedVoxel;
+  Scorer uv(o);
+  uv.setMap(map);
+  CHECK(relDiff(uv.score({c})[0].gain, expect / kLn2) <= 1e-12);
+  CHECK(relDiff(referenceScores(map, o, roi, {c})[0], expect / kLn2) <= 1e-12);
 }
 
 TEST_CASE("a ray through uniform free space follows the geometric series", "[unit]") {
@@ -270,6 +286,14 @@ TEST_CASE("a ray through uniform free space follows the geometric series", "[uni
   scorer.setMap(map);
   CHECK(relDiff(scorer.score({c})[0].gain, expect) <= 1e-12);
   CHECK(relDiff(referenceScores(map, o, roi, {c})[0], expect) <= 1e-12);
+  // Unobserved Voxel: P_o = 0.23 lies in the unknown band, so each voxel adds its visibility (h = 1).
+  CHECK(p >= 0.2);
+  CHECK(p <= 0.8);
+  o.gain = GainKind::UnobservedVoxel;
+  Scorer uv(o);
+  uv.setMap(map);
+  CHECK(relDiff(uv.score({c})[0].gain, expect / h) <= 1e-12);
+  CHECK(relDiff(referenceScores(map, o, roi, {c})[0], expect / h) <= 1e-12);
 }
 
 TEST_CASE("production kernel matches the reference walk on random maps", "[property]") {

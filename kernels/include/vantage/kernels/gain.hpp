@@ -17,12 +17,23 @@ namespace vantage::kernels {
 enum class GainKind {
   OcclusionAware,   ///< "oa", Eq. 4: I(v) = P_v(v) · H(v) for every voxel of V_r, the endpoint included
   RearSideEntropy,  ///< "rse", Eq. 7: I_OA of the unknown run right before an occupied endpoint
+  /// "uv", Isler et al.'s Unobserved Voxel: I(v) = P_v(v) · [v unknown] over V_r, the endpoint included
+  /// (OA with the entropy replaced by the unknown indicator: known space adds nothing).
+  UnobservedVoxel,
+  /// "rsv", Isler et al.'s Rear Side Voxel: P_v(v) for each voxel of the unknown run right before an
+  /// occupied endpoint (RSE with the entropy replaced by 1).
+  RearSideVoxel,
 };
 
-/// Parses "oa" / "rse" (as the CLI and configuration spell them). Throws vantage::InputError otherwise.
+/// Parses "oa", "rse", "uv" or "rsv" (as the CLI and configuration spell them). Throws
+/// vantage::InputError otherwise.
 [[nodiscard]] GainKind parseGainKind(const std::string& name);
-/// The short name parseGainKind() accepts: "oa" or "rse".
+/// The short name parseGainKind() accepts.
 [[nodiscard]] const char* gainKindName(GainKind kind) noexcept;
+/// Whether a kind counts every voxel of the ray (OA, UV) rather than only the rear-side run (RSE, RSV).
+[[nodiscard]] constexpr bool countsWholeRay(GainKind kind) noexcept {
+  return kind == GainKind::OcclusionAware || kind == GainKind::UnobservedVoxel;
+}
 
 /// Parameters of the per-ray semantics. Defaults are SPEC §2's.
 struct GainParams {
@@ -36,6 +47,13 @@ struct GainParams {
 /// Validates params; throws vantage::InputError for a negative or non-finite cutoff or an empty band.
 void validate(const GainParams& params);
 
+/// The per-voxel information the gain weighs by visibility: the entropy H(p) (Eq. 3) for OA and RSE,
+/// the unknown indicator (1 inside the unknown band, else 0) for UV and RSV.
+[[nodiscard]] inline double voxelInformation(const GainParams& params, double p) noexcept {
+  if (params.kind == GainKind::OcclusionAware || params.kind == GainKind::RearSideEntropy) return entropy(p);
+  return p >= params.unknown_low && p <= params.unknown_high ? 1.0 : 0.0;
+}
+
 /// Accumulates the gain of one ray from the runs of voxels it crosses, in order.
 /// Usage: for each run of k voxels that share probability p, call add(p, k) while it returns true;
 /// then read gain(). A run of voxels without a node (unknown) is add(0.5, k).
@@ -43,7 +61,8 @@ void validate(const GainParams& params);
 class RayGainAccumulator {
  public:
   explicit RayGainAccumulator(const GainParams& params) noexcept
-      : kind_(params.kind),
+      : whole_ray_(countsWholeRay(params.kind)),
+        indicator_(params.kind == GainKind::UnobservedVoxel || params.kind == GainKind::RearSideVoxel),
         cutoff_(params.min_visibility),
         low_(params.unknown_low),
         high_(params.unknown_high),
@@ -60,10 +79,10 @@ class RayGainAccumulator {
     if (p > occ_) {  // the ray's endpoint: the first voxel of this run, included in V_r
       if (visibility_ >= cutoff_) {
         const double i = visibility_ * h;
-        if (kind_ == GainKind::OcclusionAware) gain_ += i;
+        if (whole_ray_) gain_ += i;
         // Rear Side Entropy: the occupied endpoint itself does not count; the run before it does.
       }
-      if (kind_ == GainKind::RearSideEntropy) gain_ += pending_;
+      if (!whole_ray_) gain_ += pending_;
       pending_ = 0.0;
       ended_on_occupied_ = true;
       done_ = true;
@@ -86,7 +105,7 @@ class RayGainAccumulator {
         part = m > 0 ? integrateRun(visibility_, p, h, m).gain : 0.0;
       }
     }
-    if (kind_ == GainKind::OcclusionAware) {
+    if (whole_ray_) {
       gain_ += part;
     } else if (unknown) {
       pending_ += part;
@@ -100,7 +119,7 @@ class RayGainAccumulator {
       // OA: nothing more can be added. RSE: the run already walked still counts if the ray goes on
       // to end on an occupied voxel, so stop only once that run is empty.
       // (pending_ is 0 outside an unknown run; an unknown run that added nothing can be dropped.)
-      if (kind_ == GainKind::OcclusionAware || pending_ == 0.0) {
+      if (whole_ray_ || pending_ == 0.0) {
         done_ = true;
         return false;
       }
@@ -108,8 +127,10 @@ class RayGainAccumulator {
     return true;
   }
 
-  /// Convenience: add(p, entropy(p), k).
-  bool add(double p, std::int64_t k) noexcept { return add(p, entropy(p), k); }
+  /// Convenience: add(p, voxelInformation(params, p), k).
+  bool add(double p, std::int64_t k) noexcept {
+    return add(p, indicator_ ? (p >= low_ && p <= high_ ? 1.0 : 0.0) : entropy(p), k);
+  }
 
   /// G for this ray (Eq. 2's inner sum). A void ray (no occupied endpoint) gives 0 for RSE.
   [[nodiscard]] double gain() const noexcept { return gain_; }
@@ -119,7 +140,7 @@ class RayGainAccumulator {
   /// that can still change the result is how the run ends (occupied: it counts; else it does not).
   /// A kernel may then jump to the first voxel outside the band and add just that one.
   [[nodiscard]] bool belowCutoffInUnknownRun() const noexcept {
-    return kind_ == GainKind::RearSideEntropy && !done_ && visibility_ < cutoff_ && pending_ > 0.0;
+    return !whole_ray_ && !done_ && visibility_ < cutoff_ && pending_ > 0.0;
   }
   [[nodiscard]] bool endedOnOccupied() const noexcept { return ended_on_occupied_; }
 
@@ -140,7 +161,8 @@ class RayGainAccumulator {
     return i + 1;
   }
 
-  GainKind kind_;
+  bool whole_ray_;  // OA, UV: every voxel; RSE, RSV: the rear-side run only
+  bool indicator_;  // UV, RSV: the information of a voxel is the unknown indicator, not its entropy
   double cutoff_, low_, high_, occ_;
   double visibility_ = 1.0;
   double gain_ = 0.0;
