@@ -73,7 +73,9 @@ Command addScoreCommand(CLI::App& root) {
   app->add_option("--candidates", args->candidates,
                   "Candidates CSV with header x,y,z,yaw (z: sensor height, yaw: rad)")
       ->required();
-  app->add_option("--gain", args->gain, "Gain: oa (Occlusion Aware, Eq. 4), rse (Rear Side Entropy, Eq. 7), uv (Unobserved Voxel) or rsv (Rear Side Voxel)")
+  app->add_option("--gain", args->gain,
+                  "Gain: oa (Occlusion Aware, Eq. 4), rse (Rear Side Entropy, Eq. 7), uv (Unobserved Voxel) "
+                  "or rsv (Rear Side Voxel)")
       ->capture_default_str();
   app->add_option("--roi", args->roi,
                   "Region of interest x0,y0,z0,x1,y1,z1 (default: the map's bounding box)");

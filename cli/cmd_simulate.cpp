@@ -23,7 +23,8 @@ namespace fs = std::filesystem;
 
 const CLI::Validator kNonNegative(
     [](std::string& text) {
-      return !text.empty() && text[0] != '-' ? std::string() : std::string("must be a non-negative integer, got ") + text;
+      return !text.empty() && text[0] != '-' ? std::string()
+                                             : std::string("must be a non-negative integer, got ") + text;
     },
     "INT>=0");
 
@@ -103,7 +104,8 @@ Command addSimulateCommand(CLI::App& root) {
   app->add_option("--scene", a->scene,
                   "Built-in scene name (see 'vantage scene list') or a scene file (default facade)");
   app->add_option("--gain", a->gain,
-                  "Information gain: oa (Occlusion Aware, default), rse (Rear Side Entropy), uv (Unobserved Voxel), rsv (Rear Side Voxel)");
+                  "Information gain: oa (Occlusion Aware, default), rse (Rear Side Entropy), uv (Unobserved "
+                  "Voxel), rsv (Rear Side Voxel)");
   app->add_option("--planner", a->planner, "nbv (default), or a baseline: random, circle");
   app->add_option("--seed", a->seed, "Mission seed (default 1)")->check(kNonNegative);
   app->add_option("--threads", a->threads, "Worker threads (default: all); outputs do not depend on it")
@@ -157,8 +159,9 @@ Command addExperimentsCommand(CLI::App& root) {
   table1->add_option("--config", a->config, "YAML file overriding configuration keys");
   table1->add_option("--seed", a->seed, "Mission seed (default 1)")->check(kNonNegative);
   table1->add_option("--threads", a->threads, "Worker threads (default: all)")->check(CLI::Range(0, 1024));
-  table1->add_option("--max-scans", a->max_scans,
-                     "Scan budget of every run (default: the paper's n_s + 2 per row)")
+  table1
+      ->add_option("--max-scans", a->max_scans,
+                   "Scan budget of every run (default: the paper's n_s + 2 per row)")
       ->check(CLI::Range(1, 100000));
   table1->add_flag("!--no-baselines", a->baselines, "Skip the random and circle baselines");
   return {app, [a] {

@@ -97,9 +97,10 @@ Table makeTable(MissionConfig& c) {
             "clear free space along rays with no return (SPEC §1 step 3)");
   t.real("map.void_ray_range", m.insert.void_ray_range, "how far void rays clear, m");
 
-  t.choice<kernels::GainKind>("ig.gain", m.ig.gain, "information gain: oa (Eq. 4), rse (Eq. 7), uv (Unobserved Voxel) or rsv (Rear Side Voxel)",
-                              kernels::parseGainKind,
-                              [](kernels::GainKind k) { return std::string(kernels::gainKindName(k)); });
+  t.choice<kernels::GainKind>(
+      "ig.gain", m.ig.gain,
+      "information gain: oa (Eq. 4), rse (Eq. 7), uv (Unobserved Voxel) or rsv (Rear Side Voxel)",
+      kernels::parseGainKind, [](kernels::GainKind k) { return std::string(kernels::gainKindName(k)); });
   t.real("ig.angular_step_deg", m.ig.rays.angular_step_deg,
          "candidate ray grid step, degrees (SPEC §2: 1.0)");
   t.real("ig.max_range", m.ig.rays.max_range, "candidate ray length, m (SPEC §2: 20)");

@@ -379,7 +379,8 @@ void Scorer::Impl::build(const OccupancyMap& map) {
     ent.resize(prob.size());
     log_q.resize(prob.size());
     for (std::size_t i = 0; i < prob.size(); ++i) {
-      ent[i] = kernels::voxelInformation(params, prob[i]);  // H(p) for OA/RSE, the unknown indicator for UV/RSV
+      ent[i] =
+          kernels::voxelInformation(params, prob[i]);  // H(p) for OA/RSE, the unknown indicator for UV/RSV
       log_q[i] = std::log1p(-prob[i]);
     }
   }

@@ -12,7 +12,10 @@
 
 #include "support/synthetic_sweep.hpp"
 #include "test_util.hpp"
+#include "vantage/engine/lidar.hpp"
 #include "vantage/engine/map_builder.hpp"
+#include "vantage/engine/scene.hpp"
+#include "vantage/engine/sweep_processing.hpp"
 #include "vantage/io/point_cloud_io.hpp"
 #include "vantage/kernels/error.hpp"
 
@@ -244,4 +247,32 @@ TEST_CASE("fast insertion equals OctoMap's on the two real scans, with and witho
       requireSameTree(fast, ref);
     }
   }
+}
+
+TEST_CASE("fast insertion equals OctoMap's on simulated, processed sweeps of the facade in its ROI",
+          "[integration]") {
+  // Two scan actions of the mission (SPEC §1 steps 1–3) on a coarser roll pattern: the raw sweep from
+  // the LiDAR simulator, voxel-grid and outlier filtering, then insertion into the ROI map.
+  const vantage::Scene facade = vantage::builtinScene("facade");
+  vantage::LidarOptions lo;
+  lo.firings_per_revolution = 600;
+  lo.revolutions = 8;
+  const vantage::LidarSimulator lidar(facade, lo, 2);
+  OccupancyMap fast(0.05), ref(0.05);
+  fast.setRoi(facade.roi());
+  ref.setRoi(facade.roi());
+  std::uint64_t scan = 0;
+  for (const vantage::Pose2 pose :
+       {vantage::Pose2{0.0, -5.0, 1.5707963267948966}, vantage::Pose2{-6.0, -3.2, 0.4}}) {
+    const Sweep raw = lidar.simulate(pose, 3, scan++);
+    vantage::SweepProcessingOptions po;
+    po.threads = 2;
+    Sweep processed{raw.origin, vantage::processSweep(raw.points, po), raw.void_directions};
+    REQUIRE(processed.points.size() > 10000);
+    InsertOptions o;
+    o.threads = 2;
+    insertBoth(fast, ref, processed, o);
+  }
+  CHECK(leafCounts(fast).occupied > 5000);
+  requireSameTree(fast, ref);
 }

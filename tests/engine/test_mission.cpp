@@ -164,7 +164,8 @@ TEST_CASE("mission configuration: the printed defaults read back, keys override,
 TEST_CASE("docs/config.yaml is the printed default configuration", "[unit]") {
   // The shipped, documented file must not drift from the code: regenerate it with
   // `vantage simulate --print-config > docs/config.yaml`.
-  const auto shipped = vantage::test::readFile(vantage::test::dataDir() / ".." / ".." / "docs" / "config.yaml");
+  const auto shipped =
+      vantage::test::readFile(vantage::test::dataDir() / ".." / ".." / "docs" / "config.yaml");
   CHECK(shipped == vantage::describeMissionConfig(MissionConfig{}));
   CHECK_THAT(shipped, Catch::Contains("unknown_low: 0.2  #"));  // shortest round-trip numbers
 }
@@ -253,7 +254,8 @@ TEST_CASE(
   // Bad input: one line, status 2, nothing run.
   for (const std::string& args : std::vector<std::string>{
            "simulate --scene atlantis", "simulate --gain xyz", "simulate --planner greedy",
-           "simulate --config \"" + (dir / "missing.yaml").string() + "\"", "simulate --threads -3", "simulate --max-scans 0", "simulate --seed -1", "simulate --seed"}) {
+           "simulate --config \"" + (dir / "missing.yaml").string() + "\"", "simulate --threads -3",
+           "simulate --max-scans 0", "simulate --seed -1", "simulate --seed"}) {
     const auto r = vantage::test::runCli(args, "simulate-bad");
     INFO(args << ": " << r.err);
     CHECK(r.status == 2);
@@ -264,14 +266,16 @@ TEST_CASE(
   CHECK_THAT(printed.out, Catch::Contains("gain: rse"));
 }
 
-TEST_CASE("vantage experiments table1 writes the paper's table with its numbers beside ours", "[integration]") {
+TEST_CASE("vantage experiments table1 writes the paper's table with its numbers beside ours",
+          "[integration]") {
   const auto dir = vantage::test::scratchDir("cli-table1");
   vantage::test::writeFile(dir / "tiny.yaml",
                            "ig:\n  angular_step_deg: 6\nrrt:\n  candidates: 10\n  path_iterations: 50\n"
                            "lidar:\n  revolutions: 4\n  firings_per_revolution: 600\n");
-  const auto r = vantage::test::runCli("experiments table1 --max-scans 2 --config \"" + (dir / "tiny.yaml").string() +
-                                           "\" --out \"" + (dir / "t").string() + "\"",
-                                       "table1");
+  const auto r =
+      vantage::test::runCli("experiments table1 --max-scans 2 --config \"" + (dir / "tiny.yaml").string() +
+                                "\" --out \"" + (dir / "t").string() + "\"",
+                            "table1");
   INFO(r.err);
   REQUIRE(r.status == 0);
   const std::string table = vantage::test::readFile(dir / "t" / "table1.md");
