@@ -21,10 +21,7 @@ Command addCoverageCommand(CLI::App& root) {
     int threads = 0;
   };
   auto args = std::make_shared<Args>();
-  std::string builtin;
-  for (const auto& n : builtinSceneNames()) builtin += (builtin.empty() ? "" : ", ") + n;
-  app->add_option("--scene", args->scene, "A built-in scene (" + builtin + ") or a scene file (.yaml)")
-      ->required();
+  app->add_option("--scene", args->scene, sceneArgumentHelp())->required();
   app->add_option("--cloud", args->cloud,
                   "The accumulated, processed cloud in the map frame (.ply, .pcd, x y z text)")
       ->required();

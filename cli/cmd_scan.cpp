@@ -63,10 +63,7 @@ Command addScanCommand(CLI::App& root) {
     int threads = 0;
   };
   auto args = std::make_shared<Args>();
-  std::string builtin;
-  for (const auto& n : builtinSceneNames()) builtin += (builtin.empty() ? "" : ", ") + n;
-  app->add_option("--scene", args->scene, "A built-in scene (" + builtin + ") or a scene file (.yaml)")
-      ->required();
+  app->add_option("--scene", args->scene, sceneArgumentHelp())->required();
   app->add_option("--pose", args->pose,
                   "Standing pose x,y,yaw (m, m, radians); the sensor is 0.70 m above the ground")
       ->required();

@@ -17,22 +17,26 @@ nlohmann::json box(const Aabb& b) {
 
 }  // namespace
 
+std::string sceneArgumentHelp() {
+  std::string builtin;
+  for (const auto& n : builtinSceneNames()) builtin += (builtin.empty() ? "" : ", ") + n;
+  return "A built-in scene (" + builtin + ") or a scene file (.yaml)";
+}
+
 Command addSceneCommand(CLI::App& root) {
   auto* app = root.add_subcommand("scene", "Inspect or export simulated worlds (scenes)");
   app->require_subcommand(1);
-  std::string builtin;
-  for (const auto& n : builtinSceneNames()) builtin += (builtin.empty() ? "" : ", ") + n;
+  const std::string help = sceneArgumentHelp();
 
   auto* info =
       app->add_subcommand("info", "Print a scene's name, object box (m), triangle counts and ROI as JSON");
   auto info_scene = std::make_shared<std::string>();
-  info->add_option("scene", *info_scene, "A built-in scene (" + builtin + ") or a scene file (.yaml)")
-      ->required();
+  info->add_option("scene", *info_scene, help)->required();
 
   auto* exp = app->add_subcommand("export", "Write a scene as a scene file plus its meshes (binary PLY)");
   auto exp_scene = std::make_shared<std::string>();
   auto exp_out = std::make_shared<std::string>();
-  exp->add_option("scene", *exp_scene, "A built-in scene (" + builtin + ") or a scene file")->required();
+  exp->add_option("scene", *exp_scene, help)->required();
   exp->add_option("--out", *exp_out, "Scene file to write (.yaml); meshes go beside it")->required();
 
   auto* list = app->add_subcommand("list", "List the built-in scenes");

@@ -88,13 +88,6 @@ MissionResult runOne(const Scene& scene, const MissionConfig& c, const std::stri
   return r;
 }
 
-std::string clock(double seconds) {
-  const long s = std::lround(seconds);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%02ld:%02ld", s / 60, s % 60);
-  return buf;
-}
-
 }  // namespace
 
 Command addSimulateCommand(CLI::App& root) {
@@ -133,9 +126,9 @@ Command addSimulateCommand(CLI::App& root) {
                       << c.mission.planning.candidates << " candidates, output " << out << std::endl;
             const MissionResult r = runOne(scene, c, out, !a->quiet);
             std::cout << "done: coverage " << fmt("%.2f", 100.0 * r.coverage) << " %, " << r.scans.size()
-                      << " scans, " << fmt("%.2f", r.distance_m) << " m walked, t_all " << clock(r.t_all_s)
-                      << ", t_nbv " << fmt("%.3f", r.t_nbv_s) << " s (" << r.rays_per_candidate
-                      << " rays/candidate), ended by " << r.terminated_by
+                      << " scans, " << fmt("%.2f", r.distance_m) << " m walked, t_all "
+                      << formatMinutesSeconds(r.t_all_s) << ", t_nbv " << fmt("%.3f", r.t_nbv_s) << " s ("
+                      << r.rays_per_candidate << " rays/candidate), ended by " << r.terminated_by
                       << "\nreport: " << (fs::path(out) / "report.html").string() << std::endl;
             return 0;
           }};
@@ -190,8 +183,8 @@ Command addExperimentsCommand(CLI::App& root) {
             auto row = [&](const MissionResult& r, const Paper* p) {
               md << "| " << r.scene << " | " << r.planner << " | " << r.gain << " | "
                  << fmt("%.2f", 100 * r.coverage) << " | " << fmt("%.2f", r.distance_m) << " | "
-                 << r.scans.size() << " | " << clock(r.t_all_s) << " | " << fmt("%.2f", r.t_nbv_s) << " | "
-                 << r.rays_per_candidate << " | ";
+                 << r.scans.size() << " | " << formatMinutesSeconds(r.t_all_s) << " | "
+                 << fmt("%.2f", r.t_nbv_s) << " | " << r.rays_per_candidate << " | ";
               if (p)
                 md << fmt("%.2f", p->cp) << " | " << fmt("%.2f", p->dt) << " | " << p->ns << " | " << p->tall
                    << " | " << fmt("%.2f", p->tnbv) << " |\n";

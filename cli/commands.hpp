@@ -32,6 +32,9 @@ Command addExperimentsCommand(CLI::App& root);
 // scoring
 Command addScoreCommand(CLI::App& root);
 
+/// Help text of a scene argument: the built-in scene names, or a scene file.
+[[nodiscard]] std::string sceneArgumentHelp();
+
 /// Exit status for bad usage or bad input (a wrong flag, a missing file, malformed data).
 inline constexpr int kUsageError = 2;
 

@@ -114,7 +114,7 @@ struct Mission::Impl {
 
   MissionStep addScan(const Sweep& sweep, const Pose2& pose);
   PointCloud objectVoxels(double ground_z) const;
-  std::size_t chooseBaseline(const planners::ScanCandidates& c, const Pose2& robot);
+  std::size_t chooseBaseline(const planners::ScanCandidates& c);
 
   MissionOptions options;
   Aabb roi;
@@ -147,7 +147,7 @@ PointCloud Mission::Impl::objectVoxels(double ground_z) const {
   return out;
 }
 
-std::size_t Mission::Impl::chooseBaseline(const planners::ScanCandidates& c, const Pose2& robot) {
+std::size_t Mission::Impl::chooseBaseline(const planners::ScanCandidates& c) {
   if (options.planner == PlannerKind::kRandom) {
     std::mt19937_64 rng(
         planners::deriveSeed(options.seed, static_cast<std::uint64_t>(scans), kStreamRandomPlanner));
@@ -169,7 +169,6 @@ std::size_t Mission::Impl::chooseBaseline(const planners::ScanCandidates& c, con
     const double d = std::hypot(c.poses[k].x - wx, c.poses[k].y - wy);
     if (d < best_d) best_d = d, best = k;  // strict: lower index on ties
   }
-  (void)robot;
   return best;
 }
 
@@ -177,7 +176,6 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw) ||
       !sweep.origin.allFinite())
     throw InputError("scan pose and sweep origin must be finite");
-  const auto t_step = std::chrono::steady_clock::now();
   MissionStep step;
   ScanRecord& rec = step.record;
   rec.index = ++scans;
@@ -247,7 +245,7 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   std::size_t chosen = decision.best.value_or(0);
   bool converged = decision.terminate;
   if (options.planner != PlannerKind::kNbv) {
-    chosen = chooseBaseline(candidates, pose);
+    chosen = chooseBaseline(candidates);
     converged = false;  // baselines run to their scan budget
   }
   rec.t_nbv_s = secondsSince(t_nbv);
@@ -286,7 +284,6 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   step.goal = candidates.poses[chosen];
   step.path = path.states;
   rec.path_length = path.length;
-  (void)t_step;
   return step;
 }
 

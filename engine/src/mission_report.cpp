@@ -31,13 +31,6 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
-std::string clock(double seconds) {
-  const long s = std::lround(seconds);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%02ld:%02ld", s / 60, s % 60);
-  return buf;
-}
-
 std::string scansCsv(const MissionResult& r) {
   std::ostringstream o;
   o << "scan,x,y,yaw,coverage,returns,processed,candidates,u_best,gain,position_cost,traversal_cost,next_x,"
@@ -178,7 +171,7 @@ std::string reportHtml(const MissionResult& r) {
        "<th>t<sub>all</sub></th><th>t<sub>nbv</sub> "
        "s</th><th>rays/candidate</th><th>candidates</th></tr>\n<tr><td>"
     << fixed(100.0 * r.coverage, 2) << "</td><td>" << fixed(r.distance_m, 2) << "</td><td>" << r.scans.size()
-    << "</td><td>" << clock(r.t_all_s) << "</td><td>" << fixed(r.t_nbv_s, 3) << "</td><td>"
+    << "</td><td>" << formatMinutesSeconds(r.t_all_s) << "</td><td>" << fixed(r.t_nbv_s, 3) << "</td><td>"
     << r.rays_per_candidate << "</td><td>" << r.candidates << "</td></tr></table>\n"
     << "<h2>Coverage against scans</h2>\n<img src=\"coverage.svg\" alt=\"coverage against scan number\">\n"
     << "<h2>Top-down view</h2>\n<img src=\"topdown.svg\" alt=\"top-down view\" style=\"max-width:100%\">\n"
@@ -204,6 +197,13 @@ std::string reportHtml(const MissionResult& r) {
 }
 
 }  // namespace
+
+std::string formatMinutesSeconds(double seconds) {
+  const long s = std::lround(seconds);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%02ld:%02ld", s / 60, s % 60);
+  return buf;
+}
 
 std::string missionMetricsJson(const MissionResult& r) {
   nlohmann::ordered_json j;

@@ -353,6 +353,18 @@ TEST_CASE("footprint test by row prefix sums equals the cell-by-cell reference",
   }
 }
 
+namespace {
+// Window cells whose heights differ between two elevation maps (NaN equals NaN).
+int windowDifferences(const ElevationMap& a, const ElevationMap& b) {
+  int differ = 0;
+  for (std::size_t k = 0; k < a.windowHeights().size(); ++k) {
+    const float ha = a.windowHeights()[k], hb = b.windowHeights()[k];
+    differ += (std::isnan(ha) && std::isnan(hb)) || ha == hb ? 0 : 1;
+  }
+  return differ;
+}
+}  // namespace
+
 TEST_CASE("elevation store is identical for 1 and 2 insert threads", "[determinism]") {
   auto cloud =
       sampleTerrain([](double x, double y) { return 0.2 * std::sin(x) + (y > 2.0 ? 0.25 : 0.0); }, 9.0, 2);
@@ -369,11 +381,7 @@ TEST_CASE("elevation store is identical for 1 and 2 insert threads", "[determini
   a.recenter(0.3, 0.2);
   b.recenter(0.3, 0.2);
   CHECK(a.pointCount() == b.pointCount());
-  int differ = 0;
-  for (std::size_t k = 0; k < a.windowHeights().size(); ++k) {
-    const float ha = a.windowHeights()[k], hb = b.windowHeights()[k];
-    differ += (std::isnan(ha) && std::isnan(hb)) || ha == hb ? 0 : 1;
-  }
+  int differ = windowDifferences(a, b);
   for (const auto& p : cloud) {
     const auto ha = a.height(p.x(), p.y()), hb = b.height(p.x(), p.y());
     differ += (ha.has_value() == hb.has_value() && (!ha || *ha == *hb)) ? 0 : 1;
@@ -397,11 +405,7 @@ TEST_CASE("parallel elevation insert starting in tile (-1, -1) equals the serial
   CHECK(a.pointCount() == b.pointCount());
   a.recenter(0.0, 0.0);
   b.recenter(0.0, 0.0);
-  int differ = 0;
-  for (std::size_t k = 0; k < a.windowHeights().size(); ++k) {
-    const float ha = a.windowHeights()[k], hb = b.windowHeights()[k];
-    differ += (std::isnan(ha) && std::isnan(hb)) || ha == hb ? 0 : 1;
-  }
+  int differ = windowDifferences(a, b);
   CHECK(differ == 0);
   CHECK(b.height(-0.12, -0.37).has_value());
 }

@@ -75,6 +75,9 @@ struct MissionResult {
 /// Throws vantage::FileError on failure.
 void writeMissionReport(const MissionResult& result, const std::string& dir);
 
+/// A duration as the paper's Table I writes t_all: "mm:ss" (minutes may exceed 59).
+[[nodiscard]] std::string formatMinutesSeconds(double seconds);
+
 /// The metrics.json document (SPEC §4 metrics and the run's identity).
 [[nodiscard]] std::string missionMetricsJson(const MissionResult& result);
 
