@@ -4,9 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 #include "commands.hpp"
 #include "vantage/io/candidates_csv.hpp"
@@ -64,7 +67,9 @@ Command addScoreCommand(CLI::App& root) {
   auto* app = root.add_subcommand(
       "score", "Information gain (Eqs. 2-7) of scan candidates over an OctoMap file, as CSV");
   struct Args {
-    std::string map, candidates, gain = "oa", roi, out;
+    std::string map, candidates, gain = kernels::gainKindName(ScoreOptions{}.gain), roi, out;
+    std::string model = kernels::gainModelName(ScoreOptions{}.model);
+    std::string band, weight;
     double step = 1.0, max_range = 20.0, min_visibility = 1e-4;
     int threads = 0;
   };
@@ -77,6 +82,22 @@ Command addScoreCommand(CLI::App& root) {
                   "Gain: oa (Occlusion Aware, Eq. 4), rse (Rear Side Entropy, Eq. 7), uv (Unobserved Voxel) "
                   "or rsv (Rear Side Voxel)")
       ->capture_default_str();
+  app->add_option(
+         "--model", args->model,
+         "Gain model (ig.model): paper (SPEC section 2 exactly) or transparent (observed free space is "
+         "transparent)")
+      ->capture_default_str();
+  app->add_option("--unknown-band", args->band,
+                  "Unknown band low,high (ig.unknown_low/high; default " +
+                      io::formatRoundTrip(ScoreOptions{}.unknown_low) + "," +
+                      io::formatRoundTrip(ScoreOptions{}.unknown_high) + ")");
+  app->add_option(
+      "--frontier-weight", args->weight,
+      "Frontier range weight near,far in metres (ig.frontier_weight; default " +
+          (ScoreOptions{}.weight_far > 0.0 ? io::formatRoundTrip(ScoreOptions{}.weight_near) + "," +
+                                                 io::formatRoundTrip(ScoreOptions{}.weight_far)
+                                           : std::string("off")) +
+          "; 0,0 turns it off)");
   app->add_option("--roi", args->roi,
                   "Region of interest x0,y0,z0,x1,y1,z1 (default: the map's bounding box)");
   app->add_option("--step", args->step, "Angular step of the ray pattern in degrees (ig.angular_step_deg)")
@@ -93,6 +114,21 @@ Command addScoreCommand(CLI::App& root) {
       app, [args] {
         ScoreOptions options;
         options.gain = kernels::parseGainKind(args->gain);
+        options.model = kernels::parseGainModel(args->model);
+        auto pair = [](const std::string& text, const char* flag) {
+          const auto comma = text.find(',');
+          char* end = nullptr;
+          const double a = comma == std::string::npos ? NAN : std::strtod(text.c_str(), &end);
+          const bool ok_a = comma != std::string::npos && end == text.c_str() + comma;
+          const double b = ok_a ? std::strtod(text.c_str() + comma + 1, &end) : NAN;
+          if (!ok_a || *end != '\0' || !std::isfinite(a) || !std::isfinite(b))
+            throw InputError(std::string(flag) + " must be two numbers a,b, got '" + text + "'");
+          return std::pair<double, double>(a, b);
+        };
+        if (!args->band.empty())
+          std::tie(options.unknown_low, options.unknown_high) = pair(args->band, "--unknown-band");
+        if (!args->weight.empty())
+          std::tie(options.weight_near, options.weight_far) = pair(args->weight, "--frontier-weight");
         if (!std::isfinite(args->step) || args->step <= 0.0)
           throw InputError("--step must be a positive number of degrees");
         if (!std::isfinite(args->max_range) || args->max_range <= 0.0)

@@ -24,9 +24,17 @@ map:
   max_range: -1  # insertion max range, m; < 0 unlimited (OctoMap default)
   clear_void_rays: false  # clear free space along rays with no return (SPEC §1 step 3)
   void_ray_range: 1e+01  # how far void rays clear, m
+  clear_robot_volume: false  # observe the robot's own volume (footprint cylinder up to the sensor) as free after each scan
+  robot_volume_floor: 0.1  # the robot volume starts this far above its ground, m
 
 ig:
   gain: oa  # information gain: oa (Eq. 4), rse (Eq. 7), uv (Unobserved Voxel) or rsv (Rear Side Voxel)
+  model: paper  # gain model: paper (SPEC §2 exactly) or transparent (observed free space is transparent, SPEC §2b)
+  frontier_weight:
+    near: 0  # frontier weight: ray gain x (clamp(r_f, near, far) / far)^2, m (SPEC §2b)
+    far: 0  # frontier weight's far range, m; <= 0 disables it
+  ground_occludes: false  # candidate rays end below the known terrain (SPEC §2b)
+  ground_margin: 0.1  # how far below the known floor a ray is cut, m
   angular_step_deg: 1  # candidate ray grid step, degrees (SPEC §2: 1.0)
   max_range: 2e+01  # candidate ray length, m (SPEC §2: 20)
   min_visibility: 0.0001  # visibility cutoff (SPEC §2: 1e-4); 0 disables

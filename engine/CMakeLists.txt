@@ -66,6 +66,7 @@ target_link_libraries(vantage_engine PRIVATE nanoflann::nanoflann)
 # --- mission loop ---
 target_sources(vantage_engine PRIVATE
   src/mission.cpp
+  src/terrain_occlusion.cpp
   src/mission_config.cpp
   src/mission_report.cpp
   src/simulation.cpp)

@@ -16,4 +16,5 @@ vantage_add_layer(kernels
 # --- information-gain scoring ---
 target_sources(vantage_kernels PRIVATE
   src/gain.cpp
-  src/reference_walk.cpp)
+  src/reference_walk.cpp
+  src/terrain.cpp)

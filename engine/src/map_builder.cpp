@@ -418,4 +418,27 @@ void insertSweep(OccupancyMap& map, const Sweep& sweep, const InsertOptions& opt
   updater.commitCounts();
 }
 
+void insertFreeCylinder(OccupancyMap& map, double x, double y, double z0, double z1, double radius) {
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z0) || !std::isfinite(z1) ||
+      !std::isfinite(radius))
+    throw InputError("free cylinder: every coordinate must be finite");
+  if (radius < 0.0 || z1 < z0) throw InputError("free cylinder: needs radius >= 0 and z0 <= z1");
+  octomap::OcTree& tree = map.tree();
+  const double res = tree.getResolution();
+  const auto roi = map.roi();
+  const auto lo = [res](double v) { return static_cast<std::int64_t>(std::floor(v / res)); };
+  for (std::int64_t k = lo(z0); k <= lo(z1); ++k)
+    for (std::int64_t j = lo(y - radius); j <= lo(y + radius); ++j)
+      for (std::int64_t i = lo(x - radius); i <= lo(x + radius); ++i) {
+        const Eigen::Vector3d c((static_cast<double>(i) + 0.5) * res, (static_cast<double>(j) + 0.5) * res,
+                                (static_cast<double>(k) + 0.5) * res);
+        if (c.z() < z0 || c.z() > z1) continue;
+        if ((c.x() - x) * (c.x() - x) + (c.y() - y) * (c.y() - y) > radius * radius) continue;
+        if (roi && !roi->contains(c)) continue;
+        octomap::OcTreeKey key;
+        if (!tree.coordToKeyChecked(c.x(), c.y(), c.z(), key)) continue;
+        tree.updateNode(key, false);
+      }
+}
+
 }  // namespace vantage

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "vantage/engine/parallel.hpp"
+#include "vantage/engine/terrain_occlusion.hpp"
 #include "vantage/kernels/error.hpp"
 #include "vantage/planners/nbv_selector.hpp"
 
@@ -94,6 +95,8 @@ struct Mission::Impl {
         selector(o.cost, o.termination) {
     if (!roi.valid()) throw InputError("mission ROI must be a finite box with min <= max");
     if (!(o.stance_radius >= 0.0)) throw InputError("elevation.stance_radius must be >= 0");
+    if (!(o.ground_margin >= 0.0) || !std::isfinite(o.ground_margin))
+      throw InputError("ig.ground_margin must be >= 0");
     if (o.max_scans < 1) throw InputError("mission.max_scans must be at least 1");
     if (!(o.sensor_height > 0.0)) throw InputError("mission.sensor_height must be positive");
     if (o.planner == PlannerKind::kCircle && o.circle_scans < 1)
@@ -191,6 +194,11 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   insert.threads = options.threads;
   Sweep processed{sweep.origin, last, sweep.void_directions};
   insertSweep(map, processed, insert);
+  if (options.clear_robot_volume) {
+    const double ground = sweep.origin.z() - options.sensor_height;
+    insertFreeCylinder(map, sweep.origin.x(), sweep.origin.y(), ground + options.robot_volume_floor,
+                       sweep.origin.z(), options.traversability.footprint_radius);
+  }
   cloud.insert(cloud.end(), last.begin(), last.end());
   rec.processed = last.size();
   visited.push_back(pose);
@@ -231,6 +239,7 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   // Scoring, costs and the decision (steps 7–8): the t_nbv of SPEC §4.
   const auto t_nbv = std::chrono::steady_clock::now();
   scorer.setMap(map);
+  if (options.ground_occludes) scorer.setTerrain(terrainFromElevation(elevation, roi, options.ground_margin));
   std::vector<CandidateView> views;
   views.reserve(candidates.size());
   for (const auto& c : candidates.poses) {

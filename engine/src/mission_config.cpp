@@ -96,11 +96,24 @@ Table makeTable(MissionConfig& c) {
   t.boolean("map.clear_void_rays", m.insert.clear_void_rays,
             "clear free space along rays with no return (SPEC §1 step 3)");
   t.real("map.void_ray_range", m.insert.void_ray_range, "how far void rays clear, m");
+  t.boolean("map.clear_robot_volume", m.clear_robot_volume,
+            "observe the robot's own volume (footprint cylinder up to the sensor) as free after each scan");
+  t.real("map.robot_volume_floor", m.robot_volume_floor,
+         "the robot volume starts this far above its ground, m");
 
   t.choice<kernels::GainKind>(
       "ig.gain", m.ig.gain,
       "information gain: oa (Eq. 4), rse (Eq. 7), uv (Unobserved Voxel) or rsv (Rear Side Voxel)",
       kernels::parseGainKind, [](kernels::GainKind k) { return std::string(kernels::gainKindName(k)); });
+  t.choice<kernels::GainModel>(
+      "ig.model", m.ig.model,
+      "gain model: paper (SPEC §2 exactly) or transparent (observed free space is transparent, SPEC §2b)",
+      kernels::parseGainModel, [](kernels::GainModel k) { return std::string(kernels::gainModelName(k)); });
+  t.real("ig.frontier_weight.near", m.ig.weight_near,
+         "frontier weight: ray gain x (clamp(r_f, near, far) / far)^2, m (SPEC §2b)");
+  t.real("ig.frontier_weight.far", m.ig.weight_far, "frontier weight's far range, m; <= 0 disables it");
+  t.boolean("ig.ground_occludes", m.ground_occludes, "candidate rays end below the known terrain (SPEC §2b)");
+  t.real("ig.ground_margin", m.ground_margin, "how far below the known floor a ray is cut, m");
   t.real("ig.angular_step_deg", m.ig.rays.angular_step_deg,
          "candidate ray grid step, degrees (SPEC §2: 1.0)");
   t.real("ig.max_range", m.ig.rays.max_range, "candidate ray length, m (SPEC §2: 20)");

@@ -279,11 +279,17 @@ struct Scorer::Impl {
   kernels::GainParams params;
   kernels::RayPattern pattern;
   std::optional<Aabb> roi;
+  kernels::TerrainHeightfield terrain;
   double res = 0.0;
   std::vector<Box> boxes;
   std::vector<double> prob, ent, log_q;  // per box: P_o, H(P_o), ln(1 − P_o)
   GeometryData geometry_data, solid_data;
   std::vector<unsigned> solid_ids;  // boxes outside the unknown band or occupied: what ends an unknown run
+  // Transparent model: the main scene holds only the boxes that are not observed free space, and a ray
+  // jumps over free space with one closest-box query (see rayBlock()).
+  bool sparse = false;
+  std::vector<unsigned> scene_ids;  // sparse: primitive -> box of the main scene
+  const unsigned* main_ids = nullptr;
   RTCDevice device = nullptr;
   RTCScene scene = nullptr, solid_scene = nullptr;
   bool has_map = false;
@@ -302,6 +308,9 @@ struct Scorer::Impl {
     p.min_visibility = o.min_visibility;
     p.unknown_low = o.unknown_low;
     p.unknown_high = o.unknown_high;
+    p.model = o.model;
+    p.weight_near = o.weight_near;
+    p.weight_far = o.weight_far;
     kernels::validate(p);
     if (o.roi && !o.roi->valid())
       throw InputError("region of interest must be a finite box with min <= max on every axis");
@@ -401,7 +410,13 @@ void Scorer::Impl::build(const OccupancyMap& map) {
   for (unsigned i = 0; i < boxes.size(); ++i)
     if (prob[i] > params.occupied_threshold || prob[i] < params.unknown_low || prob[i] > params.unknown_high)
       solid_ids.push_back(i);
-  geometry_data = {boxes.data(), res, nullptr};
+  sparse = params.model == kernels::GainModel::Transparent;
+  scene_ids.clear();
+  if (sparse)
+    for (unsigned i = 0; i < boxes.size(); ++i)
+      if (!(prob[i] < params.unknown_low)) scene_ids.push_back(i);
+  main_ids = sparse ? scene_ids.data() : nullptr;
+  geometry_data = {boxes.data(), res, main_ids};
   solid_data = {boxes.data(), res, solid_ids.data()};
   auto makeScene = [&](GeometryData* data, std::size_t count) {
     RTCScene sc = rtcNewScene(device);
@@ -419,7 +434,7 @@ void Scorer::Impl::build(const OccupancyMap& map) {
     }
     return sc;
   };
-  scene = makeScene(&geometry_data, boxes.size());
+  scene = makeScene(&geometry_data, sparse ? scene_ids.size() : boxes.size());
   solid_scene = makeScene(&solid_data, solid_ids.size());
   ThreadArena arena(options.threads);
   arena.execute([&] {  // Embree's parallel build runs in our arena
@@ -441,6 +456,10 @@ void Scorer::Impl::query(QueryContext& ctx) const {
   QueryLane& lane = ctx.lanes[0];
   lane.reset();
   if (boxes.empty()) return;
+  if (sparse) {  // free space between boxes: the closest box ahead, over the full range
+    runQuery1(ctx, false, scene);
+    return;
+  }
   for (const bool limited : {true, false}) {
     runQuery1(ctx, limited, scene);
     if (lane.best != kNoBox) return;
@@ -453,7 +472,7 @@ void Scorer::Impl::querySolid(QueryContext& ctx) const {
   if (solid_ids.empty()) return;
   ctx.ids = solid_ids.data();
   runQuery1(ctx, false, solid_scene);
-  ctx.ids = nullptr;
+  ctx.ids = main_ids;
 }
 
 void Scorer::Impl::runQuery1(QueryContext& ctx, bool limited, RTCScene sc) const {
@@ -491,7 +510,8 @@ void Scorer::Impl::query8(QueryContext& ctx, const int* valid) const {
     rh.ray.dir_y[i] = static_cast<float>(lane.ray.d[1]);
     rh.ray.dir_z[i] = static_cast<float>(lane.ray.d[2]);
     rh.ray.tnear[i] = static_cast<float>(std::max(0.0, lane.t_cur - 1e-4 - 1e-6 * std::abs(lane.t_cur)));
-    const double t_far = std::min(lane.t_end, lane.t_cur);  // limited range, as in query()
+    // Limited range, as in query(); the sparse scene has gaps, so there the full range.
+    const double t_far = sparse ? lane.t_end : std::min(lane.t_end, lane.t_cur);
     rh.ray.tfar[i] = valid[i] ? static_cast<float>(t_far + 1e-4 + 1e-6 * std::abs(t_far)) : -1.0f;
     rh.ray.time[i] = 0.0f;
     rh.ray.mask[i] = 0xFFFFFFFFu;
@@ -515,7 +535,12 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
   rtcInitIntersectContext(&ctx.base);
   ctx.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // neighbouring rays of one candidate
   ctx.boxes = boxes.data();
+  ctx.ids = main_ids;
   ctx.res = res;
+  // Sparse scene: what lies between two boxes (or before the first) is observed free space.
+  const double p_gap = sparse ? 0.0 : 0.5;
+  const double h_gap = sparse ? 0.0 : h_unknown;
+  const double log_q_gap = sparse ? 0.0 : std::log1p(-0.5);
 
   // Per group of kPacket rays: segment set-up, then the first box of every ray (one packet query
   // for the rays the previous ray's first box does not serve), then each ray walked on.
@@ -523,6 +548,7 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
     bool live = false;
     VoxelIndex first{}, last{};
     RayD ray{};
+    double t_start = 0.0;  // the clipped segment's start (the first voxel's entry)
     double t_cur = 0.0, t_end = 0.0;
     unsigned id = kNoBox;
     double te = 0.0, tx = 0.0;
@@ -544,7 +570,10 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
       const Eigen::Vector3d d = kernels::worldDirection(pattern, g0 + i, cy, sy);
       double t0, t1;
       if (!kernels::clipSegment(c.origin, d, range, *roi, t0, t1)) continue;
+      t1 = terrain.clip(c.origin, d, t0, t1);  // SPEC §2b: the ground occludes (no-op without terrain)
+      if (!(t0 < t1)) continue;
       L.live = true;
+      L.t_start = t0;
       for (int a = 0; a < 3; ++a) {
         L.ray.o[a] = c.origin[a];
         L.ray.d[a] = d[a];
@@ -660,16 +689,19 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
         const VoxelIndex bl = clampToBox(voxelAt(ray, std::min(tx, t_end + delta) - delta, inv_res), box);
         const std::int64_t gap =
             have_prev ? kernels::voxelsBetween(prev, bf) - 2 : kernels::voxelsBetween(L.first, bf) - 1;
-        if (gap > 0) {  // only where the boxes do not partition space (numerical corner cases)
+        if (gap > 0) {  // sparse: free space; else only where the boxes do not partition space (numerics)
           ray_voxels += gap;
-          if (!acc.add(0.5, h_unknown, gap)) {
+          if (!acc.add(p_gap, h_gap, gap, log_q_gap, have_prev ? t_cur : L.t_start)) {
             reached_end = true;
             break;
           }
         }
         const std::int64_t k = kernels::voxelsBetween(bf, bl);
         ray_voxels += k;
-        if (!acc.add(prob[id], ent[id], k, log_q[id]) || tx >= t_end) {
+        // Entry of the run's first voxel, for the frontier weight: the segment's start for the ray's
+        // first box (its start voxel is entered at t0), else the box's entry face.
+        const double t_entry = have_prev || gap > 0 ? t_in : L.t_start;
+        if (!acc.add(prob[id], ent[id], k, log_q[id], t_entry) || tx >= t_end) {
           reached_end = true;
           break;
         }
@@ -682,7 +714,7 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
             have_prev ? kernels::voxelsBetween(prev, L.last) - 1 : kernels::voxelsBetween(L.first, L.last);
         if (k > 0) {
           ray_voxels += k;
-          acc.add(0.5, h_unknown, k);
+          acc.add(p_gap, h_gap, k, log_q_gap, have_prev ? t_cur : L.t_start);
         }
       }
       total += acc.gain();
@@ -738,6 +770,10 @@ void Scorer::setMap(const OccupancyMap& map) {
   impl_->build(map);
 }
 
+void Scorer::setTerrain(kernels::TerrainHeightfield terrain) {
+  impl_->terrain = std::move(terrain);
+}
+
 void Scorer::setOptions(const ScoreOptions& options) {
   impl_->configure(options);
   const bool same_pattern = options.rays.angular_step_deg == impl_->options.rays.angular_step_deg &&
@@ -748,11 +784,19 @@ void Scorer::setOptions(const ScoreOptions& options) {
   const bool same_roi = options.roi.has_value() == impl_->options.roi.has_value() &&
                         (!options.roi || (options.roi->min == impl_->options.roi->min &&
                                           options.roi->max == impl_->options.roi->max));
-  impl_->options = options;
   const bool same_band = options.unknown_low == impl_->options.unknown_low &&
-                         options.unknown_high == impl_->options.unknown_high;
-  // The scene was clipped to the old ROI and its solid subset chosen with the old band.
-  if (!same_roi || !same_band) impl_->has_map = false;
+                         options.unknown_high == impl_->options.unknown_high &&
+                         options.model == impl_->options.model;
+  impl_->options = options;
+  // The scene was clipped to the old ROI and its solid subset (and, for the transparent model, its
+  // main scene) chosen with the old band and model.
+  if (!same_roi || !same_band) {
+    impl_->has_map = false;
+    return;
+  }
+  // The per-box information depends on the gain kind (entropy or unknown indicator).
+  for (std::size_t i = 0; i < impl_->prob.size(); ++i)
+    impl_->ent[i] = kernels::voxelInformation(impl_->params, impl_->prob[i]);
 }
 
 const ScoreOptions& Scorer::options() const noexcept {

@@ -29,6 +29,22 @@ const char* gainKindName(GainKind kind) noexcept {
   return "?";
 }
 
+GainModel parseGainModel(const std::string& name) {
+  if (name == "paper") return GainModel::Paper;
+  if (name == "transparent") return GainModel::Transparent;
+  throw InputError("unknown gain model '" + name + "' (expected paper or transparent)");
+}
+
+const char* gainModelName(GainModel model) noexcept {
+  switch (model) {
+    case GainModel::Paper:
+      return "paper";
+    case GainModel::Transparent:
+      return "transparent";
+  }
+  return "?";
+}
+
 void validate(const GainParams& params) {
   if (!std::isfinite(params.min_visibility) || params.min_visibility < 0.0 || params.min_visibility > 1.0)
     throw InputError("minimum visibility must be a number in [0, 1], got " +
@@ -39,6 +55,13 @@ void validate(const GainParams& params) {
   if (!std::isfinite(params.occupied_threshold) || params.occupied_threshold <= 0.0 ||
       params.occupied_threshold >= 1.0)
     throw InputError("occupancy threshold must lie in (0, 1)");
+  if (params.model == GainModel::Transparent && params.unknown_low > params.occupied_threshold)
+    throw InputError(
+        "the transparent model needs the unknown band's lower end at or below the occupancy "
+        "threshold");
+  if (!std::isfinite(params.weight_near) || !std::isfinite(params.weight_far) || params.weight_near < 0.0 ||
+      (params.weight_far > 0.0 && params.weight_near > params.weight_far))
+    throw InputError("frontier weight ranges must satisfy 0 <= near <= far (far <= 0 disables the weight)");
 }
 
 }  // namespace vantage::kernels

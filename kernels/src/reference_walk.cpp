@@ -25,20 +25,25 @@ bool toKey(const VoxelIndex& c, octomap::OcTreeKey& key) {
 
 WalkResult referenceRayGain(const octomap::OcTree& tree, const Eigen::Vector3d& origin,
                             const Eigen::Vector3d& direction, double max_range, const Aabb& roi,
-                            const GainParams& params) {
+                            const GainParams& params, const TerrainHeightfield* terrain) {
   WalkResult out;
   double t0 = 0.0, t1 = 0.0;
   if (!clipSegment(origin, direction, max_range, roi, t0, t1)) return out;
+  if (terrain) {
+    t1 = terrain->clip(origin, direction, t0, t1);
+    if (!(t0 < t1)) return out;
+  }
   const double res = tree.getResolution();
   VoxelIndex first, last;
   segmentEndVoxels(origin, direction, t0, t1, res, first, last);
   RayGainAccumulator acc(params);
-  const auto visited = walkVoxels(origin, direction, res, first, last, [&](const VoxelIndex& c) {
-    octomap::OcTreeKey key;
-    const octomap::OcTreeNode* node = toKey(c, key) ? tree.search(key) : nullptr;
-    const double p = node ? node->getOccupancy() : 0.5;  // no node: never observed, P_o = 0.5
-    return acc.add(p, voxelInformation(params, p), 1);
-  });
+  const auto visited =
+      walkVoxelsFrom(origin, direction, res, t0, first, last, [&](const VoxelIndex& c, double t_entry) {
+        octomap::OcTreeKey key;
+        const octomap::OcTreeNode* node = toKey(c, key) ? tree.search(key) : nullptr;
+        const double p = node ? node->getOccupancy() : 0.5;  // no node: never observed, P_o = 0.5
+        return acc.add(p, voxelInformation(params, p), 1, 0.0, t_entry);
+      });
   out.gain = acc.gain();
   out.voxels = static_cast<std::size_t>(visited);
   return out;
@@ -46,12 +51,13 @@ WalkResult referenceRayGain(const octomap::OcTree& tree, const Eigen::Vector3d& 
 
 WalkResult referenceCandidateGain(const octomap::OcTree& tree, const RayPattern& pattern,
                                   const Eigen::Vector3d& origin, double yaw, const Aabb& roi,
-                                  const GainParams& params) {
+                                  const GainParams& params, const TerrainHeightfield* terrain) {
   WalkResult out;
   const double c = std::cos(yaw), s = std::sin(yaw);
   const double range = pattern.options().max_range;
   for (std::size_t r = 0; r < pattern.size(); ++r) {
-    const WalkResult w = referenceRayGain(tree, origin, worldDirection(pattern, r, c, s), range, roi, params);
+    const WalkResult w =
+        referenceRayGain(tree, origin, worldDirection(pattern, r, c, s), range, roi, params, terrain);
     out.gain += w.gain;
     out.voxels += w.voxels;
   }

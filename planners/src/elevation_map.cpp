@@ -124,6 +124,19 @@ float columnHeight(const Tile& tile, std::size_t column, const ElevationMapOptio
   return h;
 }
 
+/// The floor rule (see ElevationMap::floorHeight()).
+float columnFloor(const Tile& tile, std::size_t column, const ElevationMapOptions& o) noexcept {
+  const std::uint32_t need = static_cast<std::uint32_t>(std::max(1, o.min_floor_points));
+  const Bin* lowest = nullptr;
+  const Bin* floor = nullptr;
+  forEachBin(tile, column, [&](const Bin& bin) {
+    if (!lowest || bin.iz < lowest->iz) lowest = &bin;
+    if (bin.count >= need && (!floor || bin.iz < floor->iz)) floor = &bin;
+  });
+  if (!lowest) return std::numeric_limits<float>::quiet_NaN();
+  return (floor ? floor : lowest)->zmax;
+}
+
 struct StoreImpl {
   std::unordered_map<std::uint64_t, std::unique_ptr<Tile>> tiles;
   // Cache of the last tile touched: consecutive returns of a sweep mostly fall in the same tile.
@@ -377,6 +390,16 @@ std::optional<double> ElevationMap::height(double x, double y) const {
   const Tile* tile = store_->find(latticeIndex(x), latticeIndex(y), column);
   if (!tile) return std::nullopt;
   const float h = columnHeight(*tile, column, options_);
+  if (std::isnan(h)) return std::nullopt;
+  return static_cast<double>(h);
+}
+
+std::optional<double> ElevationMap::floorHeight(double x, double y) const {
+  if (!std::isfinite(x) || !std::isfinite(y)) return std::nullopt;
+  std::size_t column = 0;
+  const Tile* tile = store_->find(latticeIndex(x), latticeIndex(y), column);
+  if (!tile) return std::nullopt;
+  const float h = columnFloor(*tile, column, options_);
   if (std::isnan(h)) return std::nullopt;
   return static_cast<double>(h);
 }

@@ -276,3 +276,32 @@ TEST_CASE("fast insertion equals OctoMap's on simulated, processed sweeps of the
   CHECK(leafCounts(fast).occupied > 5000);
   requireSameTree(fast, ref);
 }
+
+TEST_CASE("the robot's own volume is observed free: a cylinder of misses inside the ROI", "[unit]") {
+  OccupancyMap map(0.05);
+  map.setRoi({{-1.0, -1.0, -0.5}, {0.2, 1.0, 1.0}});  // cuts the cylinder at x = 0.2
+  const double res = 0.05, miss = std::log(0.4 / 0.6);
+  map.tree().updateNode(octomap::point3d(0.025f, 0.025f, 0.325f), true);  // a voxel hit once before
+  vantage::insertFreeCylinder(map, 0.0, 0.0, 0.1, 0.7, 0.45);
+  std::size_t inside = 0;
+  for (double z = -0.2 + res / 2; z < 1.0; z += res)
+    for (double y = -0.6 + res / 2; y < 0.6; y += res)
+      for (double x = -0.6 + res / 2; x < 0.6; x += res) {
+        const bool in_cylinder = x * x + y * y <= 0.45 * 0.45 && z >= 0.1 && z <= 0.7 && x <= 0.2;
+        const auto* node = map.tree().search(x, y, z);
+        if (!in_cylinder) {
+          CHECK(node == nullptr);
+          continue;
+        }
+        ++inside;
+        REQUIRE(node != nullptr);
+        if (std::abs(x - 0.025) < 1e-9 && std::abs(y - 0.025) < 1e-9 && std::abs(z - 0.325) < 1e-9)
+          CHECK(node->getLogOdds() == Approx(std::log(0.7 / 0.3) + miss).epsilon(1e-6));  // one hit, one miss
+        else
+          CHECK(node->getLogOdds() == Approx(miss).epsilon(1e-6));
+      }
+  CHECK(inside > 1000);
+  CHECK_THROWS_AS(vantage::insertFreeCylinder(map, 0, 0, 1.0, 0.5, 0.4), vantage::InputError);
+  CHECK_THROWS_AS(vantage::insertFreeCylinder(map, 0, std::nan(""), 0, 1, 0.4), vantage::InputError);
+  CHECK_THROWS_AS(vantage::insertFreeCylinder(map, 0, 0, 0, 1, -0.4), vantage::InputError);
+}

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "test_util.hpp"
+#include "vantage/engine/terrain_occlusion.hpp"
 #include "vantage/kernels/reference_walk.hpp"
 #include "vantage/kernels/voxel_walk.hpp"
 #include "vantage/vantage.hpp"
@@ -17,6 +18,11 @@ using kernels::GainKind;
 namespace {
 
 constexpr double kLn2 = 0.69314718055994530942;
+
+// See "paper model scores are pinned": OA then RSE, three candidates each, in round-trip precision
+// (`vantage score --step 3 --max-range 20` on geb079.bt before the transparent model was added).
+constexpr double kPinnedPaperScores[2][3] = {{8037.270664038122, 5988.0854957503852, 6771.283961586696},
+                                             {0.0085032275408111271, 2956.4087016117492, 190.77388507853573}};
 
 double relDiff(double a, double b) {
   const double scale = std::max({std::abs(a), std::abs(b), 1e-300});
@@ -30,37 +36,92 @@ kernels::GainParams paramsOf(GainKind kind, double cutoff) {
   return p;
 }
 
+kernels::GainParams paramsOf(const ScoreOptions& o) {
+  kernels::GainParams p = paramsOf(o.gain, o.min_visibility);
+  p.unknown_low = o.unknown_low;
+  p.unknown_high = o.unknown_high;
+  p.model = o.model;
+  p.weight_near = o.weight_near;
+  p.weight_far = o.weight_far;
+  return p;
+}
+
 // Reference G_c for every candidate, with the same ROI rule as the Scorer.
 std::vector<double> referenceScores(const OccupancyMap& map, const ScoreOptions& o, const Aabb& roi,
-                                    const std::vector<CandidateView>& cands) {
+                                    const std::vector<CandidateView>& cands,
+                                    const kernels::TerrainHeightfield* terrain = nullptr) {
   const kernels::RayPattern pattern(o.rays);
-  kernels::GainParams p = paramsOf(o.gain, o.min_visibility);
+  const kernels::GainParams p = paramsOf(o);
   std::vector<double> out;
   for (const auto& c : cands)
-    out.push_back(kernels::referenceCandidateGain(map.tree(), pattern, c.origin, c.yaw, roi, p).gain);
+    out.push_back(
+        kernels::referenceCandidateGain(map.tree(), pattern, c.origin, c.yaw, roi, p, terrain).gain);
   return out;
 }
 
-// Compares the Scorer with the reference walk for every gain and both cutoffs (SPEC §2 tolerances).
+// A rough terrain under the ROI: 0.07 m cells (not aligned to the voxels), heights in the lower third
+// of the box in random plateaus, so rays end on it at every angle.
+kernels::TerrainHeightfield roughTerrain(const Aabb& roi, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double cell = 0.07;
+  const int nx = static_cast<int>(std::ceil((roi.max.x() - roi.min.x()) / cell)) + 2;
+  const int ny = static_cast<int>(std::ceil((roi.max.y() - roi.min.y()) / cell)) + 2;
+  std::vector<float> h(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
+  const double z0 = roi.min.z(), dz = roi.max.z() - roi.min.z();
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int bi = i / 3, bj = j / 3;  // plateaus of 3 × 3 cells
+      std::mt19937 cell_rng(seed * 7919u + static_cast<std::uint32_t>(bi * 131 + bj));
+      h[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i)] =
+          static_cast<float>(z0 +
+                             dz * (0.05 + 0.3 * std::uniform_real_distribution<double>(0.0, 1.0)(cell_rng)));
+    }
+  (void)u;
+  return kernels::TerrainHeightfield(roi.min.x() - cell, roi.min.y() - cell, cell, nx, ny, std::move(h));
+}
+
+// One model configuration of the comparison battery.
+struct ModelCase {
+  const char* name;
+  GainModel model;
+  bool weight, terrain;
+};
+
+// Compares the Scorer with the reference walk for every gain, both cutoffs and every model
+// configuration (SPEC §2 tolerances; SPEC §2b: each model has its reference walk).
 void compareWithReference(const OccupancyMap& map, const std::vector<CandidateView>& cands, ScoreOptions o,
                           const Aabb& roi, const std::string& what) {
-  for (GainKind kind : {GainKind::OcclusionAware, GainKind::RearSideEntropy, GainKind::UnobservedVoxel,
-                        GainKind::RearSideVoxel}) {
-    for (double cutoff : {0.0, 1e-4}) {
-      o.gain = kind;
-      o.min_visibility = cutoff;
-      o.roi = roi;
-      Scorer scorer(o);
-      scorer.setMap(map);
-      const auto fast = scorer.score(cands);
-      const auto ref = referenceScores(map, o, roi, cands);
-      const double tol = cutoff == 0.0 ? 1e-9 : 1e-5;
-      for (std::size_t i = 0; i < cands.size(); ++i) {
-        INFO(what << " gain=" << kernels::gainKindName(kind) << " cutoff=" << cutoff << " candidate " << i
-                  << " at " << cands[i].origin.transpose() << " yaw " << cands[i].yaw << ": fast "
-                  << fast[i].gain << " ref " << ref[i]);
-        CHECK(relDiff(fast[i].gain, ref[i]) <= tol);
-        CHECK(fast[i].rays == kernels::RayPattern(o.rays).size());
+  const ModelCase cases[] = {{"paper", GainModel::Paper, false, false},
+                             {"transparent", GainModel::Transparent, false, false},
+                             {"transparent+weight+terrain", GainModel::Transparent, true, true},
+                             {"paper+weight+terrain", GainModel::Paper, true, true}};
+  const kernels::TerrainHeightfield terrain = roughTerrain(roi, 17);
+  for (const ModelCase& mc : cases) {
+    for (GainKind kind : {GainKind::OcclusionAware, GainKind::RearSideEntropy, GainKind::UnobservedVoxel,
+                          GainKind::RearSideVoxel}) {
+      for (double cutoff : {0.0, 1e-4}) {
+        o.gain = kind;
+        o.min_visibility = cutoff;
+        o.roi = roi;
+        o.model = mc.model;
+        o.unknown_low = mc.model == GainModel::Transparent ? 0.45 : 0.2;  // the narrow band SPEC §2b invites
+        o.unknown_high = mc.model == GainModel::Transparent ? 0.55 : 0.8;
+        o.weight_near = mc.weight ? 0.2 : 0.0;
+        o.weight_far = mc.weight ? 0.9 : 0.0;
+        Scorer scorer(o);
+        scorer.setMap(map);
+        if (mc.terrain) scorer.setTerrain(terrain);
+        const auto fast = scorer.score(cands);
+        const auto ref = referenceScores(map, o, roi, cands, mc.terrain ? &terrain : nullptr);
+        const double tol = cutoff == 0.0 ? 1e-9 : 1e-5;
+        for (std::size_t i = 0; i < cands.size(); ++i) {
+          INFO(what << " model=" << mc.name << " gain=" << kernels::gainKindName(kind) << " cutoff=" << cutoff
+                    << " candidate " << i << " at " << cands[i].origin.transpose() << " yaw " << cands[i].yaw
+                    << ": fast " << fast[i].gain << " ref " << ref[i]);
+          CHECK(relDiff(fast[i].gain, ref[i]) <= tol);
+          CHECK(fast[i].rays == kernels::RayPattern(o.rays).size());
+        }
       }
     }
   }
@@ -400,6 +461,36 @@ TEST_CASE("scores do not depend on the thread count or the progress callback", "
     }
 }
 
+TEST_CASE("setOptions keeps the scene only when it can: gain kind changes rescore, model changes need setMap",
+          "[unit]") {
+  const OccupancyMap map = randomMap(11, 32, 0.05);
+  const Aabb roi{{0.0, 0.0, 0.0}, {1.6, 1.6, 1.6}};
+  ScoreOptions o = coarseOptions(6.0, 3.0);
+  o.roi = roi;
+  const std::vector<CandidateView> cands = {{{0.8, 0.8, 0.8}, 0.0}, {{0.3, 1.2, 0.5}, 2.0}};
+  Scorer s(o);
+  s.setMap(map);
+  (void)s.score(cands);
+  for (GainKind kind : {GainKind::UnobservedVoxel, GainKind::RearSideEntropy, GainKind::RearSideVoxel}) {
+    o.gain = kind;
+    s.setOptions(o);  // same ROI, band and model: the scene is kept, its per-box information is not
+    Scorer fresh(o);
+    fresh.setMap(map);
+    const auto a = s.score(cands), b = fresh.score(cands);
+    for (std::size_t i = 0; i < cands.size(); ++i) CHECK(a[i].gain == b[i].gain);
+  }
+  o.model = GainModel::Transparent;
+  s.setOptions(o);
+  CHECK_THROWS_AS(s.score(cands), std::logic_error);  // the sparse scene must be built
+  s.setMap(map);
+  Scorer fresh(o);
+  fresh.setMap(map);
+  CHECK(s.score(cands)[0].gain == fresh.score(cands)[0].gain);
+  o.unknown_low = 0.3;
+  s.setOptions(o);
+  CHECK_THROWS_AS(s.score(cands), std::logic_error);
+}
+
 TEST_CASE("scorer API errors", "[unit]") {
   ScoreOptions bad;
   bad.rays.angular_step_deg = 0.0;
@@ -418,4 +509,199 @@ TEST_CASE("scorer API errors", "[unit]") {
   const auto r = s.score({{{0, 0, 0}, 0.0}});
   CHECK(r[0].gain == 0.0);
   CHECK(r[0].rays == 39600u);
+}
+
+TEST_CASE("gain models parse and print", "[unit]") {
+  CHECK(kernels::parseGainModel("paper") == GainModel::Paper);
+  CHECK(kernels::parseGainModel("transparent") == GainModel::Transparent);
+  for (GainModel m : {GainModel::Paper, GainModel::Transparent})
+    CHECK(kernels::parseGainModel(kernels::gainModelName(m)) == m);
+  CHECK_THROWS_AS(kernels::parseGainModel("Paper"), InputError);
+  kernels::GainParams p;
+  p.model = GainModel::Transparent;
+  p.unknown_low = 0.6;  // above the occupancy threshold: nothing could be unknown and free
+  CHECK_THROWS_AS(kernels::validate(p), InputError);
+  p = {};
+  p.weight_near = 5.0;
+  p.weight_far = 2.0;
+  CHECK_THROWS_AS(kernels::validate(p), InputError);
+}
+
+TEST_CASE("transparent model: observed free space passes visibility and adds nothing", "[unit]") {
+  kernels::GainParams oa = paramsOf(GainKind::OcclusionAware, 0.0);
+  oa.model = GainModel::Transparent;
+  const double h5 = kernels::entropy(0.5), h97 = kernels::entropy(0.97), h4 = kernels::entropy(0.4);
+  {
+    kernels::RayGainAccumulator a(oa);  // free ×30, unknown ×2, occupied
+    CHECK(a.add(0.12, 30));
+    CHECK(a.visibility() == 1.0);
+    CHECK(a.gain() == 0.0);
+    a.add(0.5, 2);
+    CHECK_FALSE(a.add(0.97, 1));
+    CHECK(a.gain() == Approx(h5 + 0.5 * h5 + 0.25 * h97).epsilon(1e-14));
+  }
+  {
+    kernels::RayGainAccumulator a(oa);  // band voxel (P_o 0.4 in 0.2–0.8) attenuates like unknown
+    a.add(0.4, 1);
+    a.add(0.12, 5);
+    a.add(0.5, 1);
+    CHECK(a.gain() == Approx(h4 + 0.6 * h5).epsilon(1e-14));
+  }
+  {
+    kernels::GainParams rse = oa;
+    rse.kind = GainKind::RearSideEntropy;
+    kernels::RayGainAccumulator a(rse);  // unknown, free (breaks the run), unknown, occupied
+    a.add(0.5, 1);
+    a.add(0.12, 1);
+    a.add(0.5, 1);
+    a.add(0.97, 1);
+    CHECK(a.gain() == Approx(0.5 * h5).epsilon(1e-14));  // the free voxel did not attenuate
+  }
+  {
+    // The paper model on the same ray: free space attenuates and pays.
+    kernels::RayGainAccumulator a(paramsOf(GainKind::OcclusionAware, 0.0));
+    a.add(0.12, 1);
+    a.add(0.5, 1);
+    CHECK(a.gain() == Approx(kernels::entropy(0.12) + 0.88 * h5).epsilon(1e-14));
+  }
+}
+
+TEST_CASE("frontier weight scales a ray by its clamped frontier distance squared", "[unit]") {
+  kernels::GainParams p = paramsOf(GainKind::OcclusionAware, 0.0);
+  p.model = GainModel::Transparent;
+  p.weight_near = 1.0;
+  p.weight_far = 10.0;
+  const double h5 = kernels::entropy(0.5);
+  for (double r : {0.4, 1.0, 3.7, 10.0, 14.0}) {
+    kernels::RayGainAccumulator a(p);
+    CHECK(a.needsFrontier());
+    a.add(0.12, kernels::entropy(0.12), 1, std::log1p(-0.12), 0.0);  // free: not the frontier
+    CHECK(a.needsFrontier());
+    a.add(0.5, h5, 1, std::log1p(-0.5), r);
+    CHECK_FALSE(a.needsFrontier());
+    a.add(0.5, h5, 1, std::log1p(-0.5), r + 0.05);  // later runs do not move it
+    CHECK(a.frontier() == r);
+    const double w = std::pow(std::clamp(r, 1.0, 10.0) / 10.0, 2.0);
+    CHECK(a.gain() == Approx(w * 1.5 * h5).epsilon(1e-14));
+  }
+}
+
+TEST_CASE("terrain clip ends a ray where it first passes below the height field", "[unit]") {
+  // Flat terrain at 0.2 with a 1 m high block over x in [2, 3).
+  const double cell = 0.1;
+  const int nx = 60, ny = 60;
+  std::vector<float> h(static_cast<std::size_t>(nx * ny), 0.2f);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 20; i < 30; ++i) h[static_cast<std::size_t>(j * nx + i)] = 1.0f;
+  const kernels::TerrainHeightfield t(0.0, -1.0, cell, nx, ny, h);
+  const Eigen::Vector3d o(0.05, 0.03, 0.9);
+  {
+    const Eigen::Vector3d d = Eigen::Vector3d(1.0, 0.0, -0.2).normalized();  // reaches z = 0.2 at x = 3.55
+    const double t_flat = (0.2 - 0.9) / d.z();
+    // The block comes first: at x = 2 the ray is at z = 0.9 - 0.2·1.95 = 0.51 < 1.
+    const double t_block = (2.0 - o.x()) / d.x();
+    CHECK(t.clip(o, d, 0.0, 20.0) == Approx(t_block).epsilon(1e-12));
+    CHECK(t.clip(o, d, 0.0, 1.0) == 1.0);  // not reached yet
+    CHECK(t_flat > t_block);
+  }
+  {
+    const Eigen::Vector3d d = Eigen::Vector3d(0.0, 1.0, -0.2).normalized();  // along y over the flat part
+    CHECK(t.clip(o, d, 0.0, 20.0) == Approx((static_cast<double>(0.2f) - 0.9) / d.z()).epsilon(1e-12));
+  }
+  {
+    const Eigen::Vector3d up = Eigen::Vector3d(1.0, 0.2, 0.3).normalized();
+    CHECK(t.clip(o, up, 0.0, 20.0) == 20.0);  // climbs over everything
+  }
+  {
+    const Eigen::Vector3d d(1.0, 0.0, 0.0);
+    const Eigen::Vector3d low(0.05, 0.03, 0.1);  // starts below the surface
+    CHECK(t.clip(low, d, 0.5, 3.0) == 0.5);
+    CHECK(t.clip(Eigen::Vector3d(-3.0, 0.0, 0.1), d, 0.0, 2.0) == 2.0);  // outside the field: no terrain
+  }
+  CHECK(kernels::TerrainHeightfield().clip(o, Eigen::Vector3d(0, 0, -1), 0.0, 5.0) == 5.0);
+  CHECK_THROWS_AS(kernels::TerrainHeightfield(0, 0, 0.1, 2, 2, {0.f, 0.f, 0.f}), InputError);
+  CHECK_THROWS_AS(kernels::TerrainHeightfield(0, 0, 0.1, 1, 1, {std::nanf("")}), InputError);
+}
+
+TEST_CASE("terrain clip equals a dense march on random height fields", "[property]") {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int nx = 5 + static_cast<int>(u(rng) * 40), ny = 5 + static_cast<int>(u(rng) * 40);
+    const double cell = 0.05 + 0.2 * u(rng);
+    std::vector<float> h(static_cast<std::size_t>(nx * ny));
+    for (auto& v : h) v = static_cast<float>(u(rng) * 1.5);
+    const kernels::TerrainHeightfield t(-1.0, -2.0, cell, nx, ny, h);
+    const Eigen::Vector3d o(-1.5 + u(rng) * (nx * cell + 1.0), -2.5 + u(rng) * (ny * cell + 1.0),
+                            1.6 + u(rng));
+    const Eigen::Vector3d d = Eigen::Vector3d(u(rng) - 0.5, u(rng) - 0.5, -0.6 * u(rng) + 0.1).normalized();
+    const double t1 = 15.0;
+    const double got = t.clip(o, d, 0.0, t1);
+    // Dense march: the first sample below the cell under it, refined to the crossing.
+    double expect = t1;
+    const double dt = 1e-4;
+    for (double s = 0.0; s <= t1; s += dt) {
+      const Eigen::Vector3d p = o + s * d;
+      const int i = static_cast<int>(std::floor((p.x() + 1.0) / cell));
+      const int j = static_cast<int>(std::floor((p.y() + 2.0) / cell));
+      if (i < 0 || j < 0 || i >= nx || j >= ny) continue;
+      if (p.z() < h[static_cast<std::size_t>(j * nx + i)]) {
+        expect = s;
+        break;
+      }
+    }
+    INFO("trial " << trial << " got " << got << " march " << expect);
+    CHECK(std::abs(got - expect) <= 2e-4);
+  }
+}
+
+TEST_CASE("terrain from the elevation map: the known floor, the nearest floor where unseen", "[unit]") {
+  planners::ElevationMapOptions eo;
+  eo.cell = 0.1;
+  planners::ElevationMap elevation(eo);
+  PointCloud pts;
+  // Ground at 0.3 over x < 1, a wall's foot at x in [1, 1.1) (floor 0.3, a 2 m tall column above it),
+  // nothing seen for x >= 1.1.
+  for (double x = -1.0; x < 1.1; x += 0.1)
+    for (double y = -0.5; y < 0.5; y += 0.1)
+      for (int k = 0; k < 2; ++k) pts.emplace_back(x + 0.05, y + 0.05, 0.3);
+  for (double z = 0.3; z < 2.3; z += 0.05) pts.emplace_back(1.05, 0.05, z);
+  elevation.insert(pts);
+  const Aabb roi{{-1.0, -0.5, -1.0}, {2.0, 0.5, 3.0}};
+  const auto t = terrainFromElevation(elevation, roi, 0.1);
+  REQUIRE_FALSE(t.empty());
+  CHECK(t.cell() == 0.1);
+  // Every cell, seen or not, is the ground's floor (0.3) minus the margin; the wall's column keeps its
+  // floor bin's top (its foot may share the 5 cm bin with the ground), never the wall's 2.3 m top, and
+  // the unseen cells beyond it take the nearest known floor.
+  for (int j = 0; j < t.ny(); ++j)
+    for (int i = 0; i < t.nx(); ++i) {
+      INFO("cell " << i << ", " << j);
+      CHECK(t.height(i, j) >= 0.2f - 1e-6f);
+      CHECK(t.height(i, j) <= 0.25f + 1e-6f);
+      if (i < 19) CHECK(t.height(i, j) == Approx(0.2).margin(1e-6));
+    }
+  CHECK(t.height(t.nx() - 1, 0) == Approx(0.2).margin(1e-6));
+  CHECK(terrainFromElevation(planners::ElevationMap(eo), roi, 0.1).empty());
+  CHECK_THROWS_AS(terrainFromElevation(elevation, roi, -1.0), InputError);
+}
+
+TEST_CASE("paper model scores are pinned", "[unit]") {
+  // G_c of three candidates on geb079.bt under SPEC §2 exactly, with a 3° pattern and the default
+  // cutoff; the values were computed before the transparent model existed and must not move.
+  const OccupancyMap map = OccupancyMap::load((test::dataDir() / "octree_bt" / "geb079.bt").string());
+  ScoreOptions o = coarseOptions(3.0, 20.0);
+  o.roi = *map.knownBounds();
+  const std::vector<CandidateView> cands = {
+      {{0.0, 0.0, 0.7}, 0.0}, {{5.0, 2.0, 1.0}, 1.2}, {{15.0, -3.0, 0.5}, 3.0}};
+  for (GainKind kind : {GainKind::OcclusionAware, GainKind::RearSideEntropy}) {
+    o.gain = kind;
+    Scorer s(o);
+    s.setMap(map);
+    const auto r = s.score(cands);
+    for (std::size_t i = 0; i < cands.size(); ++i) {
+      INFO(kernels::gainKindName(kind) << " candidate " << i << " gain " << std::hexfloat << r[i].gain);
+      CHECK(r[i].gain == kPinnedPaperScores[kind == GainKind::OcclusionAware ? 0 : 1][i]);
+    }
+  }
 }

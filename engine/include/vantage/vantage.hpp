@@ -7,6 +7,7 @@
 #include "vantage/engine/parallel.hpp"
 #include "vantage/engine/scene.hpp"
 #include "vantage/engine/scorer.hpp"
+#include "vantage/engine/terrain_occlusion.hpp"
 #include "vantage/kernels/entropy.hpp"
 #include "vantage/kernels/error.hpp"
 #include "vantage/kernels/gain.hpp"

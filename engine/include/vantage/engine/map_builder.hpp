@@ -31,4 +31,14 @@ struct InsertOptions {
 /// \note Threading guarantees: modifies map; no other access to map may overlap the call.
 void insertSweep(OccupancyMap& map, const Sweep& sweep, const InsertOptions& options = {});
 
+/// Observes the robot's own volume as free space: one OctoMap miss (updateNode(key, false)) for every
+/// voxel whose centre lies in the vertical cylinder of `radius` about (x, y) between z0 and z1 and inside
+/// the map's ROI (when one is set), in key order. A LiDAR on the robot's back cannot see below itself
+/// (SPEC §1: nothing under −55°), so without this a cone of never-observed space stays under every scan
+/// pose, and other candidates' rays see it as unknown frontier that no scan will ever resolve; the robot
+/// standing there is the observation that it is empty. Throws vantage::InputError for non-finite input,
+/// a negative radius or z1 < z0.
+/// \note Threading guarantees: modifies map; no other access to map may overlap the call.
+void insertFreeCylinder(OccupancyMap& map, double x, double y, double z0, double z1, double radius);
+
 }  // namespace vantage

@@ -49,13 +49,27 @@ struct MissionOptions {
   /// traversability filters' windows (planners::ElevationMap::addGroundDisc), so the standing pose is
   /// valid and joined to the seen ground.
   double stance_radius = 0.8;
+  /// `map.clear_robot_volume`: after each scan, the robot's own volume (a cylinder of the footprint
+  /// radius from `robot_volume_floor` above its ground to the sensor) is observed free (insertFreeCylinder):
+  /// the LiDAR cannot see under itself, and the cone it leaves unknown would otherwise draw the
+  /// transparent model's rays for the rest of the mission.
+  bool clear_robot_volume = false;
+  /// `map.robot_volume_floor`, m above the ground: the cylinder starts here, clear of the ground's
+  /// occupied voxels (two voxels at 5 cm with 3 cm range noise).
+  double robot_volume_floor = 0.10;
   /// `rrt.recovery_radius`, m: when the map calls the standing pose invalid, plan from the nearest valid
   /// pose this close (a sidestep), instead of ending the mission.
   double recovery_radius = 1.0;
-  double map_resolution = 0.05;                    ///< `map.resolution`, m (SPEC §1 step 3)
-  SweepProcessingOptions processing;               ///< `processing.*` (SPEC §1 step 2)
-  InsertOptions insert;                            ///< `map.*` (SPEC §1 step 3)
-  ScoreOptions ig;                                 ///< `ig.*` (SPEC §2)
+  double map_resolution = 0.05;       ///< `map.resolution`, m (SPEC §1 step 3)
+  SweepProcessingOptions processing;  ///< `processing.*` (SPEC §1 step 2)
+  InsertOptions insert;               ///< `map.*` (SPEC §1 step 3)
+  ScoreOptions ig;                    ///< `ig.*` (SPEC §2)
+  /// `ig.ground_occludes` (SPEC §2b): candidate rays end where they pass below the terrain the robot
+  /// knows (its elevation map's floor), so the ROI's slab under the ground adds nothing.
+  bool ground_occludes = false;
+  /// `ig.ground_margin`, m: how far below the known floor a ray must pass to be cut. 0.10 m = two map
+  /// voxels: the ground's own occupied voxels (3 cm range noise) still end the rays that reach them.
+  double ground_margin = 0.10;
   planners::ElevationMapOptions elevation;         ///< `elevation.*` (SPEC §1 step 4)
   planners::TraversabilityOptions traversability;  ///< `traversability.*` (SPEC §1 step 5)
   planners::PlannerOptions planning;               ///< `rrt.*` (SPEC §1 steps 6, 9)

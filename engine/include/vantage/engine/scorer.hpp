@@ -14,14 +14,23 @@
 #include "vantage/kernels/gain.hpp"
 #include "vantage/kernels/geometry.hpp"
 #include "vantage/kernels/ray_pattern.hpp"
+#include "vantage/kernels/terrain.hpp"
 
 namespace vantage {
 
 using kernels::GainKind;
+using kernels::GainModel;
 
-/// Options of the scorer. Defaults are SPEC §2's (`ig.*` keys).
+/// Options of the scorer (`ig.*` keys). The ray pattern, cutoff and band are SPEC §2's; the model is
+/// the paper's here (the library's exact SPEC §2 semantics), and the mission's default configuration
+/// (MissionOptions) selects the product default of SPEC §2b.
 struct ScoreOptions {
   GainKind gain = GainKind::OcclusionAware;  ///< `ig.gain` (SPEC §2; the paper evaluates OA and RSE)
+  GainModel model = GainModel::Paper;        ///< `ig.model` (SPEC §2 "paper", §2b "transparent")
+  /// `ig.frontier_weight.near` / `.far`, m: ray gain × (clamp(r_f, near, far) / far)², r_f the distance to
+  /// the ray's first voxel that is not observed free (kernels::GainParams). far <= 0: off (SPEC §2).
+  double weight_near = 0.0;
+  double weight_far = 0.0;
   kernels::RayPatternOptions rays;  ///< `ig.angular_step_deg` 1°, ±55°, `ig.max_range` 20 m (SPEC §2)
   double min_visibility = 1e-4;     ///< `ig.min_visibility` (SPEC §2 default; 0 disables the cutoff)
   double unknown_low = 0.2;         ///< `ig.unknown_band` (Isler et al.'s reference code)
@@ -67,6 +76,9 @@ class Scorer {
 
   /// (Re)builds the scene from the map's leaves inside the ROI. Call after every map update.
   void setMap(const OccupancyMap& map);
+  /// The terrain known to the robot (SPEC §2b, "The ground occludes"): every ray ends where it first
+  /// passes below it. An empty field (the default) ends no ray. Kept until replaced.
+  void setTerrain(kernels::TerrainHeightfield terrain);
   /// Changes the options; the scene is kept when the ROI and the unknown band are unchanged (e.g. a
   /// new gain kind or cutoff); otherwise setMap() must be called again before score().
   void setOptions(const ScoreOptions& options);

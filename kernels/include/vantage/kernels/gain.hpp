@@ -5,8 +5,10 @@
 // integrate a homogeneous octree leaf or an unknown gap in O(1).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include "vantage/kernels/entropy.hpp"
@@ -25,11 +27,27 @@ enum class GainKind {
   RearSideVoxel,
 };
 
+/// How observed free space enters the ray semantics (`ig.model`).
+enum class GainModel {
+  /// "paper": SPEC §2 exactly. Every voxel attenuates visibility by (1 − P_o) and adds its information,
+  /// observed free space included: what reproduces the paper and Isler et al.
+  Paper,
+  /// "transparent": SPEC §2b. A voxel with P_o below the unknown band (observed free) lets visibility
+  /// through unchanged and adds nothing; for the rear-side kinds it breaks the unknown run like any
+  /// known voxel. Unknown and occupied voxels are as in the paper model. G_c then measures the unknown
+  /// frontier a candidate sees through known free space, not the air around it.
+  Transparent,
+};
+
 /// Parses "oa", "rse", "uv" or "rsv" (as the CLI and configuration spell them). Throws
 /// vantage::InputError otherwise.
 [[nodiscard]] GainKind parseGainKind(const std::string& name);
 /// The short name parseGainKind() accepts.
 [[nodiscard]] const char* gainKindName(GainKind kind) noexcept;
+/// Parses "paper" or "transparent". Throws vantage::InputError otherwise.
+[[nodiscard]] GainModel parseGainModel(const std::string& name);
+/// The name parseGainModel() accepts.
+[[nodiscard]] const char* gainModelName(GainModel model) noexcept;
 /// Whether a kind counts every voxel of the ray (OA, UV) rather than only the rear-side run (RSE, RSV).
 [[nodiscard]] constexpr bool countsWholeRay(GainKind kind) noexcept {
   return kind == GainKind::OcclusionAware || kind == GainKind::UnobservedVoxel;
@@ -38,10 +56,19 @@ enum class GainKind {
 /// Parameters of the per-ray semantics. Defaults are SPEC §2's.
 struct GainParams {
   GainKind kind = GainKind::OcclusionAware;  ///< `ig.gain` (SPEC §2; the paper evaluates both)
-  double min_visibility = 1e-4;     ///< `ig.min_visibility` (SPEC §2 default; 0 disables the cutoff)
-  double unknown_low = 0.2;         ///< `ig.unknown_band` lower end (Isler et al.'s reference code)
-  double unknown_high = 0.8;        ///< `ig.unknown_band` upper end (Isler et al.'s reference code)
-  double occupied_threshold = 0.5;  ///< P_o above this is occupied (OctoMap's default threshold)
+  double min_visibility = 1e-4;        ///< `ig.min_visibility` (SPEC §2 default; 0 disables the cutoff)
+  double unknown_low = 0.2;            ///< `ig.unknown_band` lower end (Isler et al.'s reference code)
+  double unknown_high = 0.8;           ///< `ig.unknown_band` upper end (Isler et al.'s reference code)
+  double occupied_threshold = 0.5;     ///< P_o above this is occupied (OctoMap's default threshold)
+  GainModel model = GainModel::Paper;  ///< `ig.model` (SPEC §2b); the library default is set by ScoreOptions
+  /// Frontier range weighting (`ig.frontier_weight.*`, SPEC §2b "other models"): a ray's gain is
+  /// multiplied by w = (clamp(r_f, near, far) / far)², r_f the distance from the origin at which the ray
+  /// enters its first voxel that is not observed free space (its frontier: unknown, band or occupied).
+  /// A ray of the fixed angular pattern stands for about r²·Ω of surface at range r, up to the range where
+  /// the real sweep still samples a surface densely; without the weight a close candidate always wins.
+  /// far <= 0 disables it (w = 1).
+  double weight_near = 0.0;
+  double weight_far = 0.0;
 };
 
 /// Validates params; throws vantage::InputError for a negative or non-finite cutoff or an empty band.
@@ -63,19 +90,49 @@ class RayGainAccumulator {
   explicit RayGainAccumulator(const GainParams& params) noexcept
       : whole_ray_(countsWholeRay(params.kind)),
         indicator_(params.kind == GainKind::UnobservedVoxel || params.kind == GainKind::RearSideVoxel),
+        transparent_(params.model == GainModel::Transparent),
         cutoff_(params.min_visibility),
         low_(params.unknown_low),
         high_(params.unknown_high),
-        occ_(params.occupied_threshold) {}
+        occ_(params.occupied_threshold),
+        near_(params.weight_near),
+        far_(params.weight_far) {}
 
   /// Consumes k voxels of probability p (entropy h = entropy(p), passed in so a kernel can cache it).
   /// Returns false when nothing later on this ray can change the result: the occupied endpoint was
   /// reached, or the visibility cutoff applies (SPEC §2, "Visibility cutoff").
   bool add(double p, double h, std::int64_t k) noexcept { return add(p, h, k, k > 1 ? std::log1p(-p) : 0.0); }
 
+  /// Whether a run of probability p is transparent: observed free space under the transparent model.
+  [[nodiscard]] bool isTransparent(double p) const noexcept { return transparent_ && p < low_; }
+  /// Whether the frontier distance is still to be set: the kernel passes the entry distance of a run
+  /// to add(p, h, k, log_q, t_entry) only when this is true (and the weighting is on).
+  [[nodiscard]] bool needsFrontier() const noexcept { return far_ > 0.0 && !frontier_set_; }
+
+  /// As add(p, h, k, log_q), telling the accumulator the distance t_entry from the origin at which the
+  /// ray enters the run's first voxel (for the frontier weighting; see GainParams::weight_far).
+  bool add(double p, double h, std::int64_t k, double log_q, double t_entry) noexcept {
+    if (k > 0 && !frontier_set_ && !isTransparent(p)) {
+      frontier_set_ = true;
+      frontier_ = t_entry;
+    }
+    return add(p, h, k, log_q);
+  }
+
   /// As add(p, h, k) with log_q = ln(1 − p) supplied (a kernel caches it per box: exp is cheaper than pow).
   bool add(double p, double h, std::int64_t k, double log_q) noexcept {
     if (k <= 0) return !done_;
+    if (transparent_ && p < low_) {
+      // Observed free space (SPEC §2b): visibility passes unchanged and nothing is added; for the
+      // rear-side kinds it is a known voxel, so it breaks the current unknown run.
+      pending_ = 0.0;
+      in_unknown_run_ = false;
+      if (visibility_ < cutoff_) {  // RSE below the cutoff: the run is now empty, nothing can be added
+        done_ = true;
+        return false;
+      }
+      return true;
+    }
     if (p > occ_) {  // the ray's endpoint: the first voxel of this run, included in V_r
       if (visibility_ >= cutoff_) {
         const double i = visibility_ * h;
@@ -132,8 +189,17 @@ class RayGainAccumulator {
     return add(p, indicator_ ? (p >= low_ && p <= high_ ? 1.0 : 0.0) : entropy(p), k);
   }
 
-  /// G for this ray (Eq. 2's inner sum). A void ray (no occupied endpoint) gives 0 for RSE.
-  [[nodiscard]] double gain() const noexcept { return gain_; }
+  /// G for this ray (Eq. 2's inner sum), times the frontier weight when it is on. A void ray (no
+  /// occupied endpoint) gives 0 for RSE.
+  [[nodiscard]] double gain() const noexcept {
+    if (far_ <= 0.0 || gain_ == 0.0) return gain_;
+    const double r = std::clamp(frontier_, near_, far_) / far_;
+    return gain_ * (r * r);
+  }
+  /// The frontier distance (see add(..., t_entry)); NaN when the ray has none or weighting is off.
+  [[nodiscard]] double frontier() const noexcept {
+    return frontier_set_ ? frontier_ : std::numeric_limits<double>::quiet_NaN();
+  }
   [[nodiscard]] double visibility() const noexcept { return visibility_; }
   [[nodiscard]] bool done() const noexcept { return done_; }
   /// RSE only: the visibility is below the cutoff inside a non-empty unknown run, so the only thing
@@ -161,9 +227,13 @@ class RayGainAccumulator {
     return i + 1;
   }
 
-  bool whole_ray_;  // OA, UV: every voxel; RSE, RSV: the rear-side run only
-  bool indicator_;  // UV, RSV: the information of a voxel is the unknown indicator, not its entropy
+  bool whole_ray_;    // OA, UV: every voxel; RSE, RSV: the rear-side run only
+  bool indicator_;    // UV, RSV: the information of a voxel is the unknown indicator, not its entropy
+  bool transparent_;  // GainModel::Transparent: observed free space is transparent
   double cutoff_, low_, high_, occ_;
+  double near_, far_;  // frontier weighting (far_ <= 0: off)
+  double frontier_ = 0.0;
+  bool frontier_set_ = false;
   double visibility_ = 1.0;
   double gain_ = 0.0;
   double pending_ = 0.0;  // RSE: I_OA of the current unbroken unknown run

@@ -10,6 +10,7 @@
 #include "vantage/kernels/gain.hpp"
 #include "vantage/kernels/geometry.hpp"
 #include "vantage/kernels/ray_pattern.hpp"
+#include "vantage/kernels/terrain.hpp"
 
 namespace octomap {
 class OcTree;
@@ -23,15 +24,18 @@ struct WalkResult {
   std::size_t voxels = 0;  ///< voxels visited (work measure for voxels/s)
 };
 
-/// Gain of the single ray o + t·d (d unit), t ∈ [0, max_range], clipped to roi.
+/// Gain of the single ray o + t·d (d unit), t ∈ [0, max_range], clipped to roi and, when `terrain` is
+/// given, ended where it first passes below it (SPEC §2b).
 [[nodiscard]] WalkResult referenceRayGain(const octomap::OcTree& tree, const Eigen::Vector3d& origin,
                                           const Eigen::Vector3d& direction, double max_range, const Aabb& roi,
-                                          const GainParams& params);
+                                          const GainParams& params,
+                                          const TerrainHeightfield* terrain = nullptr);
 
 /// G_c of one candidate: every ray of the pattern rotated by yaw about z, from origin.
 /// \note Threading guarantees: reads the tree only; concurrent calls on one tree are safe.
 [[nodiscard]] WalkResult referenceCandidateGain(const octomap::OcTree& tree, const RayPattern& pattern,
                                                 const Eigen::Vector3d& origin, double yaw, const Aabb& roi,
-                                                const GainParams& params);
+                                                const GainParams& params,
+                                                const TerrainHeightfield* terrain = nullptr);
 
 }  // namespace vantage::kernels

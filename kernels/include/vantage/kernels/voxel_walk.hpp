@@ -76,12 +76,13 @@ inline void segmentEndVoxels(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
   return 1 + std::llabs(b[0] - a[0]) + std::llabs(b[1] - a[1]) + std::llabs(b[2] - a[2]);
 }
 
-/// Amanatides–Woo walk from `first` to `last` along o + t·d: calls visit(VoxelIndex) for each voxel
-/// in order until it returns false. Terminates on the step count, so rounding in the t values can
-/// never make it overshoot `last`. Returns the number of voxels visited.
+/// Amanatides–Woo walk from `first` to `last` along o + t·d: calls visit(VoxelIndex, t_entry) for each
+/// voxel in order until it returns false, t_entry the t at which the ray crosses into the voxel (`t0`
+/// for the first one). Terminates on the step count, so rounding in the t values can never make it
+/// overshoot `last`. Returns the number of voxels visited.
 template <class Visit>
-std::int64_t walkVoxels(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res,
-                        const VoxelIndex& first, const VoxelIndex& last, Visit&& visit) {
+std::int64_t walkVoxelsFrom(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res, double t0,
+                            const VoxelIndex& first, const VoxelIndex& last, Visit&& visit) {
   VoxelIndex c = first;
   std::int64_t step[3];
   double t_max[3], t_delta[3];
@@ -98,7 +99,7 @@ std::int64_t walkVoxels(const Eigen::Vector3d& o, const Eigen::Vector3d& d, doub
     }
   }
   std::int64_t visited = 1;
-  if (!visit(c)) return visited;
+  if (!visit(c, t0)) return visited;
   const std::int64_t steps = remaining[0] + remaining[1] + remaining[2];
   for (std::int64_t s = 0; s < steps; ++s) {
     int a = -1;
@@ -112,9 +113,17 @@ std::int64_t walkVoxels(const Eigen::Vector3d& o, const Eigen::Vector3d& d, doub
     t_max[a] += t_delta[a];
     --remaining[a];
     ++visited;
-    if (!visit(c)) break;
+    if (!visit(c, best)) break;
   }
   return visited;
+}
+
+/// walkVoxelsFrom() for a visitor that needs only the voxel: visit(VoxelIndex).
+template <class Visit>
+std::int64_t walkVoxels(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res,
+                        const VoxelIndex& first, const VoxelIndex& last, Visit&& visit) {
+  return walkVoxelsFrom(o, d, res, 0.0, first, last,
+                        [&visit](const VoxelIndex& c, double) { return visit(c); });
 }
 
 }  // namespace vantage::kernels

@@ -106,6 +106,12 @@ class ElevationMap {
   /// window); std::nullopt when no point fell in the column.
   [[nodiscard]] std::optional<double> height(double x, double y) const;
 
+  /// Floor at (x, y): the highest point of the column's floor bin (the lowest bin with
+  /// `min_floor_points` points, else its lowest bin), from the store; std::nullopt when no point fell
+  /// in the column. The ground under an overhang or a wall's foot, not the top of what stands on it:
+  /// what a candidate's rays may not pass below (SPEC §2b).
+  [[nodiscard]] std::optional<double> floorHeight(double x, double y) const;
+
   /// Number of points inserted so far (including ground discs).
   [[nodiscard]] std::uint64_t pointCount() const noexcept { return point_count_; }
 

@@ -1,0 +1,62 @@
+// Height field of the known floor over the ROI (SPEC §2b).
+#include "vantage/engine/terrain_occlusion.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <deque>
+#include <limits>
+#include <vector>
+
+#include "vantage/kernels/error.hpp"
+
+namespace vantage {
+
+kernels::TerrainHeightfield terrainFromElevation(const planners::ElevationMap& elevation, const Aabb& roi,
+                                                 double margin) {
+  if (!roi.valid()) throw InputError("terrain: the ROI must be a finite box");
+  if (!(margin >= 0.0) || !std::isfinite(margin)) throw InputError("terrain: the margin must be >= 0");
+  const double cell = elevation.cell();
+  // The lattice cells that cover the ROI's xy extent.
+  const auto i0 = static_cast<std::int64_t>(std::floor(roi.min.x() / cell));
+  const auto j0 = static_cast<std::int64_t>(std::floor(roi.min.y() / cell));
+  const auto i1 = static_cast<std::int64_t>(std::floor(roi.max.x() / cell));
+  const auto j1 = static_cast<std::int64_t>(std::floor(roi.max.y() / cell));
+  const std::int64_t nx64 = i1 - i0 + 1, ny64 = j1 - j0 + 1;
+  if (nx64 * ny64 > (std::int64_t{1} << 28)) throw InputError("terrain: the ROI is too large for its cell");
+  const int nx = static_cast<int>(nx64), ny = static_cast<int>(ny64);
+  const std::size_t n = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+  std::vector<float> h(n, std::numeric_limits<float>::quiet_NaN());
+  std::deque<std::size_t> queue;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const double x = (static_cast<double>(i0 + i) + 0.5) * cell,
+                   y = (static_cast<double>(j0 + j) + 0.5) * cell;
+      if (const auto f = elevation.floorHeight(x, y)) {
+        const std::size_t k =
+            static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i);
+        h[k] = static_cast<float>(*f - margin);
+        queue.push_back(k);
+      }
+    }
+  if (queue.empty()) return {};
+  while (!queue.empty()) {
+    const std::size_t k = queue.front();
+    queue.pop_front();
+    const int i = static_cast<int>(k % static_cast<std::size_t>(nx)),
+              j = static_cast<int>(k / static_cast<std::size_t>(nx));
+    const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+    for (int e = 0; e < 4; ++e) {
+      const int a = i + di[e], b = j + dj[e];
+      if (a < 0 || b < 0 || a >= nx || b >= ny) continue;
+      const std::size_t m =
+          static_cast<std::size_t>(b) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(a);
+      if (!std::isnan(h[m])) continue;
+      h[m] = h[k];
+      queue.push_back(m);
+    }
+  }
+  return kernels::TerrainHeightfield(static_cast<double>(i0) * cell, static_cast<double>(j0) * cell, cell, nx,
+                                     ny, std::move(h));
+}
+
+}  // namespace vantage
