@@ -14,7 +14,7 @@ target_sources(vantage_cli PRIVATE cmd_map.cpp cmd_coverage.cpp)
 target_sources(vantage_cli PRIVATE cmd_scene.cpp cmd_scan.cpp)
 
 # --- mission (simulate, experiments) ---
-target_sources(vantage_cli PRIVATE cmd_simulate.cpp)
+target_sources(vantage_cli PRIVATE cmd_simulate.cpp cmd_experiments.cpp mission_run.cpp mission_run.hpp)
 
 # --- information-gain scoring ---
 target_sources(vantage_cli PRIVATE cmd_score.cpp)

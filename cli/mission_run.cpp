@@ -1,0 +1,61 @@
+// One simulated mission with its report folder, shared by `vantage simulate` and `vantage experiments`.
+#include "mission_run.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "vantage/engine/simulation.hpp"
+#include "vantage/io/point_cloud_io.hpp"
+
+namespace vantage::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+void printScan(const ScanRecord& s, const MissionStep& step, std::size_t rays) {
+  std::ostringstream o;
+  o << "scan " << (s.index < 10 ? " " : "") << s.index << "  coverage " << fmt("%6.2f", 100.0 * s.coverage)
+    << " %";
+  if (s.decided)
+    o << "  U_best " << fmt("%10.1f", s.u_best) << "  candidates " << s.candidates << "  t_nbv "
+      << fmt("%.3f", s.t_nbv_s) << " s (" << rays << " rays/candidate)  path " << fmt("%.2f", s.path_length)
+      << " m";
+  if (step.done()) o << "  -> " << outcomeName(step.outcome);
+  std::cout << o.str() << std::endl;
+}
+
+}  // namespace
+
+const CLI::Validator kNonNegative(
+    [](std::string& text) {
+      return !text.empty() && text[0] != '-' ? std::string()
+                                             : std::string("must be a non-negative integer, got ") + text;
+    },
+    "INT>=0");
+
+std::string fmt(const char* format, double value) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, value);
+  return buf;
+}
+
+MissionResult runOne(const Scene& scene, const MissionConfig& c, const std::string& dir, bool verbose) {
+  SimulatedMission sim(scene, c.mission, c.lidar);
+  const std::size_t rays = sim.mission().raysPerCandidate();
+  const MissionResult& r = sim.run([&](const ScanRecord& s, const MissionStep& step) {
+    if (verbose) printScan(s, step, rays);
+  });
+  writeMissionReport(r, dir);
+  const fs::path d(dir);
+  sim.mission().map().save((d / "map.ot").string());
+  sim.mission().map().save((d / "map.bt").string());
+  io::writePly((d / "cloud.ply").string(), sim.mission().cloud());
+  std::ofstream cfg(d / "config.yaml");
+  cfg << describeMissionConfig(c);
+  return r;
+}
+
+}  // namespace vantage::cli

@@ -1,0 +1,25 @@
+// Internal to the `vantage` program: what `simulate` and `experiments` share to run one mission and
+// keep its report folder.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "vantage/engine/mission_config.hpp"
+#include "vantage/engine/mission_result.hpp"
+#include "vantage/engine/scene.hpp"
+
+namespace vantage::cli {
+
+/// Accepts a non-negative integer option (CLI11's Range would accept "-0" and print a range).
+extern const CLI::Validator kNonNegative;
+
+/// printf-style formatting of one number.
+[[nodiscard]] std::string fmt(const char* format, double value);
+
+/// Runs one simulated mission and writes its report, map (map.ot, map.bt), cloud (cloud.ply) and
+/// configuration (config.yaml) into dir (created). With `verbose`, prints one line per scan.
+/// Returns the result.
+MissionResult runOne(const Scene& scene, const MissionConfig& config, const std::string& dir, bool verbose);
+
+}  // namespace vantage::cli
