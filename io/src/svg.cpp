@@ -219,9 +219,19 @@ void SvgDocument::write(const std::string& path) const {
   writeText(path, str());
 }
 
+std::string categoricalColour(std::size_t i) {
+  // Okabe & Ito (2008), "Color Universal Design": blue, orange, bluish green, vermillion, reddish
+  // purple, sky blue, black, yellow (yellow last: it is faint on white).
+  static const std::array<const char*, 8> k = {"#0072b2", "#e69f00", "#009e73", "#d55e00",
+                                               "#cc79a7", "#56b4e9", "#000000", "#f0e442"};
+  return k[i % k.size()];
+}
+
 std::string lineChartSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
-                         const std::vector<ChartSeries>& series, double y_min, double y_max) {
-  const double W = 640, H = 400, left = 64, right = 16, top = 36, bottom = 52;
+                         const std::vector<ChartSeries>& series, double y_min, double y_max,
+                         const std::string& note) {
+  const double note_h = note.empty() ? 0.0 : 18.0;
+  const double W = 640, H = 400 + note_h, left = 64, right = 16, top = 36, bottom = 52 + note_h;
   double x_min = 0.0, x_max = 1.0;
   bool any = false;
   for (const auto& s : series)
@@ -242,7 +252,12 @@ std::string lineChartSvg(const std::string& title, const std::string& x_label, c
     << "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n";
   o << "<text x=\"" << W / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" << xmlEscape(title)
     << "</text>\n";
-  const double xs = tickStep(x_max - x_min, 8), ys = tickStep(y_max - y_min, 5);
+  // Whole-number x (scan numbers) gets whole-number ticks.
+  bool whole_x = true;
+  for (const auto& s : series)
+    for (const auto& p : s.points) whole_x = whole_x && p.first == std::round(p.first);
+  const double xs = whole_x ? std::max(1.0, tickStep(x_max - x_min, 8)) : tickStep(x_max - x_min, 8);
+  const double ys = tickStep(y_max - y_min, 5);
   for (double x = std::ceil(x_min / xs) * xs; x <= x_max + 1e-9; x += xs)
     o << "<line x1=\"" << px(X(x)) << "\" y1=\"" << px(Y(y_min)) << "\" x2=\"" << px(X(x)) << "\" y2=\""
       << px(Y(y_max)) << "\" stroke=\"#e4e4e4\"/>\n<text x=\"" << px(X(x)) << "\" y=\"" << px(H - bottom + 16)
@@ -253,21 +268,38 @@ std::string lineChartSvg(const std::string& title, const std::string& x_label, c
       << "\" text-anchor=\"end\" font-size=\"11\">" << num(y) << "</text>\n";
   o << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << W - left - right << "\" height=\""
     << H - top - bottom << "\" fill=\"none\" stroke=\"#444\"/>\n";
-  o << "<text x=\"" << (left + W - right) / 2 << "\" y=\"" << H - 12
+  o << "<text x=\"" << (left + W - right) / 2 << "\" y=\"" << H - note_h - 12
     << "\" text-anchor=\"middle\" font-size=\"12\">" << xmlEscape(x_label) << "</text>\n";
   o << "<text transform=\"translate(16," << (top + H - bottom) / 2
     << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"12\">" << xmlEscape(y_label) << "</text>\n";
-  double legend_y = top + 16;
+  if (!note.empty())
+    o << "<text x=\"" << left << "\" y=\"" << H - 8 << "\" font-size=\"11\" fill=\"#444\">" << xmlEscape(note)
+      << "</text>\n";
   for (const auto& s : series) {
-    o << "<polyline fill=\"none\" stroke=\"" << s.colour << "\" stroke-width=\"2\" points=\"";
+    o << "<polyline fill=\"none\" stroke=\"" << s.colour << "\" stroke-width=\"2\"";
+    if (!s.dash.empty()) o << " stroke-dasharray=\"" << s.dash << "\"";
+    o << " points=\"";
     for (const auto& p : s.points) o << px(X(p.first)) << ',' << px(Y(p.second)) << ' ';
     o << "\"/>\n";
     for (const auto& p : s.points)
       o << "<circle cx=\"" << px(X(p.first)) << "\" cy=\"" << px(Y(p.second)) << "\" r=\"3\" fill=\""
         << s.colour << "\"/>\n";
+  }
+  // The legend last, on a white box, so it stays readable over the curves.
+  if (!series.empty()) {
+    std::size_t longest = 0;
+    for (const auto& s : series) longest = std::max(longest, s.label.size());
+    o << "<rect x=\"" << left + 6 << "\" y=\"" << top + 6 << "\" width=\""
+      << px(40 + 6.5 * static_cast<double>(longest)) << "\" height=\"" << 16 * series.size() + 4
+      << "\" fill=\"#fff\" fill-opacity=\"0.85\" stroke=\"#ccc\"/>\n";
+  }
+  double legend_y = top + 16;
+  for (const auto& s : series) {
     o << "<line x1=\"" << left + 12 << "\" y1=\"" << legend_y << "\" x2=\"" << left + 32 << "\" y2=\""
-      << legend_y << "\" stroke=\"" << s.colour << "\" stroke-width=\"2\"/><text x=\"" << left + 38
-      << "\" y=\"" << legend_y + 4 << "\" font-size=\"11\">" << xmlEscape(s.label) << "</text>\n";
+      << legend_y << "\" stroke=\"" << s.colour << "\" stroke-width=\"2\"";
+    if (!s.dash.empty()) o << " stroke-dasharray=\"" << s.dash << "\"";
+    o << "/><text x=\"" << left + 38 << "\" y=\"" << legend_y + 4 << "\" font-size=\"11\">"
+      << xmlEscape(s.label) << "</text>\n";
     legend_y += 16;
   }
   o << "</svg>\n";

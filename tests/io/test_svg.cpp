@@ -42,3 +42,27 @@ TEST_CASE("line chart holds its title, labels and every point", "[unit]") {
   for (std::size_t p = svg.find("<circle"); p != std::string::npos; p = svg.find("<circle", p + 1)) ++circles;
   CHECK(circles == 3);
 }
+
+TEST_CASE("line chart draws dashed series, a note and whole-number ticks for whole-number x", "[unit]") {
+  const auto svg = lineChartSvg("Coverage", "scan", "c_p (%)",
+                                {{"nbv", categoricalColour(0), {{1, 10}, {2, 40}, {3, 55}}},
+                                 {"circle8", categoricalColour(1), {{1, 12}, {2, 30}}, "6 4"}},
+                                0, 100, "mean over seeds 1, 2");
+  std::size_t polylines = 0;
+  for (std::size_t p = svg.find("<polyline"); p != std::string::npos; p = svg.find("<polyline", p + 1))
+    ++polylines;
+  CHECK(polylines == 2);
+  // The dash on the curve and on its legend line only.
+  std::size_t dashes = 0;
+  for (std::size_t p = svg.find("stroke-dasharray=\"6 4\""); p != std::string::npos;
+       p = svg.find("stroke-dasharray=\"6 4\"", p + 1))
+    ++dashes;
+  CHECK(dashes == 2);
+  CHECK_THAT(svg, Catch::Contains(">mean over seeds 1, 2</text>"));
+  CHECK_THAT(svg, Catch::Contains(">2</text>"));
+  CHECK_THAT(svg, !Catch::Contains(">1.5</text>"));  // no tick between scans 1 and 2
+  // The palette's first colours differ from each other.
+  for (std::size_t i = 0; i < 8; ++i)
+    for (std::size_t j = i + 1; j < 8; ++j) CHECK(categoricalColour(i) != categoricalColour(j));
+  CHECK(categoricalColour(8) == categoricalColour(0));
+}

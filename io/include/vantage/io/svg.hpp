@@ -71,17 +71,24 @@ class SvgDocument {
   std::ostringstream body_;
 };
 
+/// "#rrggbb" of the i-th colour of a qualitative palette for curves that must be told apart: Okabe and
+/// Ito's eight colours, safe for the common colour-vision deficiencies, cycled for i >= 8.
+[[nodiscard]] std::string categoricalColour(std::size_t i);
+
 /// One curve of a line chart.
 struct ChartSeries {
   std::string label;
   std::string colour;
   std::vector<std::pair<double, double>> points;
+  std::string dash = {};  ///< SVG stroke-dasharray of the line, e.g. "6 3"; empty: solid
 };
 
-/// A line chart with axes, ticks, labels and a legend, as an SVG document string.
+/// A line chart with axes, ticks, labels and a legend (on a white box, so curves under it stay
+/// readable), as an SVG document string. One `<polyline>` per series. A non-empty `note` is a line of
+/// small text under the chart (how the curves were made, e.g. "mean over 5 seeds").
 [[nodiscard]] std::string lineChartSvg(const std::string& title, const std::string& x_label,
                                        const std::string& y_label, const std::vector<ChartSeries>& series,
-                                       double y_min, double y_max);
+                                       double y_min, double y_max, const std::string& note = "");
 
 /// Escapes text for XML/HTML.
 [[nodiscard]] std::string xmlEscape(const std::string& s);
