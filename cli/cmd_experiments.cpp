@@ -1,21 +1,38 @@
-// `vantage experiments`: the paper's Table I on the built-in scenes with the baselines (`table1`).
+// `vantage experiments`: the paper's Table I on the built-in scenes with the baselines (`table1`),
+// and a general comparison of planners, gains and configurations over scenes and seeds (`compare`).
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "commands.hpp"
 #include "mission_run.hpp"
 #include "vantage/engine/mission_config.hpp"
+#include "vantage/engine/simulation.hpp"
+#include "vantage/io/svg.hpp"
+#include "vantage/kernels/error.hpp"
 #include "vantage/kernels/gain.hpp"
 
 namespace vantage::cli {
 namespace {
 
 namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------------------------------------------
+// table1
 
 struct Table1Args {
   std::string out = "results/table1";
@@ -113,16 +130,604 @@ int runTable1(const Table1Args& a) {
   return 0;
 }
 
+// ---------------------------------------------------------------------------------------------------
+// compare
+
+struct CompareArgs {
+  std::string scenes = "all";
+  std::string planners = "nbv,circle,random";
+  std::string gains;  // empty: each configuration's own gain
+  std::vector<std::string> configs;
+  std::string seeds = "1-5";
+  int max_scans = 0;  // 0: the configuration's mission.max_scans
+  int ceiling = 0;    // 0: no ceiling run
+  int threads = -1;   // < 0: the configuration's mission.threads
+  std::string out = "results/compare";
+  bool quiet = false;
+};
+
+/// The most seeds one comparison takes (a guard against a typo such as 1-100000000).
+constexpr std::uint64_t kMaxSeeds = 10000;
+
+/// Comma-separated items, blanks around them dropped; an empty item is an error.
+std::vector<std::string> splitList(const std::string& text, const std::string& option) {
+  std::vector<std::string> out;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t end = std::min(text.find(',', begin), text.size());
+    std::string item = text.substr(begin, end - begin);
+    const auto first = item.find_first_not_of(" \t");
+    item = first == std::string::npos ? std::string()
+                                      : item.substr(first, item.find_last_not_of(" \t") - first + 1);
+    if (item.empty()) throw InputError(option + ": empty item in '" + text + "'");
+    out.push_back(item);
+    if (end == text.size()) break;
+    begin = end + 1;
+  }
+  return out;
+}
+
+bool parseSeed(const std::string& text, std::uint64_t& v) {
+  const char* end = text.data() + text.size();
+  const auto r = std::from_chars(text.data(), end, v);
+  return !text.empty() && r.ec == std::errc() && r.ptr == end;
+}
+
+/// "1-5", "1,3,7" or a mix ("1-3,9"): the seeds in the order given, each once.
+std::vector<std::uint64_t> parseSeeds(const std::string& text) {
+  std::vector<std::uint64_t> seeds;
+  std::set<std::uint64_t> seen;
+  auto add = [&](std::uint64_t s) {
+    if (!seen.insert(s).second) throw InputError("--seeds: seed " + std::to_string(s) + " given twice");
+    if (seeds.size() >= kMaxSeeds)
+      throw InputError("--seeds: more than " + std::to_string(kMaxSeeds) + " seeds in '" + text + "'");
+    seeds.push_back(s);
+  };
+  for (const auto& item : splitList(text, "--seeds")) {
+    const auto dash = item.find('-');
+    std::uint64_t lo = 0, hi = 0;
+    const bool ok = dash == std::string::npos
+                        ? parseSeed(item, lo)
+                        : parseSeed(item.substr(0, dash), lo) && parseSeed(item.substr(dash + 1), hi);
+    if (!ok)
+      throw InputError("--seeds: '" + item +
+                       "' is neither a non-negative integer nor a range low-high (e.g. 1-5 or 1,3,7)");
+    if (dash == std::string::npos) {
+      add(lo);
+      continue;
+    }
+    if (lo > hi) throw InputError("--seeds: range '" + item + "' goes backwards (write it as low-high)");
+    if (hi - lo >= kMaxSeeds)
+      throw InputError("--seeds: more than " + std::to_string(kMaxSeeds) + " seeds in '" + text + "'");
+    for (std::uint64_t k = 0; k <= hi - lo; ++k) add(lo + k);  // counted: hi may be the largest seed
+  }
+  return seeds;
+}
+
+/// Runs the parser on every item of a list, prefixing its error with the option's name; an item given
+/// twice is an error.
+template <class Parse>
+auto parseEach(const std::string& text, const std::string& option, Parse parse) {
+  std::vector<decltype(parse(std::string()))> out;
+  std::set<std::string> seen;
+  for (const auto& item : splitList(text, option)) {
+    try {
+      out.push_back(parse(item));
+    } catch (const InputError& e) {
+      throw InputError(option + ": " + e.what());
+    }
+    if (!seen.insert(item).second) throw InputError(option + ": '" + item + "' given twice");
+  }
+  return out;
+}
+
+/// A file-name-safe form of a label (scene names come from scene files).
+std::string fileLabel(const std::string& s) {
+  std::string out = s;
+  for (char& ch : out)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_' && ch != '.') ch = '_';
+  return out;
+}
+
+/// A Markdown table cell: '|' escaped.
+std::string mdCell(const std::string& s) {
+  std::string out;
+  for (char ch : s) out += ch == '|' ? std::string("\\|") : std::string(1, ch);
+  return out;
+}
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char ch : s) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return out + "\"";
+}
+
+/// One configuration column: its label (the file's stem, or "default"), values and gains.
+struct Column {
+  std::string label;
+  MissionConfig config;
+  std::vector<std::string> gains;
+};
+
+/// One run of the plan. Baselines (circle, random) come right after the NBV run of the same scene,
+/// column, gain and seed, whose number of scans they take.
+struct RunSpec {
+  std::size_t scene = 0, column = 0;
+  std::string gain;
+  PlannerKind planner = PlannerKind::kNbv;
+  int ceiling = 0;  ///< > 0: the ceiling circle of this many scans
+  std::uint64_t seed = 0;
+  [[nodiscard]] std::string plannerLabel() const {
+    return ceiling > 0 ? "circle" + std::to_string(ceiling) : plannerKindName(planner);
+  }
+};
+
+/// What runs.csv keeps of a run.
+struct RunRow {
+  std::string scene, config, gain, planner;
+  std::uint64_t seed = 0;
+  double coverage_pct = 0.0, distance_m = 0.0;
+  int scans = 0;
+  std::string terminated_by;
+  double t_nbv_s = 0.0, t_planning_s = 0.0, t_all_s = 0.0;
+  std::size_t rays_per_candidate = 0;
+  std::vector<double> coverage_per_scan_pct;
+};
+
+constexpr const char* kRunsHeader =
+    "scene,config,gain,planner,seed,coverage_pct,distance_m,scans,terminated_by,t_nbv_s,t_planning_s,t_all_s,"
+    "rays_per_candidate,coverage_per_scan_pct";
+
+std::string csvRow(const RunRow& r) {
+  std::ostringstream o;
+  o << csvField(r.scene) << ',' << csvField(r.config) << ',' << r.gain << ',' << r.planner << ',' << r.seed
+    << ',' << fmt("%.4f", r.coverage_pct) << ',' << fmt("%.3f", r.distance_m) << ',' << r.scans << ','
+    << r.terminated_by << ',' << fmt("%.3f", r.t_nbv_s) << ',' << fmt("%.3f", r.t_planning_s) << ','
+    << fmt("%.3f", r.t_all_s) << ',' << r.rays_per_candidate << ',';
+  for (std::size_t k = 0; k < r.coverage_per_scan_pct.size(); ++k)
+    o << (k ? ";" : "") << fmt("%.4f", r.coverage_per_scan_pct[k]);
+  return o.str();
+}
+
+struct Stats {
+  double mean = 0.0, min = 0.0, max = 0.0;
+};
+
+template <class Get>
+Stats stats(const std::vector<const RunRow*>& rows, Get get) {
+  Stats s;
+  if (rows.empty()) return s;
+  s.min = s.max = get(*rows.front());
+  double sum = 0.0;
+  for (const RunRow* r : rows) {
+    const double v = get(*r);
+    sum += v;
+    s.min = std::min(s.min, v);
+    s.max = std::max(s.max, v);
+  }
+  s.mean = sum / static_cast<double>(rows.size());
+  return s;
+}
+
+std::string joinList(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+/// Everything `compare` runs, resolved and checked before the first run.
+struct ComparePlan {
+  std::vector<Scene> scenes;
+  std::vector<Column> columns;
+  std::vector<PlannerKind> planners;  // in the fixed order nbv, circle, random
+  std::vector<std::uint64_t> seeds;
+  std::vector<std::string> gains;           // every gain of every column, in order of first appearance
+  std::vector<std::string> planner_labels;  // nbv, circle, random as run, then circle<N>
+  std::vector<RunSpec> runs;
+  bool has_nbv = false;
+};
+
+ComparePlan planCompare(const CompareArgs& a) {
+  ComparePlan p;
+  // Planners in the fixed order: NBV first, since the baselines take its number of scans.
+  const auto planners = parseEach(a.planners, "--planners", parsePlannerKind);
+  for (PlannerKind k : {PlannerKind::kNbv, PlannerKind::kCircle, PlannerKind::kRandom})
+    if (std::find(planners.begin(), planners.end(), k) != planners.end()) {
+      p.planners.push_back(k);
+      p.planner_labels.push_back(plannerKindName(k));
+    }
+  p.has_nbv = p.planners.front() == PlannerKind::kNbv;
+  const std::string ceiling_label = a.ceiling > 0 ? "circle" + std::to_string(a.ceiling) : "";
+  if (a.ceiling > 0) p.planner_labels.push_back(ceiling_label);
+
+  std::vector<std::string> explicit_gains;
+  if (!a.gains.empty())
+    explicit_gains = parseEach(a.gains, "--gains", [](const std::string& g) {
+      return std::string(kernels::gainKindName(kernels::parseGainKind(g)));
+    });
+  p.seeds = parseSeeds(a.seeds);
+
+  // Configurations: each file is one column; an unknown key or a missing file fails here.
+  std::map<std::string, std::string> labels;  // file-name form -> label
+  auto addColumn = [&](const std::string& label, MissionConfig c) {
+    if (const auto [it, added] = labels.emplace(fileLabel(label), label); !added)
+      throw InputError("--config: configuration files labelled '" + it->second + "' and '" + label +
+                       "' (the label is the file's stem) would share their output folders");
+    if (a.threads >= 0) c.mission.threads = a.threads;
+    Column col{label, c, explicit_gains};
+    if (col.gains.empty()) col.gains.push_back(kernels::gainKindName(c.mission.ig.gain));
+    p.columns.push_back(std::move(col));
+  };
+  if (a.configs.empty()) addColumn("default", MissionConfig{});
+  for (const auto& file : a.configs) {
+    MissionConfig c;
+    applyMissionConfig(io::ConfigTree::fromFile(file), c);
+    addColumn(fs::path(file).stem().string(), c);
+  }
+  for (const auto& col : p.columns)
+    for (const auto& g : col.gains)
+      if (std::find(p.gains.begin(), p.gains.end(), g) == p.gains.end()) p.gains.push_back(g);
+
+  // Scenes: loading checks names and files (and builds each scene once for all its runs).
+  const std::vector<std::string> names =
+      a.scenes == "all" ? builtinSceneNames()
+                        : parseEach(a.scenes, "--scenes", [](const std::string& s) { return s; });
+  std::map<std::string, std::string> scene_names;  // file-name form -> name
+  for (const auto& n : names) {
+    try {
+      p.scenes.push_back(loadScene(n));
+    } catch (const InputError& e) {
+      throw InputError(std::string("--scenes: ") + e.what());
+    }
+    const std::string& name = p.scenes.back().name();
+    if (const auto [it, added] = scene_names.emplace(fileLabel(name), name); !added)
+      throw InputError("--scenes: scenes named '" + it->second + "' and '" + name +
+                       "' would share their output files");
+  }
+
+  for (std::size_t s = 0; s < p.scenes.size(); ++s)
+    for (std::size_t c = 0; c < p.columns.size(); ++c) {
+      for (const auto& g : p.columns[c].gains)
+        for (std::uint64_t seed : p.seeds)
+          for (PlannerKind k : p.planners) p.runs.push_back({s, c, g, k, 0, seed});
+      if (a.ceiling > 0)
+        for (std::uint64_t seed : p.seeds)
+          p.runs.push_back({s, c, p.columns[c].gains.front(), PlannerKind::kCircle, a.ceiling, seed});
+    }
+  return p;
+}
+
+/// The mission configuration of one run; `nbv_scans` is the scans of the NBV run it compares with (0:
+/// none).
+MissionConfig runConfig(const CompareArgs& a, const Column& col, const RunSpec& spec, int nbv_scans) {
+  MissionConfig c = col.config;
+  c.mission.seed = spec.seed;
+  c.mission.ig.gain = kernels::parseGainKind(spec.gain);
+  c.mission.planner = spec.planner;
+  if (a.max_scans > 0) c.mission.max_scans = a.max_scans;
+  if (spec.ceiling > 0) {
+    c.mission.max_scans = spec.ceiling;
+    c.mission.circle_scans = spec.ceiling;
+  } else if (spec.planner != PlannerKind::kNbv) {
+    // Baselines at the same number of scans as the NBV run (or the scan budget without one).
+    if (nbv_scans > 0) c.mission.max_scans = nbv_scans;
+    c.mission.circle_scans = c.mission.max_scans;
+  }
+  return c;
+}
+
+std::string summaryMarkdown(const ComparePlan& p, const std::vector<RunRow>& rows, int ceiling) {
+  std::vector<std::string> scene_names, column_labels, seed_names;
+  for (const auto& s : p.scenes) scene_names.push_back(s.name());
+  for (const auto& c : p.columns) column_labels.push_back(c.label);
+  for (auto s : p.seeds) seed_names.push_back(std::to_string(s));
+  const std::string ceiling_label = ceiling > 0 ? "circle" + std::to_string(ceiling) : "";
+
+  auto select = [&](const std::string& scene, const std::string& planner, const std::string& gain,
+                    const std::string& config) {
+    std::vector<const RunRow*> out;
+    for (const auto& r : rows)
+      if (r.scene == scene && r.planner == planner && r.config == config && (gain.empty() || r.gain == gain))
+        out.push_back(&r);
+    return out;
+  };
+
+  std::ostringstream md;
+  md << "# Planner comparison\n\n"
+     << "Scenes: " << joinList(scene_names) << ". Configurations: " << joinList(column_labels)
+     << ". Gains: " << joinList(p.gains) << ". Planners: " << joinList(p.planner_labels)
+     << ". Seeds: " << joinList(seed_names) << ".\n\n"
+     << "The circle and random baselines ran at the number of scans of the NBV run with the same scene, "
+        "configuration, gain and seed"
+     << (p.has_nbv ? "" : " (no NBV run here: at the scan budget)") << ".";
+  if (ceiling > 0)
+    md << " `" << ceiling_label << "` is a circle of " << ceiling
+       << " scans per scene, configuration and seed, the coverage a ground robot reaches in practice; it ran "
+          "with the configuration's first gain, which does not steer it.";
+  md << "\n\nc_p: final coverage (%); d_t: distance walked (m); n_s: scans; t_nbv: mean decision time of a "
+        "run "
+        "(s, measured: the only numbers here that change between repetitions). Mean, min and max over the "
+        "seeds. Rows are ordered by scene, then planner (nbv, circle, random, circleN), then gain, then "
+        "configuration, each as given on the command line.\n\n"
+     << "| scene | planner | gain | config | runs | c_p mean | c_p min | c_p max | d_t mean | d_t min | d_t "
+        "max "
+        "| n_s mean | n_s min | n_s max | t_nbv mean | t_nbv min | t_nbv max |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& scene : scene_names)
+    for (const auto& planner : p.planner_labels)
+      for (const auto& gain : p.gains)
+        for (const auto& config : column_labels) {
+          const auto sel = select(scene, planner, gain, config);
+          if (sel.empty()) continue;
+          const Stats cp = stats(sel, [](const RunRow& r) { return r.coverage_pct; });
+          const Stats dt = stats(sel, [](const RunRow& r) { return r.distance_m; });
+          const Stats ns = stats(sel, [](const RunRow& r) { return static_cast<double>(r.scans); });
+          const Stats tn = stats(sel, [](const RunRow& r) { return r.t_nbv_s; });
+          md << "| " << mdCell(scene) << " | " << planner << " | " << gain << " | " << mdCell(config) << " | "
+             << sel.size();
+          for (const Stats& s : {cp, dt})
+            md << " | " << fmt("%.2f", s.mean) << " | " << fmt("%.2f", s.min) << " | " << fmt("%.2f", s.max);
+          md << " | " << fmt("%.2f", ns.mean) << " | " << fmt("%.0f", ns.min) << " | " << fmt("%.0f", ns.max);
+          md << " | " << fmt("%.3f", tn.mean) << " | " << fmt("%.3f", tn.min) << " | " << fmt("%.3f", tn.max)
+             << " |\n";
+        }
+
+  const bool has_circle =
+      std::find(p.planners.begin(), p.planners.end(), PlannerKind::kCircle) != p.planners.end();
+  const bool has_random =
+      std::find(p.planners.begin(), p.planners.end(), PlannerKind::kRandom) != p.planners.end();
+  if (p.has_nbv && has_circle) {
+    const std::string ceiling_name = ceiling > 0 ? ceiling_label : "ceiling";
+    md << "\n## Verdict\n\nMean c_p (%) over the seeds per scene, configuration and gain. The last column is "
+          "the share of the gap between random and the "
+       << ceiling_name
+       << " circle that NBV closes: 0 is no better than random, 1 reaches the ceiling; — where a run is "
+          "missing "
+          "or the two are equal.\n\n"
+       << "| scene | config | gain | nbv c_p | circle c_p | random c_p | " << ceiling_name
+       << " c_p | nbv − circle | (nbv − random) / (" << ceiling_name << " − random) |\n"
+       << "|---|---|---|---|---|---|---|---|---|\n";
+    auto meanOf = [&](const std::vector<const RunRow*>& sel) {
+      return stats(sel, [](const RunRow& r) { return r.coverage_pct; }).mean;
+    };
+    for (const auto& scene : scene_names)
+      for (const auto& gain : p.gains)
+        for (const auto& column : p.columns) {
+          if (std::find(column.gains.begin(), column.gains.end(), gain) == column.gains.end()) continue;
+          const double nbv = meanOf(select(scene, "nbv", gain, column.label));
+          const double circle = meanOf(select(scene, "circle", gain, column.label));
+          md << "| " << mdCell(scene) << " | " << mdCell(column.label) << " | " << gain << " | "
+             << fmt("%.2f", nbv) << " | " << fmt("%.2f", circle) << " | ";
+          double random = 0.0, top = 0.0;
+          if (has_random) {
+            random = meanOf(select(scene, "random", gain, column.label));
+            md << fmt("%.2f", random) << " | ";
+          } else {
+            md << "— | ";
+          }
+          if (ceiling > 0) {
+            top = meanOf(select(scene, ceiling_label, "", column.label));
+            md << fmt("%.2f", top) << " | ";
+          } else {
+            md << "— | ";
+          }
+          md << fmt("%+.2f", nbv - circle) << " | ";
+          if (has_random && ceiling > 0 && top != random)
+            md << fmt("%.2f", (nbv - random) / (top - random)) << " |\n";
+          else
+            md << "— |\n";
+        }
+  }
+  return md.str();
+}
+
+/// Mean coverage against scan index over runs; a run that ended early keeps its final coverage.
+std::vector<std::pair<double, double>> meanCurve(const std::vector<const RunRow*>& rows) {
+  std::size_t n = 0;
+  for (const RunRow* r : rows) n = std::max(n, r->coverage_per_scan_pct.size());
+  std::vector<std::pair<double, double>> out;
+  for (std::size_t k = 0; k < n; ++k) {
+    double sum = 0.0;
+    for (const RunRow* r : rows) {
+      const auto& c = r->coverage_per_scan_pct;
+      sum += c.empty() ? 0.0 : c[std::min(k, c.size() - 1)];
+    }
+    out.emplace_back(static_cast<double>(k + 1), sum / static_cast<double>(rows.size()));
+  }
+  return out;
+}
+
+/// Writes coverage_<scene>[-<config>][-<gain>].svg (the suffixes when there are several); returns the
+/// files.
+std::vector<fs::path> writeCoverageCharts(const ComparePlan& p, const std::vector<RunRow>& rows, int ceiling,
+                                          const fs::path& out) {
+  const std::string ceiling_label = ceiling > 0 ? "circle" + std::to_string(ceiling) : "";
+  std::string seeds;
+  for (auto s : p.seeds) seeds += (seeds.empty() ? "" : ", ") + std::to_string(s);
+  std::vector<fs::path> files;
+  for (const auto& scene : p.scenes)
+    for (const auto& column : p.columns)
+      for (const auto& gain : column.gains) {
+        std::vector<io::ChartSeries> series;
+        for (std::size_t i = 0; i < p.planner_labels.size(); ++i) {
+          const std::string& planner = p.planner_labels[i];
+          const bool is_ceiling = planner == ceiling_label;
+          std::vector<const RunRow*> sel;
+          for (const auto& r : rows)
+            if (r.scene == scene.name() && r.config == column.label && r.planner == planner &&
+                (is_ceiling || r.gain == gain))
+              sel.push_back(&r);
+          if (sel.empty()) continue;
+          series.push_back({planner + (is_ceiling ? " (ceiling)" : ""), io::categoricalColour(i),
+                            meanCurve(sel), is_ceiling ? "6 4" : ""});
+        }
+        std::string name = "coverage_" + fileLabel(scene.name());
+        std::string title = "Coverage of " + scene.name() + " against scans";
+        if (p.columns.size() > 1) name += "-" + fileLabel(column.label);
+        if (p.gains.size() > 1) name += "-" + gain;
+        title += " (" + column.label + ", " + gain + ")";
+        const fs::path file = out / (name + ".svg");
+        std::ofstream f(file, std::ios::binary);
+        f << io::lineChartSvg(
+            title, "scan", "coverage c_p (%)", series, 0.0, 100.0,
+            "Mean over seeds " + seeds + "; a run that ended early keeps its final coverage at later scans.");
+        if (!f) throw FileError("cannot write '" + file.string() + "'");
+        files.push_back(file);
+      }
+  return files;
+}
+
+void createDirectory(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw FileError("cannot create output directory '" + dir.string() + "'" +
+                    (ec ? ": " + ec.message() : std::string()));
+}
+
+/// Sets up (without running) a mission of every configuration, and its ceiling, so that an option
+/// value the mission refuses (e.g. a scan budget of 0 in a file) fails before any run; and checks that
+/// every scene has ground under its start pose.
+void checkMissions(const CompareArgs& a, const ComparePlan& p) {
+  std::set<std::pair<std::size_t, bool>> seen;
+  for (const RunSpec& spec : p.runs)
+    if (seen.insert({spec.column, spec.ceiling > 0}).second) {
+      const MissionConfig c = runConfig(a, p.columns[spec.column], spec, 0);
+      const SimulatedMission probe(p.scenes[spec.scene], c.mission, c.lidar);
+    }
+  for (const Scene& s : p.scenes)
+    if (!std::isfinite(s.groundHeight(s.startPose().x, s.startPose().y)))
+      throw InputError("--scenes: scene '" + s.name() + "' has no ground under its start pose");
+}
+
+int runCompare(const CompareArgs& a) {
+  // Everything is checked before the first run.
+  const ComparePlan p = planCompare(a);
+  checkMissions(a, p);
+  const fs::path out(a.out);
+  createDirectory(out / "runs");
+  const fs::path csv_path = out / "runs.csv";
+  std::ofstream csv(csv_path, std::ios::binary);
+  if (!csv) throw FileError("cannot write '" + csv_path.string() + "'");
+  csv << kRunsHeader << '\n' << std::flush;
+
+  std::size_t gain_count = 0;
+  for (const auto& c : p.columns) gain_count += c.gains.size();
+  if (!a.quiet)
+    std::cout << "vantage experiments compare: " << p.scenes.size() << " scene(s) x " << p.columns.size()
+              << " configuration(s) x " << gain_count << " gain column(s) x " << p.seeds.size()
+              << " seed(s), planners " << joinList(p.planner_labels) << ": " << p.runs.size()
+              << " runs, output " << out.string() << std::endl;
+
+  std::vector<RunRow> rows;
+  rows.reserve(p.runs.size());
+  // (scene, column, gain, seed) -> scans of its NBV run
+  std::map<std::tuple<std::size_t, std::size_t, std::string, std::uint64_t>, int> nbv_scans;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < p.runs.size(); ++i) {
+    const RunSpec& spec = p.runs[i];
+    const Scene& scene = p.scenes[spec.scene];
+    const Column& col = p.columns[spec.column];
+    const auto key = std::make_tuple(spec.scene, spec.column, spec.gain, spec.seed);
+    const auto found = nbv_scans.find(key);
+    const MissionConfig c = runConfig(a, col, spec, found == nbv_scans.end() ? 0 : found->second);
+    const std::string label = spec.plannerLabel();
+    const fs::path dir = out / "runs" /
+                         (fileLabel(scene.name()) + "-" + fileLabel(col.label) + "-" + spec.gain + "-" +
+                          label + "-s" + std::to_string(spec.seed));
+    const auto t_run = std::chrono::steady_clock::now();
+    const MissionResult r = runOne(scene, c, dir.string(), false);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
+    if (spec.planner == PlannerKind::kNbv && spec.ceiling == 0)
+      nbv_scans[key] = static_cast<int>(r.scans.size());
+
+    RunRow row{scene.name(),
+               col.label,
+               spec.gain,
+               label,
+               spec.seed,
+               100.0 * r.coverage,
+               r.distance_m,
+               static_cast<int>(r.scans.size()),
+               r.terminated_by,
+               r.t_nbv_s,
+               r.t_planning_s,
+               r.t_all_s,
+               r.rays_per_candidate,
+               {}};
+    for (const auto& s : r.scans) row.coverage_per_scan_pct.push_back(100.0 * s.coverage);
+    csv << csvRow(row) << '\n' << std::flush;
+    if (!csv) throw FileError("cannot write '" + csv_path.string() + "'");
+    rows.push_back(std::move(row));
+
+    if (!a.quiet) {
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double left = elapsed / static_cast<double>(i + 1) * static_cast<double>(p.runs.size() - i - 1);
+      std::cout << '[' << i + 1 << '/' << p.runs.size() << "] " << scene.name() << ' ' << col.label << ' '
+                << spec.gain << ' ' << label << " seed " << spec.seed << ": c_p "
+                << fmt("%.2f", 100.0 * r.coverage) << " %, " << r.scans.size() << " scans, "
+                << fmt("%.1f", wall) << " s";
+      if (i + 1 < p.runs.size()) std::cout << ", about " << formatMinutesSeconds(left) << " left";
+      std::cout << std::endl;
+    }
+  }
+
+  const fs::path summary_path = out / "summary.md";
+  std::ofstream summary(summary_path, std::ios::binary);
+  summary << summaryMarkdown(p, rows, a.ceiling);
+  if (!summary) throw FileError("cannot write '" + summary_path.string() + "'");
+  const auto charts = writeCoverageCharts(p, rows, a.ceiling, out);
+  std::cout << "runs: " << csv_path.string() << "\nsummary: " << summary_path.string() << "\ncharts:";
+  for (const auto& f : charts) std::cout << ' ' << f.filename().string();
+  std::cout << std::endl;
+  return 0;
+}
+
+void addCompareOptions(CLI::App* compare, CompareArgs& a) {
+  compare->add_option("--scenes", a.scenes,
+                      "Comma-separated built-in scene names or scene files, or 'all' (default: every "
+                      "built-in scene)");
+  compare->add_option("--planners", a.planners,
+                      "Comma-separated planners of nbv, circle, random (default all three)");
+  compare->add_option("--gains", a.gains,
+                      "Comma-separated gains of oa, rse, uv, rsv (default: each configuration's own gain)");
+  compare->add_option("--config", a.configs,
+                      "YAML configuration file; repeat for several configuration columns, each labelled by "
+                      "its file stem (default: one column of defaults, 'default')");
+  compare->add_option("--seeds", a.seeds, "Seeds as a range or a list: 1-5, 1,3,7 or 1-3,9 (default 1-5)");
+  compare
+      ->add_option("--max-scans", a.max_scans,
+                   "Scan budget of the NBV runs, and of the baselines when nbv is not run (default: the "
+                   "configuration's mission.max_scans)")
+      ->check(CLI::Range(1, 100000));
+  compare
+      ->add_option("--ceiling", a.ceiling,
+                   "Also run a circle of N scans per scene, configuration and seed (planner circleN): the "
+                   "practical coverage ceiling")
+      ->check(CLI::Range(1, 100000));
+  compare->add_option("--threads", a.threads, "Worker threads (default: all); outputs do not depend on it")
+      ->check(CLI::Range(0, 1024));
+  compare->add_option("--out", a.out, "Output directory (default results/compare)");
+  compare->add_flag("--quiet", a.quiet, "No line per finished run");
+}
+
 }  // namespace
 
 Command addExperimentsCommand(CLI::App& root) {
-  auto* app = root.add_subcommand("experiments", "Reproduce the paper's experiments");
+  auto* app = root.add_subcommand("experiments", "Reproduce the paper's experiments and compare planners");
   app->require_subcommand(1);
   auto* table1 =
       app->add_subcommand("table1", "Table I: the four built-in paper scenes x {OA, RSE}, plus baselines");
+  auto* compare = app->add_subcommand(
+      "compare",
+      "Every scene x configuration x gain x seed with each planner; baselines at the NBV run's number of "
+      "scans; writes runs.csv, summary.md and coverage charts");
   auto t = std::make_shared<Table1Args>();
+  auto c = std::make_shared<CompareArgs>();
   addTable1Options(table1, *t);
-  return {app, [t] { return runTable1(*t); }};
+  addCompareOptions(compare, *c);
+  return {app, [table1, t, c] { return table1->parsed() ? runTable1(*t) : runCompare(*c); }};
 }
 
 }  // namespace vantage::cli

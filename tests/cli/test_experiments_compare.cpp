@@ -1,0 +1,401 @@
+// `vantage experiments compare` end to end on tiny missions: runs.csv (one row per run, baselines at
+// the NBV run's number of scans, coverage per scan), summary.md against runs.csv, one coverage chart
+// per scene with a line per planner, repeated configurations, the same outputs for any thread count,
+// and bad input refused before any run.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "test_util.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// A cheaper mission than the defaults (6° rays, 10 candidates, a coarse LiDAR) so a run takes a
+/// fraction of a second; the loop and decision rules are the same.
+/// `ig_extra` and `extra` are more YAML lines inside `ig:` and at the top level.
+std::string tinyConfig(const std::string& ig_extra = "", const std::string& extra = "") {
+  return "ig:\n  angular_step_deg: 6\n" + ig_extra +
+         "rrt:\n  candidates: 10\n  path_iterations: 50\n"
+         "lidar:\n  revolutions: 4\n  firings_per_revolution: 600\n" +
+         extra;
+}
+
+/// A scene file whose object is a 1.2 x 0.8 x 0.8 m box (a crate): a small ROI, so runs are quick.
+fs::path writeCrateScene(const fs::path& dir) {
+  vantage::test::writeFile(dir / "crate.obj",
+                           "v -0.6 -0.4 0\nv 0.6 -0.4 0\nv 0.6 0.4 0\nv -0.6 0.4 0\n"
+                           "v -0.6 -0.4 0.8\nv 0.6 -0.4 0.8\nv 0.6 0.4 0.8\nv -0.6 0.4 0.8\n"
+                           "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\n"
+                           "f 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n");
+  vantage::test::writeFile(dir / "crate.yaml",
+                           "name: crate\nobject:\n  mesh: crate.obj\nstart: [-3, 0, 0]\n");
+  return dir / "crate.yaml";
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string item;
+  std::istringstream in(s);
+  while (std::getline(in, item, sep)) out.push_back(item);
+  if (!s.empty() && s.back() == sep) out.emplace_back();
+  return out;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+struct Run {
+  std::string scene, config, gain, planner, terminated_by;
+  int seed = 0, scans = 0;
+  double coverage = 0, distance = 0, t_nbv = 0;
+  std::vector<double> per_scan;
+};
+
+const char* kHeader =
+    "scene,config,gain,planner,seed,coverage_pct,distance_m,scans,terminated_by,t_nbv_s,t_planning_s,t_all_s,"
+    "rays_per_candidate,coverage_per_scan_pct";
+
+std::vector<Run> readRuns(const fs::path& csv) {
+  const auto ls = lines(vantage::test::readFile(csv));
+  REQUIRE(!ls.empty());
+  CHECK(ls.front() == kHeader);
+  std::vector<Run> runs;
+  for (std::size_t i = 1; i < ls.size(); ++i) {
+    const auto f = split(ls[i], ',');
+    REQUIRE(f.size() == 14);
+    Run r;
+    r.scene = f[0], r.config = f[1], r.gain = f[2], r.planner = f[3];
+    r.seed = std::stoi(f[4]);
+    r.coverage = std::stod(f[5]);
+    r.distance = std::stod(f[6]);
+    r.scans = std::stoi(f[7]);
+    r.terminated_by = f[8];
+    r.t_nbv = std::stod(f[9]);
+    CHECK(std::stoi(f[12]) > 0);  // rays per candidate
+    for (const auto& c : split(f[13], ';')) r.per_scan.push_back(std::stod(c));
+    runs.push_back(r);
+  }
+  return runs;
+}
+
+/// Cells of the Markdown table rows (lines starting with "| ") with `cells` cells, in order.
+std::vector<std::vector<std::string>> tableRows(const std::string& md, std::size_t cells) {
+  std::vector<std::vector<std::string>> out;
+  for (const auto& line : lines(md)) {
+    if (line.rfind("| ", 0) != 0) continue;
+    std::vector<std::string> row;
+    for (const auto& c : split(line.substr(1, line.size() - 2), '|')) {
+      const auto a = c.find_first_not_of(' '), b = c.find_last_not_of(' ');
+      row.push_back(a == std::string::npos ? "" : c.substr(a, b - a + 1));
+    }
+    if (row.size() == cells && row[0] != "scene") out.push_back(row);
+  }
+  return out;
+}
+
+std::size_t count(const std::string& s, const std::string& what) {
+  std::size_t n = 0;
+  for (auto p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
+  return n;
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+std::string quoted(const fs::path& p) {
+  return "\"" + p.string() + "\"";
+}
+
+}  // namespace
+
+TEST_CASE("vantage experiments compare runs every combination and summarises it against its runs",
+          "[integration]") {
+  const auto dir = vantage::test::scratchDir("cli-compare");
+  vantage::test::writeFile(dir / "tiny.yaml", tinyConfig());
+  const fs::path crate = writeCrateScene(dir);
+  const fs::path out = dir / "c";
+  const auto r = vantage::test::runCli("experiments compare --scenes car," + quoted(crate) +
+                                           " --seeds 1,2 --max-scans 2 --ceiling 3 --threads 2 --config " +
+                                           quoted(dir / "tiny.yaml") + " --out " + quoted(out),
+                                       "compare");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  // One progress line per run: 2 scenes x 2 seeds x (nbv, circle, random, circle3).
+  CHECK_THAT(r.out, Catch::Contains("[1/16] car tiny oa nbv seed 1: c_p ") &&
+                        Catch::Contains("[16/16] crate tiny oa circle3 seed 2: c_p "));
+  CHECK(count(r.out, "/16] ") == 16);
+
+  // runs.csv: every combination once, in the configuration's own gain (oa by default).
+  const auto runs = readRuns(out / "runs.csv");
+  REQUIRE(runs.size() == 16);
+  std::set<std::string> ids;
+  std::map<std::string, int> nbv_scans;
+  for (const auto& run : runs) {
+    ids.insert(run.scene + "/" + run.planner + "/" + std::to_string(run.seed));
+    CHECK(run.config == "tiny");
+    CHECK(run.gain == "oa");
+    if (run.planner == "nbv") nbv_scans[run.scene + std::to_string(run.seed)] = run.scans;
+  }
+  CHECK(ids.size() == 16);
+  for (const auto& run : runs) {
+    INFO(run.scene << " " << run.planner << " seed " << run.seed);
+    CHECK((run.scene == "car" || run.scene == "crate"));
+    CHECK((run.seed == 1 || run.seed == 2));
+    CHECK(run.coverage > 0.0);
+    CHECK(run.coverage <= 100.0);
+    CHECK(run.distance >= 0.0);
+    REQUIRE(run.per_scan.size() == static_cast<std::size_t>(run.scans));
+    CHECK(run.per_scan.back() == Approx(run.coverage).margin(1e-9));
+    CHECK(std::is_sorted(run.per_scan.begin(), run.per_scan.end()));  // the cloud only grows
+    if (run.planner == "nbv") CHECK(run.scans <= 2);
+    if (run.planner == "circle" || run.planner == "random")
+      CHECK(run.scans == nbv_scans.at(run.scene + std::to_string(run.seed)));
+    if (run.planner == "circle3") CHECK(run.scans == 3);
+    // Each run keeps its report folder; its metrics are the row's.
+    const fs::path folder =
+        out / "runs" / (run.scene + "-tiny-oa-" + run.planner + "-s" + std::to_string(run.seed));
+    REQUIRE(fs::is_regular_file(folder / "metrics.json"));
+    CHECK(fs::is_regular_file(folder / "report.html"));
+    const auto m = nlohmann::json::parse(vantage::test::readFile(folder / "metrics.json"));
+    CHECK(100.0 * m["coverage"].get<double>() == Approx(run.coverage).margin(1e-4));
+    CHECK(m["scans"].get<int>() == run.scans);
+    CHECK(m["planner"] == (run.planner == "circle3" ? "circle" : run.planner));
+  }
+
+  // summary.md: one row per (scene, planner) in the documented order, with mean / min / max that
+  // follow from runs.csv.
+  const std::string summary = vantage::test::readFile(out / "summary.md");
+  const auto rows = tableRows(summary, 17);
+  REQUIRE(rows.size() == 8);
+  const std::vector<std::string> planners = {"nbv", "circle", "random", "circle3"};
+  std::map<std::string, double> mean_cp;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& row = rows[i];
+    INFO(summary);
+    CHECK(row[0] == (i < 4 ? "car" : "crate"));
+    CHECK(row[1] == planners[i % 4]);
+    CHECK(row[2] == "oa");
+    CHECK(row[3] == "tiny");
+    CHECK(row[4] == "2");
+    std::vector<double> cp, dt, ns, tn;
+    for (const auto& run : runs)
+      if (run.scene == row[0] && run.planner == row[1]) {
+        cp.push_back(run.coverage);
+        dt.push_back(run.distance);
+        ns.push_back(run.scans);
+        tn.push_back(run.t_nbv);
+      }
+    REQUIRE(cp.size() == 2);
+    mean_cp[row[0] + row[1]] = mean(cp);
+    auto near = [&](std::size_t cell, double v, double tol) {
+      CHECK(std::stod(row[cell]) == Approx(v).margin(tol));
+    };
+    near(5, mean(cp), 0.006);
+    near(6, *std::min_element(cp.begin(), cp.end()), 0.006);
+    near(7, *std::max_element(cp.begin(), cp.end()), 0.006);
+    near(8, mean(dt), 0.006);
+    near(9, *std::min_element(dt.begin(), dt.end()), 0.006);
+    near(10, *std::max_element(dt.begin(), dt.end()), 0.006);
+    near(11, mean(ns), 1e-9);
+    near(12, *std::min_element(ns.begin(), ns.end()), 1e-9);
+    near(13, *std::max_element(ns.begin(), ns.end()), 1e-9);
+    near(14, mean(tn), 0.0011);
+    near(15, *std::min_element(tn.begin(), tn.end()), 0.0006);
+    near(16, *std::max_element(tn.begin(), tn.end()), 0.0006);
+  }
+  // The verdict: NBV against the circle, and its place between random and the ceiling.
+  const auto verdict = tableRows(summary, 9);
+  REQUIRE(verdict.size() == 2);
+  for (const auto& row : verdict) {
+    const std::string& s = row[0];
+    CHECK(row[1] == "tiny");
+    CHECK(row[2] == "oa");
+    CHECK(std::stod(row[3]) == Approx(mean_cp[s + "nbv"]).margin(0.006));
+    CHECK(std::stod(row[4]) == Approx(mean_cp[s + "circle"]).margin(0.006));
+    CHECK(std::stod(row[5]) == Approx(mean_cp[s + "random"]).margin(0.006));
+    CHECK(std::stod(row[6]) == Approx(mean_cp[s + "circle3"]).margin(0.006));
+    CHECK(std::stod(row[7]) == Approx(mean_cp[s + "nbv"] - mean_cp[s + "circle"]).margin(0.006));
+    const double fraction =
+        (mean_cp[s + "nbv"] - mean_cp[s + "random"]) / (mean_cp[s + "circle3"] - mean_cp[s + "random"]);
+    CHECK(std::stod(row[8]) == Approx(fraction).margin(0.006 + 0.01 * std::abs(fraction)));
+  }
+  CHECK(verdict[0][0] == "car");
+  CHECK(verdict[1][0] == "crate");
+
+  // One chart per scene, one line per planner, the averaging said in the note.
+  for (const char* scene : {"car", "crate"}) {
+    const std::string svg = vantage::test::readFile(out / ("coverage_" + std::string(scene) + ".svg"));
+    INFO(scene);
+    CHECK_THAT(svg, Catch::StartsWith("<svg"));
+    CHECK(count(svg, "<polyline") == 4);
+    for (const char* label : {">nbv<", ">circle<", ">random<", ">circle3 (ceiling)<"})
+      CHECK_THAT(svg, Catch::Contains(label));
+    CHECK_THAT(svg, Catch::Contains("keeps its final coverage"));
+  }
+}
+
+TEST_CASE("vantage experiments compare: configuration columns, and baselines without NBV", "[integration]") {
+  const auto dir = vantage::test::scratchDir("cli-compare-columns");
+  // Two columns with their own gains (not forced to oa) and scan budgets: oa and 2 scans, rse and 3.
+  vantage::test::writeFile(dir / "tiny_oa.yaml", tinyConfig("", "mission:\n  max_scans: 2\n"));
+  vantage::test::writeFile(dir / "tiny_rse.yaml", tinyConfig("  gain: rse\n", "mission:\n  max_scans: 3\n"));
+  const fs::path crate = writeCrateScene(dir);
+  const fs::path out = dir / "c";
+  const auto r = vantage::test::runCli("experiments compare --quiet --scenes " + quoted(crate) +
+                                           " --planners random,circle --seeds 4 --config " +
+                                           quoted(dir / "tiny_oa.yaml") + " --config " +
+                                           quoted(dir / "tiny_rse.yaml") + " --out " + quoted(out),
+                                       "compare-columns");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(count(r.out, "] crate ") == 0);  // --quiet: no progress lines
+  const auto runs = readRuns(out / "runs.csv");
+  REQUIRE(runs.size() == 4);
+  // Planners in the fixed order, configurations as given; without NBV (and without --max-scans) the
+  // baselines spend their configuration's scan budget.
+  const std::vector<std::string> expected = {"tiny_oa/oa/circle", "tiny_oa/oa/random", "tiny_rse/rse/circle",
+                                             "tiny_rse/rse/random"};
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    INFO(i);
+    CHECK(runs[i].config + "/" + runs[i].gain + "/" + runs[i].planner == expected[i]);
+    CHECK(runs[i].seed == 4);
+    CHECK(runs[i].scans == (runs[i].config == "tiny_oa" ? 2 : 3));
+    CHECK(runs[i].terminated_by == "scan_budget");
+  }
+  const std::string summary = vantage::test::readFile(out / "summary.md");
+  CHECK(tableRows(summary, 17).size() == 4);
+  CHECK_THAT(summary, !Catch::Contains("## Verdict"));  // needs both nbv and circle
+  for (const char* chart : {"coverage_crate-tiny_oa-oa.svg", "coverage_crate-tiny_rse-rse.svg"}) {
+    INFO(chart);
+    CHECK(count(vantage::test::readFile(out / chart), "<polyline") == 2);
+  }
+}
+
+TEST_CASE("vantage experiments compare runs the baselines at the NBV run's scans when it stops early",
+          "[integration]") {
+  const auto dir = vantage::test::scratchDir("cli-compare-early");
+  // A utility threshold no candidate reaches: NBV stops after its first scan, well inside --max-scans.
+  vantage::test::writeFile(dir / "stop.yaml", tinyConfig("", "termination:\n  absolute: 1e12\n"));
+  const fs::path crate = writeCrateScene(dir);
+  const auto r = vantage::test::runCli("experiments compare --quiet --scenes " + quoted(crate) +
+                                           " --seeds 1 --max-scans 3 --config " + quoted(dir / "stop.yaml") +
+                                           " --out " + quoted(dir / "c"),
+                                       "compare-early");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto runs = readRuns(dir / "c" / "runs.csv");
+  REQUIRE(runs.size() == 3);
+  CHECK(runs[0].planner == "nbv");
+  CHECK(runs[0].terminated_by == "utility_threshold");
+  CHECK(runs[0].scans == 1);
+  for (std::size_t i = 1; i < 3; ++i) {
+    CHECK(runs[i].planner == (i == 1 ? "circle" : "random"));
+    CHECK(runs[i].scans == 1);
+    CHECK(runs[i].terminated_by == "scan_budget");
+  }
+}
+
+TEST_CASE("vantage experiments compare gives the same outputs for any thread count", "[determinism]") {
+  const auto dir = vantage::test::scratchDir("cli-compare-threads");
+  vantage::test::writeFile(dir / "tiny.yaml", tinyConfig());
+  const fs::path crate = writeCrateScene(dir);
+  for (const char* threads : {"1", "2"}) {
+    const auto r = vantage::test::runCli("experiments compare --quiet --scenes " + quoted(crate) +
+                                             " --planners nbv,circle --seeds 3 --max-scans 2 --ceiling 2 "
+                                             "--config " +
+                                             quoted(dir / "tiny.yaml") + " --threads " + threads + " --out " +
+                                             quoted(dir / threads),
+                                         std::string("compare-threads-") + threads);
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+  }
+  // runs.csv without the t_* columns (10-12), summary.md without the t_nbv columns (the last three).
+  auto untimedRuns = [&](const char* t) {
+    std::string s;
+    for (const auto& line : lines(vantage::test::readFile(dir / t / "runs.csv"))) {
+      auto f = split(line, ',');
+      REQUIRE(f.size() == 14);
+      f.erase(f.begin() + 9, f.begin() + 12);
+      for (const auto& x : f) s += x + ",";
+      s += "\n";
+    }
+    return s;
+  };
+  auto untimedSummary = [&](const char* t) {
+    std::string s;
+    for (auto line : lines(vantage::test::readFile(dir / t / "summary.md"))) {
+      if (line.rfind("| ", 0) == 0 && count(line, "|") == 18)
+        for (int k = 0; k < 3; ++k) line = line.substr(0, line.rfind(" |", line.size() - 3));
+      s += line + "\n";
+    }
+    return s;
+  };
+  CHECK(untimedRuns("1") == untimedRuns("2"));
+  CHECK(count(untimedRuns("1"), "\n") == 4);  // header, nbv, circle, circle2
+  CHECK(untimedSummary("1") == untimedSummary("2"));
+  CHECK(vantage::test::readFile(dir / "1" / "coverage_crate.svg") ==
+        vantage::test::readFile(dir / "2" / "coverage_crate.svg"));
+}
+
+TEST_CASE("vantage experiments compare refuses bad input in one line before any run", "[integration]") {
+  const auto dir = vantage::test::scratchDir("cli-compare-bad");
+  vantage::test::writeFile(dir / "tiny.yaml", tinyConfig());
+  fs::create_directories(dir / "other");
+  vantage::test::writeFile(dir / "other" / "tiny.yaml", tinyConfig());
+  vantage::test::writeFile(dir / "zero.yaml", "mission:\n  max_scans: 0\n");
+  const std::string tiny = " --config " + quoted(dir / "tiny.yaml");
+  // Each case would run cheap missions on the car if it were accepted.
+  const std::string ok_scenes = " --scenes car --seeds 1 --max-scans 1";
+  struct Case {
+    std::string args, says;
+  };
+  const std::vector<Case> cases = {
+      {" --scenes atlantis" + tiny, "atlantis"},
+      {" --scenes car,atlantis" + tiny, "atlantis"},
+      {" --scenes car,car" + tiny, "car"},
+      {ok_scenes + " --planners nbv,greedy" + tiny, "greedy"},
+      {ok_scenes + " --planners nbv,nbv" + tiny, "nbv"},
+      {ok_scenes + " --gains oa,xyz" + tiny, "xyz"},
+      {" --scenes car --seeds 5-1 --max-scans 1" + tiny, "5-1"},
+      {" --scenes car --seeds x --max-scans 1" + tiny, "'x'"},
+      {" --scenes car --seeds 1-2,x --max-scans 1" + tiny, "'x'"},
+      {" --scenes car --seeds 1,,2 --max-scans 1" + tiny, "--seeds"},
+      {" --scenes car --seeds -1 --max-scans 1" + tiny, "-1"},
+      {" --scenes car --seeds 1,1 --max-scans 1" + tiny, "given twice"},
+      {ok_scenes + " --config " + quoted(dir / "missing.yaml"), "missing.yaml"},
+      {ok_scenes + tiny + " --config " + quoted(dir / "other" / "tiny.yaml"), "tiny"},
+      {" --scenes car --seeds 1 --config " + quoted(dir / "zero.yaml"), "max_scans"},
+      {ok_scenes + " --ceiling 0" + tiny, "--ceiling"},
+      {" --scenes car --seeds 1 --max-scans 0" + tiny, "--max-scans"},
+      {ok_scenes + " --threads -2" + tiny, "--threads"},
+  };
+  for (const auto& c : cases) {
+    const fs::path out = dir / "out";
+    const auto r =
+        vantage::test::runCli("experiments compare" + c.args + " --out " + quoted(out), "compare-bad");
+    INFO(c.args << ": " << r.err);
+    CHECK(r.status == 2);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK_THAT(r.err, Catch::StartsWith("vantage: error: ") && Catch::Contains(c.says));
+    CHECK(r.out.empty());
+    CHECK(!fs::exists(out));  // nothing written, nothing run
+  }
+}
