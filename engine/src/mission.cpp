@@ -47,6 +47,41 @@ std::optional<Pose2> nearestValidPose(const planners::TraversabilityMap& map, co
   return best;
 }
 
+/// View goals on rings around the ROI's xy rectangle (MissionOptions::Goals): each ring is the
+/// rectangle grown by its offset, sampled evenly along its perimeter from its lower-left corner,
+/// anticlockwise; each goal faces the ROI's centre.
+std::vector<Pose2> ringGoals(const Aabb& roi, const MissionOptions::Goals& g) {
+  std::vector<double> offsets = {g.near_offset};
+  if (g.far_offset > 0.0) offsets.push_back(g.far_offset);
+  double total = 0.0;
+  for (double o : offsets)
+    total += 2.0 * ((roi.max.x() - roi.min.x() + 2.0 * o) + (roi.max.y() - roi.min.y() + 2.0 * o));
+  const double spacing = std::max(g.spacing, total / std::max(1, g.max));
+  const Eigen::Vector3d c = roi.center();
+  std::vector<Pose2> out;
+  for (double o : offsets) {
+    const double x0 = roi.min.x() - o, y0 = roi.min.y() - o, w = roi.max.x() - roi.min.x() + 2.0 * o,
+                 h = roi.max.y() - roi.min.y() + 2.0 * o;
+    const double perimeter = 2.0 * (w + h);
+    const int n = std::max(4, static_cast<int>(std::floor(perimeter / spacing)));
+    for (int k = 0; k < n; ++k) {
+      double s = perimeter * k / n, x, y;
+      if (s < w) {
+        x = x0 + s, y = y0;
+      } else if ((s -= w) < h) {
+        x = x0 + w, y = y0 + s;
+      } else if ((s -= h) < w) {
+        x = x0 + w - s, y = y0 + h;
+      } else {
+        s -= w;
+        x = x0, y = y0 + h - s;
+      }
+      out.push_back({x, y, std::atan2(c.y() - y, c.x() - x)});
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 PlannerKind parsePlannerKind(const std::string& name) {
@@ -95,6 +130,8 @@ struct Mission::Impl {
         selector(o.cost, o.termination) {
     if (!roi.valid()) throw InputError("mission ROI must be a finite box with min <= max");
     if (!(o.stance_radius >= 0.0)) throw InputError("elevation.stance_radius must be >= 0");
+    if (o.body_check && (!(o.body_floor_gap >= 0.0) || !(o.body_height > o.body_floor_gap)))
+      throw InputError("traversability.body_height must exceed traversability.body_floor_gap >= 0");
     if (!(o.ground_margin >= 0.0) || !std::isfinite(o.ground_margin))
       throw InputError("ig.ground_margin must be >= 0");
     if (o.max_scans < 1) throw InputError("mission.max_scans must be at least 1");
@@ -196,8 +233,9 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   insertSweep(map, processed, insert);
   if (options.clear_robot_volume) {
     const double ground = sweep.origin.z() - options.sensor_height;
+    // Up to a voxel above the sensor: the LiDAR head itself (and what the body check reads there).
     insertFreeCylinder(map, sweep.origin.x(), sweep.origin.y(), ground + options.robot_volume_floor,
-                       sweep.origin.z(), options.traversability.footprint_radius);
+                       sweep.origin.z() + map.resolution(), options.traversability.footprint_radius);
   }
   cloud.insert(cloud.end(), last.begin(), last.end());
   rec.processed = last.size();
@@ -218,7 +256,12 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   elevation.recenter(pose.x, pose.y);
   planners::TraversabilityOptions trav_options = options.traversability;
   trav_options.threads = options.threads;
-  traversability.emplace(elevation, trav_options);
+  if (options.body_check) {
+    const auto obstructed = obstructedCells(elevation, map, roi, options.body_floor_gap, options.body_height);
+    traversability.emplace(elevation, trav_options, &obstructed);
+  } else {
+    traversability.emplace(elevation, trav_options);
+  }
 
   // Candidates (step 6). The robot stands where it stands, but its map may call that pose invalid
   // once a closer look shows a nearby step inside the filter windows; it then plans from the nearest
@@ -236,35 +279,61 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
     return step;
   }
 
-  // Scoring, costs and the decision (steps 7–8): the t_nbv of SPEC §4.
+  // Scoring, costs and the decision (steps 7–8): the t_nbv of SPEC §4. The baselines choose without
+  // gains, so they do not score.
   const auto t_nbv = std::chrono::steady_clock::now();
-  scorer.setMap(map);
-  if (options.ground_occludes) scorer.setTerrain(terrainFromElevation(elevation, roi, options.ground_margin));
-  std::vector<CandidateView> views;
-  views.reserve(candidates.size());
-  for (const auto& c : candidates.poses) {
-    const auto h = elevation.height(c.x, c.y);
-    views.push_back({Eigen::Vector3d(c.x, c.y, (h ? *h : ground_z) + options.sensor_height), c.yaw});
+  const bool nbv = options.planner == PlannerKind::kNbv;
+  std::vector<Pose2> poses = candidates.poses;  // the RRT's candidates, then the goals beyond the window
+  if (nbv && options.goals.enabled)
+    for (const Pose2& g : ringGoals(roi, options.goals)) {
+      int i = 0, j = 0;  // a goal on known ground of the window where the robot cannot stand is no goal
+      if (traversability->cellOf(g.x, g.y, i, j) && !std::isnan(traversability->traversability(i, j)) &&
+          !traversability->isPoseValid(g.x, g.y))
+        continue;
+      poses.push_back(g);
+    }
+  std::vector<double> gains(poses.size(), 0.0);
+  if (nbv) {
+    scorer.setMap(map);
+    if (options.ground_occludes)
+      scorer.setTerrain(terrainFromElevation(elevation, roi, options.ground_margin));
+    std::vector<CandidateView> views;
+    views.reserve(poses.size());
+    for (const auto& c : poses) {
+      const auto h = elevation.height(c.x, c.y);
+      views.push_back({Eigen::Vector3d(c.x, c.y, (h ? *h : ground_z) + options.sensor_height), c.yaw});
+    }
+    const auto scores = scorer.score(views);
+    for (std::size_t k = 0; k < scores.size(); ++k) gains[k] = scores[k].gain;
   }
-  const auto scores = scorer.score(views);
-  std::vector<double> gains(scores.size());
-  for (std::size_t k = 0; k < scores.size(); ++k) gains[k] = scores[k].gain;
   const auto objv = objectVoxels(ground_z);
-  const auto decision = selector.decide(candidates.poses, gains, pose, visited, objv);
+  const auto decision = selector.decide(poses, gains, pose, visited, objv);
   std::size_t chosen = decision.best.value_or(0);
   bool converged = decision.terminate;
-  if (options.planner != PlannerKind::kNbv) {
+  if (!nbv) {
     chosen = chooseBaseline(candidates);
     converged = false;  // baselines run to their scan budget
+  }
+  const std::size_t chosen_goal = chosen;
+  if (chosen >= candidates.size()) {
+    // Transit: the best view is beyond the window; walk to the RRT candidate nearest it.
+    const Pose2& g = poses[chosen];
+    double best_d = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      const double d = std::hypot(candidates.poses[k].x - g.x, candidates.poses[k].y - g.y);
+      if (d < best_d) best_d = d, chosen = k;  // strict: lower index on ties
+    }
+    rec.transit = true;
+    rec.far_goal = g;
   }
   rec.t_nbv_s = secondsSince(t_nbv);
 
   rec.decided = true;
   rec.candidates = candidates.size();
-  rec.u_best = decision.utilities[chosen];
-  rec.gain = decision.gains[chosen];
-  rec.position_cost = decision.position_costs[chosen];
-  rec.traversal_cost = decision.traversal_costs[chosen];
+  rec.u_best = decision.utilities[chosen_goal];
+  rec.gain = decision.gains[chosen_goal];
+  rec.position_cost = decision.position_costs[chosen_goal];
+  rec.traversal_cost = decision.traversal_costs[chosen_goal];
   rec.next = candidates.poses[chosen];
   step.candidates.reserve(candidates.size());
   for (std::size_t k = 0; k < candidates.size(); ++k)

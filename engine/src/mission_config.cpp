@@ -138,6 +138,11 @@ Table makeTable(MissionConfig& c) {
   t.real("traversability.footprint_radius", tr.footprint_radius,
          "robot footprint radius, m (SPEC §1 step 5: 0.45)");
 
+  t.boolean("traversability.body_check", m.body_check,
+            "inside the ROI, cells under occupied or unseen voxels at body height are unsafe");
+  t.real("traversability.body_floor_gap", m.body_floor_gap, "body check starts this far above the floor, m");
+  t.real("traversability.body_height", m.body_height, "body check ends this far above the floor, m");
+
   auto& p = m.planning;
   t.integer("rrt.candidates", p.candidates, "RRT nodes = scan candidates (SPEC §1 step 6: 150)", 1);
   t.integer("rrt.max_iterations", p.candidate_max_iterations, "RRT iteration cap", 1);
@@ -153,6 +158,12 @@ Table makeTable(MissionConfig& c) {
   t.real("cost.position.object_min_height", m.object_min_height,
          "occupied voxels this far above the robot's ground are the object, m");
   t.real("cost.behind", m.cost.behind, "traversal cost of a candidate behind the robot (SPEC §3: 0.3)");
+  t.boolean("goals.enabled", m.goals.enabled,
+            "also score view goals on rings around the ROI and walk towards one beyond the window");
+  t.real("goals.near_offset", m.goals.near_offset, "inner ring, m beyond the ROI's xy rectangle");
+  t.real("goals.far_offset", m.goals.far_offset, "outer ring, m beyond the ROI; <= 0: one ring");
+  t.real("goals.spacing", m.goals.spacing, "goals along a ring, m apart (at least)");
+  t.integer("goals.max", m.goals.max, "most goals per decision", 1);
   t.real("termination.absolute", m.termination.absolute, "stop when U_best < this (Eq. 10); 0 disables");
   t.real("termination.relative", m.termination.relative,
          "stop when U_best < this x the first U_best; 0 disables");

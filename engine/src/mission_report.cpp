@@ -35,7 +35,7 @@ std::string scansCsv(const MissionResult& r) {
   std::ostringstream o;
   o << "scan,x,y,yaw,coverage,returns,processed,candidates,u_best,gain,position_cost,traversal_cost,next_x,"
        "next_y,"
-       "next_yaw,path_length,t_nbv,t_planning\n";
+       "next_yaw,path_length,transit,goal_x,goal_y,t_nbv,t_planning\n";
   for (const auto& s : r.scans) {
     o << s.index << ',' << formatRoundTrip(s.pose.x) << ',' << formatRoundTrip(s.pose.y) << ','
       << formatRoundTrip(s.pose.yaw) << ',' << formatRoundTrip(s.coverage) << ',' << s.returns << ','
@@ -44,10 +44,14 @@ std::string scansCsv(const MissionResult& r) {
       o << s.candidates << ',' << formatRoundTrip(s.u_best) << ',' << formatRoundTrip(s.gain) << ','
         << formatRoundTrip(s.position_cost) << ',' << formatRoundTrip(s.traversal_cost) << ','
         << formatRoundTrip(s.next.x) << ',' << formatRoundTrip(s.next.y) << ',' << formatRoundTrip(s.next.yaw)
-        << ',' << formatRoundTrip(s.path_length) << ',' << formatRoundTrip(s.t_nbv_s) << ','
-        << formatRoundTrip(s.t_planning_s) << '\n';
+        << ',' << formatRoundTrip(s.path_length) << ',' << (s.transit ? 1 : 0) << ',';
+      if (s.transit)
+        o << formatRoundTrip(s.far_goal.x) << ',' << formatRoundTrip(s.far_goal.y);
+      else
+        o << ',';
+      o << ',' << formatRoundTrip(s.t_nbv_s) << ',' << formatRoundTrip(s.t_planning_s) << '\n';
     } else {
-      o << ",,,,,,,,,,\n";
+      o << ",,,,,,,,,,,,,\n";
     }
   }
   return o.str();

@@ -7,6 +7,8 @@
 #include <limits>
 #include <vector>
 
+#include <octomap/OcTree.h>
+
 #include "vantage/kernels/error.hpp"
 
 namespace vantage {
@@ -57,6 +59,37 @@ kernels::TerrainHeightfield terrainFromElevation(const planners::ElevationMap& e
   }
   return kernels::TerrainHeightfield(static_cast<double>(i0) * cell, static_cast<double>(j0) * cell, cell, nx,
                                      ny, std::move(h));
+}
+
+std::vector<std::uint8_t> obstructedCells(const planners::ElevationMap& elevation, const OccupancyMap& map,
+                                          const Aabb& roi, double floor_gap, double body_height) {
+  if (!(floor_gap >= 0.0) || !(body_height > floor_gap) || !std::isfinite(body_height))
+    throw InputError("body check: needs 0 <= floor gap < body height");
+  const int s = elevation.size();
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(s) * static_cast<std::size_t>(s), 0);
+  const octomap::OcTree& tree = map.tree();
+  const double res = tree.getResolution();
+  const double occ = tree.getOccupancyThres();
+  for (int j = 0; j < s; ++j)
+    for (int i = 0; i < s; ++i) {
+      const Eigen::Vector2d c = elevation.cellCentre(i, j);
+      if (c.x() < roi.min.x() || c.x() > roi.max.x() || c.y() < roi.min.y() || c.y() > roi.max.y()) continue;
+      const auto floor = elevation.floorHeight(c.x(), c.y());
+      if (!floor) continue;
+      const double z0 = std::max(*floor + floor_gap, roi.min.z()),
+                   z1 = std::min(*floor + body_height, roi.max.z());
+      for (auto k = static_cast<std::int64_t>(std::floor(z0 / res));
+           (static_cast<double>(k) + 0.5) * res <= z1; ++k) {
+        const double z = (static_cast<double>(k) + 0.5) * res;
+        if (z < z0) continue;
+        const octomap::OcTreeNode* node = tree.search(c.x(), c.y(), z);
+        if (!node || node->getOccupancy() > occ) {
+          out[static_cast<std::size_t>(j) * static_cast<std::size_t>(s) + static_cast<std::size_t>(i)] = 1;
+          break;
+        }
+      }
+    }
+  return out;
 }
 
 }  // namespace vantage

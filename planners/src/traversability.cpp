@@ -82,7 +82,8 @@ void forEachRow(int rows, int threads, const Body& body) {
 
 }  // namespace
 
-TraversabilityMap::TraversabilityMap(const ElevationMap& map, TraversabilityOptions options)
+TraversabilityMap::TraversabilityMap(const ElevationMap& map, TraversabilityOptions options,
+                                     const std::vector<std::uint8_t>* obstructed)
     : options_(options) {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (!positive(options_.slope_critical) || !positive(options_.step_critical) ||
@@ -185,6 +186,13 @@ TraversabilityMap::TraversabilityMap(const ElevationMap& map, TraversabilityOpti
                      : 0;
     }
   });
+
+  if (obstructed) {
+    if (obstructed->size() != n)
+      throw InputError("TraversabilityMap: the obstruction mask needs one entry per cell");
+    for (std::size_t c = 0; c < n; ++c)
+      if ((*obstructed)[c]) safe_[c] = 0;
+  }
 
   // Clearance of every cell centre: distance to the nearest unsafe cell centre or out-of-window centre
   // (exact Euclidean distance transform), so that most footprint tests are one lookup.

@@ -231,7 +231,7 @@ TEST_CASE(
     return out;
   };
   CHECK_THAT(vantage::test::readFile(dir / "1" / "scans.csv"),
-             Catch::Contains("path_length,t_nbv,t_planning\n"));
+             Catch::Contains("path_length,transit,goal_x,goal_y,t_nbv,t_planning\n"));
   CHECK(untimed("1") == untimed("2"));
   for (const char* f : {"map.ot", "map.bt", "path.csv", "path.ply", "cloud.ply"}) {
     INFO(f);

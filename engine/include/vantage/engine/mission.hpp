@@ -53,7 +53,7 @@ struct MissionOptions {
   /// radius from `robot_volume_floor` above its ground to the sensor) is observed free (insertFreeCylinder):
   /// the LiDAR cannot see under itself, and the cone it leaves unknown would otherwise draw the
   /// transparent model's rays for the rest of the mission.
-  bool clear_robot_volume = false;
+  bool clear_robot_volume = true;
   /// `map.robot_volume_floor`, m above the ground: the cylinder starts here, clear of the ground's
   /// occupied voxels (two voxels at 5 cm with 3 cm range noise).
   double robot_volume_floor = 0.10;
@@ -72,8 +72,28 @@ struct MissionOptions {
   double ground_margin = 0.10;
   planners::ElevationMapOptions elevation;         ///< `elevation.*` (SPEC §1 step 4)
   planners::TraversabilityOptions traversability;  ///< `traversability.*` (SPEC §1 step 5)
-  planners::PlannerOptions planning;               ///< `rrt.*` (SPEC §1 steps 6, 9)
-  planners::CostOptions cost;                      ///< `cost.*` (SPEC §3)
+  /// `traversability.body_check`: inside the ROI, a cell is unsafe where the occupancy map holds an occupied
+  /// or never-observed voxel between `body_floor_gap` and `body_height` above its floor
+  /// (obstructedCells): the elevation map alone would send the robot under a car body whose underside it
+  /// cannot see. Needs the robot's own volume cleared (clear_robot_volume), or its own pose is obstructed.
+  bool body_check = true;
+  double body_floor_gap = 0.15;  ///< `traversability.body_floor_gap`, m: above the ground's voxels and a kerb
+  double body_height = 0.70;     ///< `traversability.body_height`, m: the robot up to its sensor (SPEC §1)
+  planners::PlannerOptions planning;  ///< `rrt.*` (SPEC §1 steps 6, 9)
+  planners::CostOptions cost;         ///< `cost.*` (SPEC §3)
+  /// `goals.*`: view goals beyond the elevation window. The RRT's candidates lie in the robot-centred
+  /// window (12 m), so an object side that is farther away (the far side of a helicopter seen from one
+  /// side, most of a building larger than the window) has no candidate. Each decision also scores goals on
+  /// rings around the ROI; when the best of them has a higher utility than every RRT candidate, the robot
+  /// walks towards it: it takes the RRT candidate nearest that goal (a transit scan) and decides again
+  /// there. U_best, and so the termination rule, counts the goals too.
+  struct Goals {
+    bool enabled = false;      ///< `goals.enabled`
+    double near_offset = 2.0;  ///< `goals.near_offset`, m beyond the ROI's xy rectangle: the inner ring
+    double far_offset = 5.0;   ///< `goals.far_offset`, m: the outer ring (<= 0: one ring)
+    double spacing = 2.0;      ///< `goals.spacing`, m between goals along a ring (at most `max` in all)
+    int max = 48;              ///< `goals.max`: most goals per decision (spacing grows to fit)
+  } goals;
   /// `termination.*` (Eq. 10). Relative form by default so one value serves objects of every size:
   /// stop when U_best falls below 5 % of the first decision's. With Rear Side Entropy U_best falls that
   /// far once the object's sides are seen; a higher fraction stopped the helicopter at 7 scans and 75 %

@@ -28,6 +28,8 @@ struct ScanRecord {
   double path_length = 0.0;     ///< length of the RRT* path walked to it, m
   double t_nbv_s = 0.0;         ///< rays, gains, costs and choice (SPEC §4)
   double t_planning_s = 0.0;    ///< the whole planning step: elevation, traversability, RRT, scoring, RRT*
+  bool transit = false;         ///< the best utility was a goal beyond the window (MissionOptions::goals)
+  Pose2 far_goal;               ///< that goal, when transit
 };
 
 /// A scan candidate of one decision, for the pictures.

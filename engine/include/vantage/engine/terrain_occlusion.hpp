@@ -3,6 +3,10 @@
 // that cell was never seen. The scene's own ground model is never read.
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
+#include "vantage/engine/occupancy_map.hpp"
 #include "vantage/kernels/geometry.hpp"
 #include "vantage/kernels/terrain.hpp"
 #include "vantage/planners/elevation_map.hpp"
@@ -17,5 +21,15 @@ namespace vantage {
 /// floor are cut. Empty when no cell of the ROI is known.
 [[nodiscard]] kernels::TerrainHeightfield terrainFromElevation(const planners::ElevationMap& elevation,
                                                                const Aabb& roi, double margin);
+
+/// The body check of the terrain (planners::TraversabilityMap's `obstructed` mask) over the elevation
+/// map's current window: a window cell is obstructed when its column inside the ROI, from `floor_gap`
+/// above its floor (ElevationMap::floorHeight) to `body_height` above it, holds a voxel of `map` that is
+/// occupied or was never observed. The 2.5-D heights only know what the sweeps hit: the ground seen
+/// under a car body through the gap beneath it looks like open ground, but the robot (0.70 m to its
+/// sensor) cannot pass there. Cells outside the ROI, or without a floor, are left to the elevation map.
+[[nodiscard]] std::vector<std::uint8_t> obstructedCells(const planners::ElevationMap& elevation,
+                                                        const OccupancyMap& map, const Aabb& roi,
+                                                        double floor_gap, double body_height);
 
 }  // namespace vantage

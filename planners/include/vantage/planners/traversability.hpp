@@ -60,8 +60,13 @@ struct TraversabilityOptions {
 /// per-cell results that do not depend on the partition.
 class TraversabilityMap {
  public:
-  /// Computes the filters over `map`'s current window. Throws vantage::InputError for bad options.
-  explicit TraversabilityMap(const ElevationMap& map, TraversabilityOptions options = {});
+  /// Computes the filters over `map`'s current window. `obstructed` (optional, one entry per window cell,
+  /// row-major like ElevationMap::windowHeights()) marks cells where something stands within the robot's
+  /// body height above the floor that the 2.5-D heights cannot show (the unseen underside of a car body,
+  /// a low overhang seen only from one side); those cells are unsafe. Throws vantage::InputError for bad
+  /// options or a mask of the wrong size.
+  explicit TraversabilityMap(const ElevationMap& map, TraversabilityOptions options = {},
+                             const std::vector<std::uint8_t>* obstructed = nullptr);
 
   [[nodiscard]] const TraversabilityOptions& options() const noexcept { return options_; }
   [[nodiscard]] int size() const noexcept { return size_; }
