@@ -1,8 +1,10 @@
 // Scenes: scene-file parsing and its errors, built-in scene sanity, ground heights, export round trip.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
+#include <utility>
 
 #include "test_util.hpp"
 #include "vantage/engine/scene.hpp"
@@ -112,7 +114,7 @@ TEST_CASE("built-in scenes have the paper's sizes and a free, flat start", "[int
        {Want{"car", {4.5, 1.8, 1.5}, 1e-6}, Want{"house", {10.6, 9.1, 5.7}, 1e-5},
         Want{"facade", {35.0, 2.95, 4.0}, 1e-5}, Want{"helicopter", {8.0, 3.0, 3.0}, 1e-5},
         Want{"suv", {5.020, 2.604, 2.157}, 2e-3}, Want{"house1", {16.49, 12.931, 7.687}, 2e-3},
-        Want{"water_tower", {6.239, 6.239, 23.33}, 2e-3}}) {
+        Want{"water_tower", {6.239, 6.239, 23.33}, 2e-3}, Want{"hall", {36.7, 18.8, 14.0}, 1e-5}}) {
     INFO(w.name);
     const Scene s = vantage::builtinScene(w.name);
     CHECK(s.name() == w.name);
@@ -144,6 +146,86 @@ TEST_CASE("built-in scenes are deterministic", "[determinism]") {
     CHECK(a.environment().vertices == b.environment().vertices);
     CHECK(a.environment().triangles == b.environment().triangles);
   }
+}
+
+TEST_CASE("hall: larger than the elevation window, a free ring round it, nothing under the ground",
+          "[unit]") {
+  const Scene s = vantage::builtinScene("hall");
+  // The building's walls span 33 x 17 m; balcony, canopy, stair and pilasters stand out of them.
+  const auto b = s.objectBounds();
+  CHECK(b.min.x() == Approx(-17.7));  // balcony
+  CHECK(b.max.x() == Approx(19.0));   // loading-dock canopy
+  CHECK(b.min.y() == Approx(-8.75));  // pilasters
+  CHECK(b.max.y() == Approx(10.05));  // staircase landing
+  CHECK(b.min.z() == 0.0);
+  CHECK(b.max.z() == Approx(14.0));  // tower
+  CHECK(s.roiMargin() == 1.0);
+  // Several times the robot-centred 12 m elevation window.
+  CHECK(b.size().x() > 3.0 * 12.0);
+  CHECK(b.size().y() > 1.5 * 12.0);
+  // The same triangles as when the scene was made (a change to the geometry must be deliberate).
+  CHECK(s.object().triangles.size() == 2346);
+  REQUIRE(s.surroundings().size() == 3);
+  CHECK(s.surroundings()[0].name == "roof");
+  CHECK_FALSE(s.surroundings()[0].walkable);
+  CHECK(s.surroundings()[2].name == "kerbs");
+  CHECK(s.surroundings()[2].walkable);
+  // Nothing below the ground at z = 0.
+  for (const auto* m : {&s.object(), &s.environment()})
+    for (const auto& v : m->vertices) REQUIRE(v.z() >= 0.0f);
+  // Distance in the plan from a box to the walls' footprint [-16.5, 16.5] x [-8.5, 8.5].
+  auto distance = [](double x0, double y0, double x1, double y1) {
+    const double dx = std::max({0.0, x0 - 16.5, -16.5 - x1}), dy = std::max({0.0, y0 - 8.5, -8.5 - y1});
+    return std::hypot(dx, dy);
+  };
+  auto triangleBox = [](const vantage::TriangleMesh& m, const Eigen::Vector3i& t) {
+    Eigen::Vector3f lo = m.vertices[static_cast<std::size_t>(t[0])], hi = lo;
+    for (int k = 1; k < 3; ++k) {
+      lo = lo.cwiseMin(m.vertices[static_cast<std::size_t>(t[k])]);
+      hi = hi.cwiseMax(m.vertices[static_cast<std::size_t>(t[k])]);
+    }
+    return std::pair{lo, hi};
+  };
+  // The object stays within 3 m of the walls, the surroundings beyond 8 m (but the roof, on them).
+  for (const auto& t : s.object().triangles) {
+    const auto [lo, hi] = triangleBox(s.object(), t);
+    REQUIRE(distance(lo.x(), lo.y(), hi.x(), hi.y()) <= 2.5 + 1e-6);
+  }
+  for (std::size_t p = 1; p < s.surroundings().size(); ++p) {
+    INFO(s.surroundings()[p].name);
+    const auto& m = s.surroundings()[p].mesh;
+    for (const auto& t : m.triangles) {
+      const auto [lo, hi] = triangleBox(m, t);
+      REQUIRE(distance(lo.x(), lo.y(), hi.x(), hi.y()) > 8.0);
+    }
+  }
+  for (const auto& t : s.surroundings()[0].mesh.triangles) {
+    const auto [lo, hi] = triangleBox(s.surroundings()[0].mesh, t);
+    REQUIRE(distance(lo.x(), lo.y(), hi.x(), hi.y()) == 0.0);
+    REQUIRE(lo.z() >= 5.0f);  // the canopy's top, the deck, parapet and tower
+  }
+  // So the ring 3-8 m round the walls is flat ground at 0, all the way round: along the sides and round
+  // the corners.
+  for (double d : {3.0, 5.5, 8.0}) {
+    for (double x = -16.5; x <= 16.5; x += 0.25)
+      for (double y : {-8.5 - d, 8.5 + d}) REQUIRE(s.groundHeight(x, y) == 0.0);
+    for (double y = -8.5; y <= 8.5; y += 0.25)
+      for (double x : {-16.5 - d, 16.5 + d}) REQUIRE(s.groundHeight(x, y) == 0.0);
+    for (int i = 0; i < 90; ++i) {
+      const double a = 0.5 * 3.14159265358979323846 * i / 89.0;
+      for (double sx : {-1.0, 1.0})
+        for (double sy : {-1.0, 1.0})
+          REQUIRE(s.groundHeight(sx * (16.5 + d * std::cos(a)), sy * (8.5 + d * std::sin(a))) == 0.0);
+    }
+  }
+  // The kerbs are walkable steps; the start is a few metres off the south-west corner, in the ring,
+  // facing east along the south side.
+  CHECK(s.groundHeight(27.1, 0.0) == Approx(0.12));
+  const auto st = s.startPose();
+  CHECK(distance(st.x, st.y, st.x, st.y) == Approx(std::hypot(4.0, 4.0)));
+  CHECK(st.x < -16.5);
+  CHECK(st.y < -8.5);
+  CHECK(st.yaw == 0.0);
 }
 
 TEST_CASE("helicopter deck: stairwells and edges are drops, the ramp climbs", "[unit]") {

@@ -94,8 +94,8 @@ class Scene {
 };
 
 /// Names of the built-in scenes: "car", "house", "facade", "helicopter" (procedural, modelled on
-/// the paper's test sites) and "suv", "house1", "water_tower" (the Gazebo models shipped inside the
-/// library).
+/// the paper's test sites), "suv", "house1", "water_tower" (the Gazebo models shipped inside the
+/// library) and "hall" (procedural, an industrial building several times the elevation window).
 [[nodiscard]] std::vector<std::string> builtinSceneNames();
 
 /// Builds a built-in scene; deterministic (the same triangles every call). Throws
