@@ -75,6 +75,14 @@ std::string pathPly(const MissionResult& r) {
   return o.str();
 }
 
+// Colours and pixel sizes of the top-down picture.
+const char* const kObjectGrey = "#555555";
+const char* const kRoiRed = "#d62728";
+const char* const kPathOrange = "#ff7f0e";
+const char* const kStartGreen = "#2ca02c";
+constexpr double kCandidatePx = 2.5;  // radius of a candidate dot
+constexpr double kScanPx = 4.5;       // radius of a scan marker
+
 Aabb pictureBounds(const MissionResult& r) {
   Aabb b = r.roi;
   auto grow = [&](double x, double y) {
@@ -88,9 +96,26 @@ Aabb pictureBounds(const MissionResult& r) {
   return b.inflated(1.5);
 }
 
+// Top-down picture (paper Fig. 4). Layers from the bottom: elevation and traversability, the object's
+// outline, the ROI, the last decision's candidates, the scan markers, the walked path over them and the
+// scan numbers over everything, each on a halo and kept off the markers and off each other (labels that
+// find no free spot are left out: scans.csv and the report's table list every scan). Markers, lines
+// and text have fixed pixel sizes, so that a long mission over a large site stays legible; a title
+// strip above the map and a legend strip below it keep both off the map.
 std::string topDownSvg(const MissionResult& r) {
-  const Aabb view = pictureBounds(r);
-  io::SvgDocument doc(view, 900);
+  const int width_px = 900;
+  const double title_px = 30.0, legend_px = 60.0;
+  Aabb view = pictureBounds(r);
+  const double m_per_px = std::max(1e-9, view.max.x() - view.min.x()) / width_px;
+  view.max.y() += title_px * m_per_px;
+  view.min.y() -= legend_px * m_per_px;
+  io::SvgDocument doc(view, width_px);
+  const double W = doc.widthPx(), H = doc.heightPx();
+  auto mx = [&](double px) { return view.min.x() + px * m_per_px; };  // picture pixels to metres
+  auto my = [&](double py) { return view.max.y() - py * m_per_px; };
+  auto px = [&](double x) { return (x - view.min.x()) / m_per_px; };  // metres to picture pixels
+  auto py = [&](double y) { return (view.max.y() - y) / m_per_px; };
+
   const TerrainLayer& t = r.terrain;
   if (t.nx > 0 && t.ny > 0 &&
       t.height.size() == static_cast<std::size_t>(t.nx) * static_cast<std::size_t>(t.ny)) {
@@ -115,32 +140,75 @@ std::string topDownSvg(const MissionResult& r) {
       }
     doc.image(t.x0, t.y0, t.x0 + t.nx * t.cell, t.y0 + t.ny * t.cell, img, 0.9);
   }
-  // Object outline: its triangles projected on the ground.
+  // Object outline: its triangles projected on the ground, outlined so that walls (whose faces project
+  // to lines) show too.
   for (const auto& tri : r.object.triangles) {
     std::vector<std::pair<double, double>> pts;
     for (int c = 0; c < 3; ++c) {
       const auto& v = r.object.vertices[static_cast<std::size_t>(tri[c])];
       pts.emplace_back(v.x(), v.y());
     }
-    doc.polyline(pts, "none", 0.0, true, "#555555");
+    doc.polyline(pts, kObjectGrey, 0.8 * m_per_px, true, kObjectGrey);
   }
-  doc.rect(r.roi.min.x(), r.roi.min.y(), r.roi.max.x(), r.roi.max.y(), "none", "#d62728", 0.05);
+  doc.rect(r.roi.min.x(), r.roi.min.y(), r.roi.max.x(), r.roi.max.y(), "none", kRoiRed, 1.5 * m_per_px);
   double u_max = 0.0;
   for (const auto& c : r.last_candidates) u_max = std::max(u_max, c.utility);
   for (const auto& c : r.last_candidates)
-    doc.circle(c.pose.x, c.pose.y, 0.12, io::viridis(u_max > 0 ? c.utility / u_max : 0));
+    doc.circle(c.pose.x, c.pose.y, kCandidatePx * m_per_px, io::viridis(u_max > 0 ? c.utility / u_max : 0));
+
+  // Scan markers, the path over them, then the numbers, kept off the markers, the strips and each other.
+  doc.reserve({0.0, 0.0, W, title_px});
+  doc.reserve({0.0, H - legend_px, W, H});
+  for (const auto& s : r.scans) {
+    const bool first = &s == &r.scans.front();
+    doc.circle(s.pose.x, s.pose.y, kScanPx * m_per_px, first ? kStartGreen : "#ffffff", "#222222",
+               1.2 * m_per_px);
+    const double cx = px(s.pose.x), cy = py(s.pose.y), e = kScanPx + 1.0;
+    doc.reserve({cx - e, cy - e, cx + e, cy + e});
+  }
   std::vector<std::pair<double, double>> walked;
   for (const auto& p : r.path) walked.emplace_back(p.x, p.y);
-  doc.polyline(walked, "#ff7f0e", 0.08);
-  for (const auto& s : r.scans) {
-    doc.circle(s.pose.x, s.pose.y, 0.3, "#ffffff", "#000000", 0.06);
-    doc.text(s.pose.x + 0.35, s.pose.y + 0.35, std::to_string(s.index), 0.6);
+  doc.polyline(walked, kPathOrange, 2.0 * m_per_px);
+  std::size_t labelled = 0;
+  if (!r.scans.empty()) {
+    // First and last scans first (always labelled), then the others in order.
+    std::vector<std::size_t> order{0};
+    if (r.scans.size() > 1) order.push_back(r.scans.size() - 1);
+    for (std::size_t i = 1; i + 1 < r.scans.size(); ++i) order.push_back(i);
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const auto& s = r.scans[order[k]];
+      labelled += doc.label(s.pose.x, s.pose.y, std::to_string(s.index), 11.0, kScanPx + 1.5, k < 2) ? 1 : 0;
+    }
   }
-  doc.caption(10, 22,
-              r.scene + " / " + r.gain + " / " + r.planner +
-                  ": elevation (viridis, red = unsafe), object "
-                  "(grey), ROI (red box), last candidates (by utility), scans (numbered), path (orange)",
-              13);
+
+  // The strips are white over whatever of the elevation raster reaches into them.
+  doc.rect(mx(0), my(0), mx(W), my(title_px), "#ffffff");
+  doc.rect(mx(0), my(H - legend_px), mx(W), my(H), "#ffffff");
+  std::string title = r.scene + " / " + r.gain + " / " + r.planner + ": top-down view after " +
+                      std::to_string(r.scans.size()) + (r.scans.size() == 1 ? " scan" : " scans") + ", " +
+                      fixed(r.distance_m, 1) + " m walked";
+  if (labelled < r.scans.size())
+    title += " (" + std::to_string(labelled) + " scans numbered, the others would overlap)";
+  doc.caption(10, 20, title, 14);
+
+  // Legend: two rows of swatches in the bottom strip.
+  const double row1 = H - legend_px + 20, row2 = H - legend_px + 44;
+  doc.polyline({{mx(12), my(row1 - 4)}, {mx(36), my(row1 - 4)}}, kPathOrange, 2.0 * m_per_px);
+  doc.caption(42, row1, "path walked", 12);
+  doc.circle(mx(160), my(row1 - 4), kScanPx * m_per_px, kStartGreen, "#222222", 1.2 * m_per_px);
+  doc.circle(mx(176), my(row1 - 4), kScanPx * m_per_px, "#ffffff", "#222222", 1.2 * m_per_px);
+  doc.caption(188, row1, "scans, numbered (green: the first)", 12);
+  doc.rect(mx(440), my(row1), mx(456), my(row1 - 10), kObjectGrey);
+  doc.caption(462, row1, "object (projected)", 12);
+  doc.rect(mx(600), my(row1), mx(616), my(row1 - 10), "none", kRoiRed, 1.5 * m_per_px);
+  doc.caption(622, row1, "region of interest", 12);
+  for (int i = 0; i < 5; ++i)
+    doc.circle(mx(14 + 9 * i), my(row2 - 4), kCandidatePx * m_per_px, io::viridis(i / 4.0));
+  doc.caption(60, row2, "last candidates, utility low to high", 12);
+  for (int i = 0; i < 8; ++i)
+    doc.rect(mx(440 + 5 * i), my(row2), mx(445 + 5 * i), my(row2 - 10), io::viridis(i / 7.0));
+  doc.rect(mx(486), my(row2), mx(496), my(row2 - 10), "#c02a2a");
+  doc.caption(502, row2, "elevation low to high; unsafe (red tint)", 12);
   return doc.str();
 }
 

@@ -206,6 +206,72 @@ void SvgDocument::image(double x0, double y0, double x1, double y1, const RgbIma
         << base64(encodePng(img)) << "\"/>\n";
 }
 
+void SvgDocument::reserve(const PixelBox& box) {
+  reserved_.push_back(box);
+}
+
+PixelBox SvgDocument::labelBox(double cx, double cy, const std::string& s, double size_px) {
+  // Sans-serif digits and most lower-case letters advance about 0.6 em (0.64 for DejaVu Sans digits);
+  // the halo adds 0.2 em round the text.
+  const double w = 0.64 * size_px * static_cast<double>(s.size()) + 0.4 * size_px;
+  const double h = 1.4 * size_px;
+  return {cx - 0.5 * w, cy - 0.5 * h, cx + 0.5 * w, cy + 0.5 * h};
+}
+
+bool SvgDocument::label(double x, double y, const std::string& s, double size_px, double gap_px, bool force) {
+  const double px0 = sx(x), py0 = sy(y);
+  const PixelBox unit = labelBox(0.0, 0.0, s, size_px);
+  const double hw = 0.5 * (unit.x1 - unit.x0), hh = 0.5 * (unit.y1 - unit.y0);
+  // Directions clockwise from north-east in picture pixels (y down).
+  static const std::array<std::array<double, 2>, 8> dirs = {
+      {{1, -1}, {1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}}};
+  auto spot = [&](int k) {
+    const auto& d = dirs[static_cast<std::size_t>(k % 8)];
+    static const std::array<double, 4> rings = {1.0, 3.0, 6.0, 10.0};
+    const double gap = rings[static_cast<std::size_t>(k / 8)] * gap_px;
+    const double diag = (d[0] != 0 && d[1] != 0) ? 0.7071 : 1.0;
+    return labelBox(px0 + d[0] * (diag * gap + hw), py0 + d[1] * (diag * gap + hh), s, size_px);
+  };
+  auto inside = [&](const PixelBox& b) {
+    return b.x0 >= 0.0 && b.y0 >= 0.0 && b.x1 <= width_px_ && b.y1 <= height_px_;
+  };
+  auto clear = [&](const PixelBox& b) {
+    for (const auto& o : labels_)
+      if (o.overlaps(b)) return false;
+    for (const auto& o : reserved_)
+      if (o.overlaps(b)) return false;
+    return true;
+  };
+  int chosen = -1;
+  const int spots = force ? 32 : 16;
+  for (int k = 0; k < spots && chosen < 0; ++k)
+    if (const PixelBox b = spot(k); inside(b) && clear(b)) chosen = k;
+  if (chosen < 0 && force) {
+    chosen = 0;
+    for (int k = 0; k < spots; ++k)
+      if (inside(spot(k))) {
+        chosen = k;
+        break;
+      }
+  }
+  if (chosen < 0) return false;
+  const PixelBox b = spot(chosen);
+  const double cx = 0.5 * (b.x0 + b.x1), cy = 0.5 * (b.y0 + b.y1);
+  if (chosen >= 8) {  // leader line from the point to the near edge of the far box
+    const double ex = std::clamp(px0, b.x0, b.x1), ey = std::clamp(py0, b.y0, b.y1);
+    body_ << "<line x1=\"" << px(px0) << "\" y1=\"" << px(py0) << "\" x2=\"" << px(ex) << "\" y2=\"" << px(ey)
+          << "\" stroke=\"#333333\" stroke-width=\"0.8\"/>\n";
+  }
+  body_ << "<rect class=\"label\" x=\"" << px(b.x0) << "\" y=\"" << px(b.y0) << "\" width=\""
+        << px(b.x1 - b.x0) << "\" height=\"" << px(b.y1 - b.y0) << "\" rx=\"" << px(0.3 * size_px)
+        << "\" fill=\"#ffffff\" fill-opacity=\"0.8\"/>\n<text x=\"" << px(cx) << "\" y=\""
+        << px(cy + 0.36 * size_px) << "\" font-size=\"" << px(size_px)
+        << "\" font-family=\"sans-serif\" text-anchor=\"middle\" fill=\"#000\">" << xmlEscape(s)
+        << "</text>\n";
+  labels_.push_back(b);
+  return true;
+}
+
 std::string SvgDocument::str() const {
   std::ostringstream out;
   out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width_px_ << "\" height=\"" << height_px_

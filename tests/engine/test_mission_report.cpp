@@ -3,6 +3,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <regex>
+
 #include "test_util.hpp"
 #include "vantage/engine/mission_result.hpp"
 
@@ -44,6 +47,60 @@ MissionResult sample() {
   r.terrain.state.assign(12, 1);
   return r;
 }
+
+/// A long mission over a small patch: 40 scans on a tight spiral 1.5 m across inside a 20 m ROI,
+/// with 150 candidates round it.
+MissionResult crowded() {
+  MissionResult r = sample();
+  r.roi = {{-10, -10, 0}, {10, 10, 3}};
+  r.scans.clear();
+  r.path.clear();
+  for (int i = 1; i <= 40; ++i) {
+    ScanRecord s;
+    s.index = i;
+    const double a = 0.7 * i, rad = 0.02 * i;
+    s.pose = {rad * std::cos(a), rad * std::sin(a), a};
+    s.coverage = 0.01 * i;
+    s.decided = i < 40;
+    r.scans.push_back(s);
+    r.path.push_back(s.pose);
+  }
+  for (int k = 0; k < 150; ++k)
+    r.last_candidates.push_back({{-6.0 + 0.08 * k, 4.0 * std::sin(0.3 * k), 0.0}, double(k % 7), 1.0});
+  return r;
+}
+
+struct Box {
+  double x0, y0, x1, y1;
+};
+
+std::vector<Box> labelBoxes(const std::string& svg) {
+  std::vector<Box> out;
+  const std::regex re(
+      R"re(<rect class="label" x="([-0-9.]+)" y="([-0-9.]+)" width="([0-9.]+)" height="([0-9.]+)")re");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), re); it != std::sregex_iterator(); ++it) {
+    const double x = std::stod((*it)[1]), y = std::stod((*it)[2]);
+    out.push_back({x, y, x + std::stod((*it)[3]), y + std::stod((*it)[4])});
+  }
+  return out;
+}
+
+/// Centres of the scan markers (white or green discs with a dark outline) drawn before `end`.
+std::vector<std::pair<double, double>> scanMarkers(const std::string& svg, std::size_t end) {
+  std::vector<std::pair<double, double>> out;
+  const std::regex re(
+      R"re(<circle cx="([-0-9.]+)" cy="([-0-9.]+)" r="[0-9.]+" fill="#[0-9a-f]+" stroke="#222222")re");
+  const std::string head = svg.substr(0, end);
+  for (auto it = std::sregex_iterator(head.begin(), head.end(), re); it != std::sregex_iterator(); ++it)
+    out.emplace_back(std::stod((*it)[1]), std::stod((*it)[2]));
+  return out;
+}
+
+std::size_t count(const std::string& s, const std::string& what, std::size_t end = std::string::npos) {
+  std::size_t n = 0;
+  for (std::size_t p = s.find(what); p != std::string::npos && p < end; p = s.find(what, p + 1)) ++n;
+  return n;
+}
 }  // namespace
 
 TEST_CASE("mission report writes every file with the result's numbers", "[unit]") {
@@ -68,4 +125,56 @@ TEST_CASE("mission report writes every file with the result's numbers", "[unit]"
 
 TEST_CASE("mission report refuses an unwritable directory", "[unit]") {
   CHECK_THROWS(writeMissionReport(sample(), "/proc/vantage-cannot-write-here"));
+}
+
+TEST_CASE("top-down view labels every scan of a short mission, with a legend", "[unit]") {
+  const auto dir = test::scratchDir("mission-report-short");
+  writeMissionReport(sample(), dir.string());
+  const std::string svg = test::readFile(dir / "topdown.svg");
+  const auto boxes = labelBoxes(svg);
+  CHECK(boxes.size() == 3);
+  for (const char* n : {">1</text>", ">2</text>", ">3</text>"}) CHECK(count(svg, n) == 1);
+  CHECK_THAT(svg, Catch::Contains("after 3 scans, 2.0 m walked"));
+  CHECK_THAT(svg, !Catch::Contains("would overlap"));
+  for (const char* item : {"path walked", "scans, numbered", "object (projected)", "region of interest",
+                           "last candidates, utility low to high", "elevation low to high"})
+    CHECK_THAT(svg, Catch::Contains(item));
+}
+
+TEST_CASE(
+    "top-down view of a crowded 40-scan mission: no label overlaps another or a marker, and the "
+    "path is drawn over the markers",
+    "[unit]") {
+  const auto dir = test::scratchDir("mission-report-crowded");
+  const MissionResult r = crowded();
+  writeMissionReport(r, dir.string());
+  const std::string svg = test::readFile(dir / "topdown.svg");
+
+  const auto boxes = labelBoxes(svg);
+  REQUIRE(boxes.size() >= 2);
+  CHECK(boxes.size() < 40);  // so crowded that some labels must go
+  for (std::size_t i = 0; i < boxes.size(); ++i)
+    for (std::size_t j = i + 1; j < boxes.size(); ++j) {
+      INFO("labels " << i << " and " << j);
+      const Box &a = boxes[i], &b = boxes[j];
+      CHECK_FALSE((a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1));
+    }
+  // The first and the last scans are always numbered, and the title says how many are.
+  CHECK(count(svg, ">1</text>") == 1);
+  CHECK(count(svg, ">40</text>") == 1);
+  CHECK_THAT(svg, Catch::Contains("(" + std::to_string(boxes.size()) +
+                                  " scans numbered, the others would overlap)"));
+
+  // Drawing order: candidates, then scan markers, then the path, then the labels.
+  const std::size_t first_label = svg.find("<rect class=\"label\"");
+  const std::size_t path = svg.find("<polyline points=");
+  REQUIRE(path != std::string::npos);
+  CHECK_THAT(svg.substr(path, svg.find('>', path) - path), Catch::Contains("stroke=\"#ff7f0e\""));
+  CHECK(path < first_label);
+  CHECK(count(svg, "<circle", path) == r.last_candidates.size() + r.scans.size());
+  CHECK(count(svg, "<circle", first_label) == count(svg, "<circle", path));
+  const auto markers = scanMarkers(svg, path);
+  REQUIRE(markers.size() == r.scans.size());
+  for (const auto& [cx, cy] : markers)
+    for (const Box& b : boxes) CHECK_FALSE((cx > b.x0 && cx < b.x1 && cy > b.y0 && cy < b.y1));
 }

@@ -40,6 +40,15 @@ void writePng(const std::string& path, const RgbImage& image);
 [[nodiscard]] std::string viridis(double t);
 void viridisRgb(double t, std::uint8_t& r, std::uint8_t& g, std::uint8_t& b);
 
+/// A box in picture pixels (x right, y down), e.g. the box of a placed label.
+struct PixelBox {
+  double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+  /// True when the interiors intersect (boxes that only touch do not overlap).
+  [[nodiscard]] bool overlaps(const PixelBox& o) const noexcept {
+    return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1;
+  }
+};
+
 /// SVG document whose user space is a metric box of the map (x right, y up).
 /// \note Threading guarantees: none; use one document per thread.
 class SvgDocument {
@@ -59,6 +68,24 @@ class SvgDocument {
   /// Text in pixel coordinates on top of the picture (titles, legends).
   void caption(double px, double py, const std::string& s, double size_px, const std::string& fill = "#000");
 
+  /// Keeps labels placed later off this box of the picture (a marker, a legend).
+  void reserve(const PixelBox& box);
+  /// A text label for the metric point (x, y) on a white halo box, placed by a fixed greedy rule: the
+  /// first of 16 spots round the point (8 directions starting north-east, clockwise, `gap_px` from it,
+  /// then the same 8 three times farther, with a leader line) whose box lies inside the picture and
+  /// overlaps no label placed before and no reserved box. When none is free it draws nothing and
+  /// returns false, unless `force`: a forced label also tries 6 and 10 times farther, and then takes
+  /// the first spot inside the picture (or the first spot) even though it overlaps.
+  bool label(double x, double y, const std::string& s, double size_px, double gap_px, bool force = false);
+  /// Boxes of the labels placed so far, in placement order.
+  [[nodiscard]] const std::vector<PixelBox>& labelBoxes() const noexcept { return labels_; }
+  /// The box a label of `s` at `size_px` occupies, halo included, centred on (cx, cy) in pixels.
+  [[nodiscard]] static PixelBox labelBox(double cx, double cy, const std::string& s, double size_px);
+
+  [[nodiscard]] double pixelsPerMetre() const noexcept { return scale_; }
+  [[nodiscard]] int widthPx() const noexcept { return width_px_; }
+  [[nodiscard]] int heightPx() const noexcept { return height_px_; }
+
   [[nodiscard]] std::string str() const;
   void write(const std::string& path) const;
 
@@ -69,6 +96,7 @@ class SvgDocument {
   double scale_ = 1.0;
   int width_px_ = 0, height_px_ = 0;
   std::ostringstream body_;
+  std::vector<PixelBox> reserved_, labels_;
 };
 
 /// One curve of a line chart.
