@@ -24,7 +24,7 @@ map:
   max_range: -1  # insertion max range, m; < 0 unlimited (OctoMap default)
   clear_void_rays: false  # clear free space along rays with no return (SPEC §1 step 3)
   void_ray_range: 1e+01  # how far void rays clear, m
-  clear_robot_volume: false  # observe the robot's own volume (footprint cylinder up to the sensor) as free after each scan
+  clear_robot_volume: true  # observe the robot's own volume (footprint cylinder up to the sensor) as free after each scan
   robot_volume_floor: 0.1  # the robot volume starts this far above its ground, m
 
 ig:
@@ -54,6 +54,9 @@ traversability:
   roughness_critical: 0.05  # m (traversability_estimation: 0.05)
   safe_threshold: 0.5  # mean traversability a safe cell needs
   footprint_radius: 0.45  # robot footprint radius, m (SPEC §1 step 5: 0.45)
+  body_check: true  # inside the ROI, cells under occupied or unseen voxels at body height are unsafe
+  body_floor_gap: 0.15  # body check starts this far above the floor, m
+  body_height: 0.7  # body check ends this far above the floor, m
 
 rrt:
   candidates: 150  # RRT nodes = scan candidates (SPEC §1 step 6: 150)
@@ -68,6 +71,13 @@ cost:
     object_threshold: 1  # d_thres to the object, m (SPEC §3: 1.0)
     object_min_height: 0.3  # occupied voxels this far above the robot's ground are the object, m
   behind: 0.3  # traversal cost of a candidate behind the robot (SPEC §3: 0.3)
+
+goals:
+  enabled: false  # also score view goals on rings around the ROI and walk towards one beyond the window
+  near_offset: 2  # inner ring, m beyond the ROI's xy rectangle
+  far_offset: 5  # outer ring, m beyond the ROI; <= 0: one ring
+  spacing: 2  # goals along a ring, m apart (at least)
+  max: 48  # most goals per decision
 
 termination:
   absolute: 0  # stop when U_best < this (Eq. 10); 0 disables
