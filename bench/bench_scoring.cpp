@@ -108,7 +108,11 @@ std::vector<CandidateView> subset(const std::vector<CandidateView>& all) {
 }
 
 ScoreOptions optionsFor(GainKind kind) {
-  ScoreOptions o;
+  ScoreOptions o;  // the paper model (SPEC §2), which the reference and the dense grid here implement
+  o.model = GainModel::Paper;
+  o.unknown_low = 0.2;
+  o.unknown_high = 0.8;
+  o.weight_near = o.weight_far = 0.0;
   o.gain = kind;
   o.roi = workload().roi;
   o.threads = g_threads;

@@ -47,10 +47,9 @@ std::optional<Pose2> nearestValidPose(const planners::TraversabilityMap& map, co
   return best;
 }
 
-/// View goals on rings around the ROI's xy rectangle (MissionOptions::Goals): each ring is the
-/// rectangle grown by its offset, sampled evenly along its perimeter from its lower-left corner,
-/// anticlockwise; each goal faces the ROI's centre.
-std::vector<Pose2> ringGoals(const Aabb& roi, const MissionOptions::Goals& g) {
+}  // namespace
+
+std::vector<Pose2> viewGoalRings(const Aabb& roi, const MissionOptions::Goals& g) {
   std::vector<double> offsets = {g.near_offset};
   if (g.far_offset > 0.0) offsets.push_back(g.far_offset);
   double total = 0.0;
@@ -81,8 +80,6 @@ std::vector<Pose2> ringGoals(const Aabb& roi, const MissionOptions::Goals& g) {
   }
   return out;
 }
-
-}  // namespace
 
 PlannerKind parsePlannerKind(const std::string& name) {
   if (name == "nbv") return PlannerKind::kNbv;
@@ -130,6 +127,8 @@ struct Mission::Impl {
         selector(o.cost, o.termination) {
     if (!roi.valid()) throw InputError("mission ROI must be a finite box with min <= max");
     if (!(o.stance_radius >= 0.0)) throw InputError("elevation.stance_radius must be >= 0");
+    if (o.goals.enabled && (!(o.goals.near_offset >= 0.0) || !(o.goals.spacing > 0.0) || o.goals.max < 1))
+      throw InputError("goals: near_offset must be >= 0, spacing > 0 and max >= 1");
     if (o.body_check && (!(o.body_floor_gap >= 0.0) || !(o.body_height > o.body_floor_gap)))
       throw InputError("traversability.body_height must exceed traversability.body_floor_gap >= 0");
     if (!(o.ground_margin >= 0.0) || !std::isfinite(o.ground_margin))
@@ -285,10 +284,12 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   const bool nbv = options.planner == PlannerKind::kNbv;
   std::vector<Pose2> poses = candidates.poses;  // the RRT's candidates, then the goals beyond the window
   if (nbv && options.goals.enabled)
-    for (const Pose2& g : ringGoals(roi, options.goals)) {
-      int i = 0, j = 0;  // a goal on known ground of the window where the robot cannot stand is no goal
-      if (traversability->cellOf(g.x, g.y, i, j) && !std::isnan(traversability->traversability(i, j)) &&
-          !traversability->isPoseValid(g.x, g.y))
+    for (const Pose2& g : viewGoalRings(roi, options.goals)) {
+      // Only goals beyond what the RRT covers: outside the window or on ground it has not seen. Inside,
+      // the RRT's candidates are the reachable views; a goal there would only replace a real view by the
+      // candidate nearest a point.
+      int i = 0, j = 0;
+      if (traversability->cellOf(g.x, g.y, i, j) && !std::isnan(traversability->traversability(i, j)))
         continue;
       poses.push_back(g);
     }

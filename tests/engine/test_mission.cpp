@@ -1,6 +1,7 @@
 // The mission loop end to end (SPEC §1, §4, §5): a short simulated mission on the car scene raises
 // coverage and ends by itself; the same seed gives the same scans, paths and map for any thread
 // count and for missions run one after the other in one process; configuration files; bad input.
+#include <octomap/OcTree.h>
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -16,6 +17,7 @@
 #include "vantage/engine/mission.hpp"
 #include "vantage/engine/mission_config.hpp"
 #include "vantage/engine/simulation.hpp"
+#include "vantage/engine/terrain_occlusion.hpp"
 #include "vantage/kernels/error.hpp"
 
 using vantage::MissionConfig;
@@ -287,4 +289,81 @@ TEST_CASE("vantage experiments table1 writes the paper's table with its numbers 
     CHECK_THAT(table, Catch::Contains(row));
   CHECK_THAT(table, Catch::Contains("| 69.69 | 35.39 | 8 | 08:02 | 2.70 |"));  // the paper's car OA row
   CHECK(std::filesystem::is_regular_file(dir / "t" / "helicopter-rse-nbv" / "report.html"));
+}
+
+TEST_CASE("view goal rings lie on the grown ROI rectangle, evenly spaced, facing the centre", "[unit]") {
+  const vantage::Aabb roi{{-3.0, -1.0, 0.0}, {5.0, 3.0, 2.0}};
+  vantage::MissionOptions::Goals g;
+  g.near_offset = 2.0;
+  g.far_offset = 5.0;
+  g.spacing = 2.0;
+  g.max = 1000;
+  const auto goals = vantage::viewGoalRings(roi, g);
+  // Perimeters 2 (12 + 8) = 40 m and 2 (18 + 14) = 64 m: 20 and 32 goals 2 m apart.
+  REQUIRE(goals.size() == 52);
+  for (std::size_t k = 0; k < goals.size(); ++k) {
+    const double o = k < 20 ? 2.0 : 5.0;
+    const auto& p = goals[k];
+    const bool on_x = std::abs(p.x - (roi.min.x() - o)) < 1e-9 || std::abs(p.x - (roi.max.x() + o)) < 1e-9;
+    const bool on_y = std::abs(p.y - (roi.min.y() - o)) < 1e-9 || std::abs(p.y - (roi.max.y() + o)) < 1e-9;
+    INFO("goal " << k << " at " << p.x << ", " << p.y);
+    CHECK((on_x || on_y));
+    CHECK(p.x >= roi.min.x() - o - 1e-9);
+    CHECK(p.x <= roi.max.x() + o + 1e-9);
+    const double to_centre = std::atan2(1.0 - p.y, 1.0 - p.x);
+    CHECK(std::abs(std::remainder(p.yaw - to_centre, 2.0 * 3.14159265358979323846)) < 1e-12);
+    if (k + 1 < 20) CHECK(std::hypot(goals[k + 1].x - p.x, goals[k + 1].y - p.y) == Approx(2.0).margin(1e-9));
+  }
+  g.max = 26;  // the spacing grows to fit: 104 m / 26 = 4 m
+  CHECK(vantage::viewGoalRings(roi, g).size() == 26);
+  g.far_offset = 0.0;  // one ring
+  g.max = 1000;
+  CHECK(vantage::viewGoalRings(roi, g).size() == 20);
+}
+
+TEST_CASE("body check: cells under occupied or unseen voxels at body height are obstructed", "[unit]") {
+  vantage::planners::ElevationMapOptions eo;
+  eo.length = 2.0;
+  vantage::planners::ElevationMap elevation(eo);
+  vantage::PointCloud ground;
+  for (double x = -1.0 + 0.025; x < 1.0; x += 0.05)
+    for (double y = -1.0 + 0.025; y < 1.0; y += 0.05)
+      for (int k = 0; k < 2; ++k) ground.emplace_back(x, y, 0.0);
+  elevation.insert(ground);
+  elevation.recenter(0.0, 0.0);
+  vantage::OccupancyMap map(0.05);
+  const vantage::Aabb roi{{-0.5, -1.0, -0.5}, {1.0, 1.0, 2.0}};  // x < -0.5 is outside: left alone
+  map.setRoi(roi);
+  // Observed free everywhere at body height for x < 0.5, except one occupied voxel (a low overhang);
+  // nothing observed for x >= 0.5 (the unseen side of an object).
+  for (double x = -1.0 + 0.025; x < 0.5; x += 0.05)
+    for (double y = -1.0 + 0.025; y < 1.0; y += 0.05)
+      for (double z = 0.025; z < 0.9; z += 0.05) map.tree().updateNode(octomap::point3d(x, y, z), false);
+  map.tree().updateNode(octomap::point3d(0.025f, 0.025f, 0.425f), true);
+  map.tree().updateNode(octomap::point3d(0.025f, 0.025f, 0.425f), true);
+  const auto mask = vantage::obstructedCells(elevation, map, roi, 0.15, 0.70);
+  REQUIRE(mask.size() == static_cast<std::size_t>(elevation.size() * elevation.size()));
+  std::size_t unseen = 0, free = 0, outside = 0;
+  for (int j = 0; j < elevation.size(); ++j)
+    for (int i = 0; i < elevation.size(); ++i) {
+      const auto c = elevation.cellCentre(i, j);
+      const bool m = mask[static_cast<std::size_t>(j * elevation.size() + i)] != 0;
+      INFO("cell centre " << c.transpose());
+      if (c.x() < -0.5) {
+        CHECK_FALSE(m);
+        ++outside;
+      } else if (std::abs(c.x() - 0.025) < 1e-9 && std::abs(c.y() - 0.025) < 1e-9) {
+        CHECK(m);  // the overhang
+      } else if (c.x() > 0.5) {
+        CHECK(m);
+        ++unseen;
+      } else {
+        CHECK_FALSE(m);
+        ++free;
+      }
+    }
+  CHECK(unseen > 0);
+  CHECK(free > 0);
+  CHECK(outside > 0);
+  CHECK_THROWS_AS(vantage::obstructedCells(elevation, map, roi, 0.5, 0.2), vantage::InputError);
 }

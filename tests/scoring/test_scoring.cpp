@@ -178,8 +178,13 @@ OccupancyMap randomMap(std::uint32_t seed, int n, double res) {
   return map;
 }
 
+// SPEC §2's paper model with a coarse pattern: the closed forms below are its.
 ScoreOptions coarseOptions(double step, double range) {
   ScoreOptions o;
+  o.model = GainModel::Paper;
+  o.unknown_low = 0.2;
+  o.unknown_high = 0.8;
+  o.weight_near = o.weight_far = 0.0;
   o.rays.angular_step_deg = step;
   o.rays.max_range = range;
   o.threads = 2;

@@ -62,11 +62,14 @@ struct MissionOptions {
   double recovery_radius = 1.0;
   double map_resolution = 0.05;       ///< `map.resolution`, m (SPEC §1 step 3)
   SweepProcessingOptions processing;  ///< `processing.*` (SPEC §1 step 2)
-  InsertOptions insert;               ///< `map.*` (SPEC §1 step 3)
-  ScoreOptions ig;                    ///< `ig.*` (SPEC §2)
+  /// `map.*` (SPEC §1 step 3), with void rays clearing free space up to the candidates' ray length
+  /// (SPEC §2b: the paper's "future version"; 20 m = `ig.max_range`): sky seen through the ROI is free,
+  /// so the transparent model stops paying for the air above an object.
+  InsertOptions insert = {-1.0, true, 20.0};
+  ScoreOptions ig;  ///< `ig.*` (SPEC §2)
   /// `ig.ground_occludes` (SPEC §2b): candidate rays end where they pass below the terrain the robot
   /// knows (its elevation map's floor), so the ROI's slab under the ground adds nothing.
-  bool ground_occludes = false;
+  bool ground_occludes = true;
   /// `ig.ground_margin`, m: how far below the known floor a ray must pass to be cut. 0.10 m = two map
   /// voxels: the ground's own occupied voxels (3 cm range noise) still end the rays that reach them.
   double ground_margin = 0.10;
@@ -88,7 +91,7 @@ struct MissionOptions {
   /// walks towards it: it takes the RRT candidate nearest that goal (a transit scan) and decides again
   /// there. U_best, and so the termination rule, counts the goals too.
   struct Goals {
-    bool enabled = false;      ///< `goals.enabled`
+    bool enabled = true;       ///< `goals.enabled`
     double near_offset = 2.0;  ///< `goals.near_offset`, m beyond the ROI's xy rectangle: the inner ring
     double far_offset = 5.0;   ///< `goals.far_offset`, m: the outer ring (<= 0: one ring)
     double spacing = 2.0;      ///< `goals.spacing`, m between goals along a ring (at most `max` in all)
@@ -103,6 +106,12 @@ struct MissionOptions {
   double walk_speed = 0.5;      ///< `time.walk_speed`, m/s (SPEC §4)
   double scan_duration = 20.0;  ///< `time.scan_duration`, s per scan action (SPEC §4)
 };
+
+/// The view goals of one decision (MissionOptions::Goals): the ROI's xy rectangle grown by each ring's
+/// offset, sampled evenly along its perimeter (at least `spacing` apart, `max` goals in all) from its
+/// lower-left corner anticlockwise, each goal facing the ROI's centre. The mission keeps those outside
+/// the traversability window or on ground it has not seen.
+[[nodiscard]] std::vector<Pose2> viewGoalRings(const Aabb& roi, const MissionOptions::Goals& goals);
 
 /// What the mission decided after a scan.
 struct MissionStep {

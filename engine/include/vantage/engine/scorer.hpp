@@ -21,20 +21,28 @@ namespace vantage {
 using kernels::GainKind;
 using kernels::GainModel;
 
-/// Options of the scorer (`ig.*` keys). The ray pattern, cutoff and band are SPEC §2's; the model is
-/// the paper's here (the library's exact SPEC §2 semantics), and the mission's default configuration
-/// (MissionOptions) selects the product default of SPEC §2b.
+/// Options of the scorer (`ig.*` keys). Defaults are the product's gain model (SPEC §2b, chosen by
+/// measurement: docs/RESULTS.md): transparent free space, only never-observed voxels unknown, frontier
+/// weight 1–10 m. The ray pattern and cutoff are SPEC §2's. `model = GainModel::Paper` with the band
+/// 0.2–0.8 and no weight is SPEC §2 exactly (the paper and Isler et al.).
 struct ScoreOptions {
   GainKind gain = GainKind::OcclusionAware;  ///< `ig.gain` (SPEC §2; the paper evaluates OA and RSE)
-  GainModel model = GainModel::Paper;        ///< `ig.model` (SPEC §2 "paper", §2b "transparent")
+  GainModel model = GainModel::Transparent;  ///< `ig.model` (SPEC §2 "paper", §2b "transparent")
   /// `ig.frontier_weight.near` / `.far`, m: ray gain × (clamp(r_f, near, far) / far)², r_f the distance to
-  /// the ray's first voxel that is not observed free (kernels::GainParams). far <= 0: off (SPEC §2).
-  double weight_near = 0.0;
-  double weight_far = 0.0;
+  /// the ray's first voxel that is not observed free (kernels::GainParams); far <= 0 turns it off (SPEC §2).
+  /// 10 m: the sweep's 0.2° azimuth step spaces returns 3.5 cm apart at 10 m, inside the 4.3 cm coverage
+  /// tolerance (SPEC §4), so a surface up to there is covered densely and a ray stands for r²·Ω of it;
+  /// farther, the sweep's own density falls as 1/r² and the weight stays at 1. 1 m: nearer frontier is
+  /// the air around the robot, not the object.
+  double weight_near = 1.0;
+  double weight_far = 10.0;
   kernels::RayPatternOptions rays;  ///< `ig.angular_step_deg` 1°, ±55°, `ig.max_range` 20 m (SPEC §2)
   double min_visibility = 1e-4;     ///< `ig.min_visibility` (SPEC §2 default; 0 disables the cutoff)
-  double unknown_low = 0.2;         ///< `ig.unknown_band` (Isler et al.'s reference code)
-  double unknown_high = 0.8;
+  /// `ig.unknown_low` / `ig.unknown_high`. 0.45–0.55: only never-observed voxels (0.5) are unknown; air
+  /// seen free once (OctoMap's miss, 0.4) is known free and transparent. SPEC §2's band of Isler et al.'s
+  /// code (0.2–0.8) would keep once-seen air unknown, so the transparent rule would change nothing.
+  double unknown_low = 0.45;
+  double unknown_high = 0.55;
   std::optional<Aabb>
       roi;          ///< gain is counted inside this box; default: the map's roi(), else its knownBounds()
   int threads = 0;  ///< <= 0: all hardware threads; results do not depend on it (SPEC §5)
