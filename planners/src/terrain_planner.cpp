@@ -156,11 +156,21 @@ ob::SpaceInformationPtr makeSpace(const TraversabilityMap& map, const PlannerOpt
   return si;
 }
 
+/// The heading in OMPL's SO(2) interval [-pi, pi). std::remainder alone gives [-pi, pi], and a state at
+/// +pi fails SO2StateSpace::satisfiesBounds: a start there is skipped as out of bounds ("There are no
+/// valid initial states"), and a goal or motion end there trips the bounds assertion of
+/// SO2StateSpace::distance. +pi is the heading of a robot facing -x (atan2(+0, -1)), so it is folded
+/// onto -pi, the same heading; every other heading is unchanged.
+double headingInOmplBounds(double yaw) noexcept {
+  const double h = std::remainder(yaw, 2.0 * kPi);
+  return h >= kPi ? h - 2.0 * kPi : h;
+}
+
 void setPose(ob::State* state, const Pose2& p) {
   auto* s = state->as<ob::SE2StateSpace::StateType>();
   s->setX(p.x);
   s->setY(p.y);
-  s->setYaw(std::remainder(p.yaw, 2.0 * kPi));
+  s->setYaw(headingInOmplBounds(p.yaw));
 }
 
 bool checkMotion(const ob::SpaceInformationPtr& si, const Pose2& a, const Pose2& b) {
@@ -256,6 +266,10 @@ ScanCandidates growCandidates(const TraversabilityMap& map, const Pose2& robot, 
   std::vector<Pose2> poses;
   std::vector<int> parent;
   rrt->tree(poses, parent);
+  if (poses.empty()) {  // OMPL refused the start (its own validity and bounds tests): no tree
+    out.status = ScanCandidates::Status::kInvalidStart;
+    return out;
+  }
   // Drop the root (index 0) and renumber: parent −1 is the root.
   for (std::size_t k = 1; k < poses.size(); ++k) {
     out.poses.push_back(poses[k]);

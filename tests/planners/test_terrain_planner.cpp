@@ -169,3 +169,38 @@ TEST_CASE("same seed, same candidates and paths: run to run, 1 and 2 threads, mi
   CHECK(deriveSeed(42, 0, 0) != deriveSeed(42, 0, 1));
   CHECK(deriveSeed(42, 0, 0) != deriveSeed(42, 1, 0));
 }
+
+TEST_CASE("a heading of exactly +pi is a valid start and goal of both planners", "[unit]") {
+  // A robot facing -x has the heading atan2(0, -1) = +pi, which is where OMPL's SO(2) interval [-pi, pi)
+  // ends: handed to OMPL as +pi, the state fails its bounds test and the RRT has no start.
+  constexpr double kPi = 3.14159265358979323846;
+  const auto& t = courseTraversability();
+  const Pose2 west{0.0, 0.0, kPi};
+  REQUIRE(t.isPoseValid(west.x, west.y));
+  const PlannerOptions o;
+  const auto c = growCandidates(t, west, o, 3u);
+  CHECK(c.status == ScanCandidates::Status::kComplete);
+  REQUIRE(c.size() == 150);
+  CHECK(c.root.yaw == kPi);  // the root is the robot's pose as given
+  // The same heading written as -pi, or a whole number of turns away, gives the same tree.
+  for (const double yaw : {-kPi, 3.0 * kPi, -5.0 * kPi}) {
+    INFO("yaw " << yaw);
+    const auto same = growCandidates(t, {west.x, west.y, yaw}, o, 3u);
+    CHECK(samePoses(c.poses, same.poses));
+    CHECK(c.parent == same.parent);
+  }
+  for (const auto& p : c.poses) CHECK((p.yaw >= -kPi && p.yaw < kPi));
+  // RRT* alone (no hint) from and to a heading of +pi.
+  const Pose2 goal{0.5, 4.0, kPi};
+  REQUIRE(t.isPoseValid(goal.x, goal.y));
+  const auto path = planPath(t, west, goal, o, 4u);
+  REQUIRE(path.status == PlannedPath::Status::kFound);
+  CHECK_FALSE(path.from_hint);
+  REQUIRE(path.states.size() >= 2);
+  CHECK(path.states.front().x == west.x);
+  CHECK(path.states.front().y == west.y);
+  CHECK(path.states.back().x == goal.x);
+  CHECK(path.states.back().y == goal.y);
+  CHECK(path.length >= std::hypot(goal.x - west.x, goal.y - west.y) - 1e-9);
+  CHECK(isMotionValid(t, west, {0.5, 0.0, kPi}, o));
+}

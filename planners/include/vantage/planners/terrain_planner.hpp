@@ -87,8 +87,9 @@ struct PlannedPath {
                                        std::uint64_t purpose) noexcept;
 
 /// OMPL RRT in SE(2) over the valid poses of `map`, grown from `robot` with a goal that is never satisfied
-/// until it has `options.candidates` nodes. Deterministic for a seed. Throws vantage::InputError for a
-/// non-finite pose or bad options.
+/// until it has `options.candidates` nodes. Poses may have any finite heading: the planners hand OMPL
+/// its equivalent in [-pi, pi) (+pi itself lies outside OMPL's SO(2) bounds), so +pi and -pi give the
+/// same tree. Deterministic for a seed. Throws vantage::InputError for a non-finite pose or bad options.
 [[nodiscard]] ScanCandidates growCandidates(const TraversabilityMap& map, const Pose2& robot,
                                             const PlannerOptions& options, std::uint32_t seed);
 
