@@ -53,7 +53,8 @@ target_sources(vantage_tests PRIVATE
 # --- mission ---
 target_sources(vantage_tests PRIVATE
   engine/test_mission_report.cpp
-  engine/test_mission.cpp)
+  engine/test_mission.cpp
+  engine/test_first_decision.cpp)
 
 
 
