@@ -54,7 +54,8 @@ target_sources(vantage_tests PRIVATE
 target_sources(vantage_tests PRIVATE
   engine/test_mission_report.cpp
   engine/test_mission.cpp
-  cli/test_experiments_compare.cpp)
+  cli/test_experiments_compare.cpp
+  engine/test_first_decision.cpp)
 
 
 
