@@ -22,24 +22,24 @@ processing:
 map:
   resolution: 0.05  # OctoMap resolution, m (SPEC §1 step 3)
   max_range: -1  # insertion max range, m; < 0 unlimited (OctoMap default)
-  clear_void_rays: false  # clear free space along rays with no return (SPEC §1 step 3)
-  void_ray_range: 1e+01  # how far void rays clear, m
+  clear_void_rays: true  # clear free space along rays with no return (SPEC §1 step 3)
+  void_ray_range: 2e+01  # how far void rays clear, m
   clear_robot_volume: true  # observe the robot's own volume (footprint cylinder up to the sensor) as free after each scan
   robot_volume_floor: 0.1  # the robot volume starts this far above its ground, m
 
 ig:
   gain: oa  # information gain: oa (Eq. 4), rse (Eq. 7), uv (Unobserved Voxel) or rsv (Rear Side Voxel)
-  model: paper  # gain model: paper (SPEC §2 exactly) or transparent (observed free space is transparent, SPEC §2b)
+  model: transparent  # gain model: paper (SPEC §2 exactly) or transparent (observed free space is transparent, SPEC §2b)
   frontier_weight:
-    near: 0  # frontier weight: ray gain x (clamp(r_f, near, far) / far)^2, m (SPEC §2b)
-    far: 0  # frontier weight's far range, m; <= 0 disables it
-  ground_occludes: false  # candidate rays end below the known terrain (SPEC §2b)
+    near: 1  # frontier weight: ray gain x (clamp(r_f, near, far) / far)^2, m (SPEC §2b)
+    far: 1e+01  # frontier weight's far range, m; <= 0 disables it
+  ground_occludes: true  # candidate rays end below the known terrain (SPEC §2b)
   ground_margin: 0.1  # how far below the known floor a ray is cut, m
   angular_step_deg: 1  # candidate ray grid step, degrees (SPEC §2: 1.0)
   max_range: 2e+01  # candidate ray length, m (SPEC §2: 20)
   min_visibility: 0.0001  # visibility cutoff (SPEC §2: 1e-4); 0 disables
-  unknown_low: 0.2  # unknown band lower bound (SPEC §2: 0.2)
-  unknown_high: 0.8  # unknown band upper bound (SPEC §2: 0.8)
+  unknown_low: 0.45  # unknown band lower bound (SPEC §2: 0.2)
+  unknown_high: 0.55  # unknown band upper bound (SPEC §2: 0.8)
 
 elevation:
   length: 12  # side of the robot-centred elevation map, m (SPEC §1 step 4: 12)
@@ -73,15 +73,18 @@ cost:
   behind: 0.3  # traversal cost of a candidate behind the robot (SPEC §3: 0.3)
 
 goals:
-  enabled: false  # also score view goals on rings around the ROI and walk towards one beyond the window
+  enabled: true  # also score view goals on rings around the ROI and walk towards one beyond the window
   near_offset: 2  # inner ring, m beyond the ROI's xy rectangle
   far_offset: 5  # outer ring, m beyond the ROI; <= 0: one ring
   spacing: 2  # goals along a ring, m apart (at least)
   max: 48  # most goals per decision
+  advantage: 1.5  # walk to a goal only when its utility is this x the best candidate's
+  min_progress: 1  # a transit brings the robot this much closer to its goal, m
 
 termination:
   absolute: 0  # stop when U_best < this (Eq. 10); 0 disables
-  relative: 0.05  # stop when U_best < this x the first U_best; 0 disables
+  relative: 0.2  # stop when U_best < this x the first U_best; 0 disables
+  patience: 3  # the rule must hold on this many consecutive decisions
 
 lidar:
   beams: 16  # VLP-16: 16 lasers

@@ -3,6 +3,7 @@
 
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -168,6 +169,7 @@ struct Mission::Impl {
   std::vector<Pose2> visited;
   int scans = 0;
   int circle_next = 0;
+  int low_decisions = 0;  // consecutive decisions that met the termination rule
 };
 
 PointCloud Mission::Impl::objectVoxels(double ground_z) const {
@@ -315,17 +317,42 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
     chosen = chooseBaseline(candidates);
     converged = false;  // baselines run to their scan budget
   }
-  const std::size_t chosen_goal = chosen;
-  if (chosen >= candidates.size()) {
-    // Transit: the best view is beyond the window; walk to the RRT candidate nearest it.
-    const Pose2& g = poses[chosen];
-    double best_d = std::numeric_limits<double>::infinity();
-    for (std::size_t k = 0; k < candidates.size(); ++k) {
-      const double d = std::hypot(candidates.poses[k].x - g.x, candidates.poses[k].y - g.y);
-      if (d < best_d) best_d = d, chosen = k;  // strict: lower index on ties
+  std::size_t chosen_goal = chosen;
+  if (nbv && chosen >= candidates.size()) {
+    // The best view is a goal beyond the window. Walk towards it (to the RRT candidate nearest it) only
+    // when it beats the best RRT candidate by `advantage` and that step gets at least `min_progress`
+    // closer; otherwise drop it and look at the next goal. Each transit so brings the robot closer to
+    // its goal, so it cannot shuttle in front of an obstacle it has no way round yet.
+    std::size_t best_local = 0;
+    for (std::size_t k = 1; k < candidates.size(); ++k)
+      if (decision.utilities[k] > decision.utilities[best_local]) best_local = k;  // strict: lower index
+    std::vector<std::size_t> order;
+    for (std::size_t k = candidates.size(); k < poses.size(); ++k) order.push_back(k);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return decision.utilities[a] > decision.utilities[b];
+    });
+    chosen = chosen_goal = best_local;
+    for (const std::size_t k : order) {
+      if (!(decision.utilities[k] > options.goals.advantage * decision.utilities[best_local])) break;
+      const Pose2& g = poses[k];
+      std::size_t step_to = 0;
+      double best_d = std::numeric_limits<double>::infinity();
+      for (std::size_t c = 0; c < candidates.size(); ++c) {
+        const double d = std::hypot(candidates.poses[c].x - g.x, candidates.poses[c].y - g.y);
+        if (d < best_d) best_d = d, step_to = c;  // strict: lower index on ties
+      }
+      if (std::hypot(pose.x - g.x, pose.y - g.y) - best_d < options.goals.min_progress) continue;
+      chosen = step_to;
+      chosen_goal = k;
+      rec.transit = true;
+      rec.far_goal = g;
+      break;
     }
-    rec.transit = true;
-    rec.far_goal = g;
+    // Eq. 10 on the utility of what the robot can act on.
+    const auto first = selector.firstBestUtility();
+    converged =
+        first &&
+        planners::TerminationRule(options.termination).shouldStop(decision.utilities[chosen_goal], *first);
   }
   rec.t_nbv_s = secondsSince(t_nbv);
 
@@ -339,6 +366,9 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   step.candidates.reserve(candidates.size());
   for (std::size_t k = 0; k < candidates.size(); ++k)
     step.candidates.push_back({candidates.poses[k], decision.utilities[k], decision.gains[k]});
+  // Eq. 10 must hold on `termination_patience` consecutive decisions.
+  low_decisions = converged ? low_decisions + 1 : 0;
+  converged = converged && low_decisions >= std::max(1, options.termination_patience);
   if (converged) {
     step.outcome = MissionStep::Outcome::kConverged;
     rec.t_planning_s = secondsSince(t_plan);

@@ -164,9 +164,15 @@ Table makeTable(MissionConfig& c) {
   t.real("goals.far_offset", m.goals.far_offset, "outer ring, m beyond the ROI; <= 0: one ring");
   t.real("goals.spacing", m.goals.spacing, "goals along a ring, m apart (at least)");
   t.integer("goals.max", m.goals.max, "most goals per decision", 1);
+  t.real("goals.advantage", m.goals.advantage,
+         "walk to a goal only when its utility is this x the best candidate's");
+  t.real("goals.min_progress", m.goals.min_progress,
+         "a transit brings the robot this much closer to its goal, m");
   t.real("termination.absolute", m.termination.absolute, "stop when U_best < this (Eq. 10); 0 disables");
   t.real("termination.relative", m.termination.relative,
          "stop when U_best < this x the first U_best; 0 disables");
+  t.integer("termination.patience", m.termination_patience,
+            "the rule must hold on this many consecutive decisions", 1);
 
   LidarOptions& l = c.lidar;
   t.integer("lidar.beams", l.beams, "VLP-16: 16 lasers", 1);

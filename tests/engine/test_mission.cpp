@@ -169,7 +169,27 @@ TEST_CASE("docs/config.yaml is the printed default configuration", "[unit]") {
   const auto shipped =
       vantage::test::readFile(vantage::test::dataDir() / ".." / ".." / "docs" / "config.yaml");
   CHECK(shipped == vantage::describeMissionConfig(MissionConfig{}));
-  CHECK_THAT(shipped, Catch::Contains("unknown_low: 0.2  #"));  // shortest round-trip numbers
+  CHECK_THAT(shipped, Catch::Contains("unknown_low: 0.45  #"));  // shortest round-trip numbers
+}
+
+TEST_CASE("docs/paper_model.yaml selects SPEC §2 exactly, the default is the transparent model", "[unit]") {
+  MissionConfig c;
+  CHECK(c.mission.ig.model == vantage::GainModel::Transparent);
+  CHECK(c.mission.ig.weight_far > 0.0);
+  CHECK(c.mission.insert.clear_void_rays);
+  CHECK(c.mission.ground_occludes);
+  CHECK(c.mission.goals.enabled);
+  vantage::applyMissionConfig(vantage::io::ConfigTree::fromFile(
+                                  (vantage::test::dataDir() / ".." / ".." / "docs" / "paper_model.yaml").string()),
+                              c);
+  const vantage::ScoreOptions& ig = c.mission.ig;
+  CHECK(ig.model == vantage::GainModel::Paper);
+  CHECK(ig.unknown_low == 0.2);
+  CHECK(ig.unknown_high == 0.8);
+  CHECK(ig.weight_far == 0.0);
+  CHECK_FALSE(c.mission.insert.clear_void_rays);
+  CHECK_FALSE(c.mission.ground_occludes);
+  CHECK_FALSE(c.mission.goals.enabled);
 }
 
 TEST_CASE("Mission rejects bad options and input", "[unit]") {

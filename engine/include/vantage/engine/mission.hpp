@@ -96,15 +96,20 @@ struct MissionOptions {
     double far_offset = 5.0;   ///< `goals.far_offset`, m: the outer ring (<= 0: one ring)
     double spacing = 2.0;      ///< `goals.spacing`, m between goals along a ring (at most `max` in all)
     int max = 48;              ///< `goals.max`: most goals per decision (spacing grows to fit)
+    /// `goals.advantage`: a goal is walked to only when its utility exceeds this times the best RRT
+    /// candidate's: a transit scan is a scan spent on the way.
+    double advantage = 1.5;
+    /// `goals.min_progress`, m: a transit must bring the robot at least this much closer to its goal.
+    double min_progress = 1.0;
   } goals;
-  /// `termination.*` (Eq. 10). Relative form by default so one value serves objects of every size:
-  /// stop when U_best falls below 5 % of the first decision's. With Rear Side Entropy U_best falls that
-  /// far once the object's sides are seen; a higher fraction stopped the helicopter at 7 scans and 75 %
-  /// coverage (docs/RESULTS.md). Occlusion Aware keeps a floor from the entropy of observed free space in
-  /// the ROI, so OA missions usually end on the scan budget.
-  planners::TerminationRule termination{0.0, 0.05};
-  double walk_speed = 0.5;      ///< `time.walk_speed`, m/s (SPEC §4)
-  double scan_duration = 20.0;  ///< `time.scan_duration`, s per scan action (SPEC §4)
+  /// `termination.*` (Eq. 10). Relative form so one value serves objects of every size: stop when U_best
+  /// falls below 20 % of the first decision's on `patience` consecutive decisions. Under the default
+  /// model U_best of one decision is noisy (seed 1, helicopter: 0.18 at scan 10 with 77.8 % coverage,
+  /// then 0.20–0.34 while coverage rose to 86 %), so a single low decision does not end the mission.
+  planners::TerminationRule termination{0.0, 0.20};
+  int termination_patience = 3;  ///< `termination.patience`: consecutive decisions below the threshold
+  double walk_speed = 0.5;       ///< `time.walk_speed`, m/s (SPEC §4)
+  double scan_duration = 20.0;   ///< `time.scan_duration`, s per scan action (SPEC §4)
 };
 
 /// The view goals of one decision (MissionOptions::Goals): the ROI's xy rectangle grown by each ring's
