@@ -41,10 +41,21 @@ TEST_CASE("vantage score writes one round-trip CSV row per candidate", "[integra
   CHECK_THAT(r.out,
              Catch::StartsWith("index,x,y,z,yaw,gain,gain_per_ray,rays\n0,0,0,0.69999999999999996,0,"));
   CHECK_THAT(r.out, Catch::Contains(",1080\n"));  // 6° step: 18 × 60 rays
-  // A non-trivial gain for the candidate next to the building.
-  const auto row = r.out.substr(r.out.find("\n1,") + 1);
-  const auto fields = row.substr(0, row.find('\n'));
-  CHECK(std::stod(fields.substr(fields.find(",1.2,") + 5)) > 10.0);
+  // A non-trivial gain for the candidate next to the building, under the default model (frontier
+  // weight: a ray counts (r / 10 m)², so it is small at this range) and under the paper model.
+  auto gainOf = [](const std::string& out) {
+    const auto row = out.substr(out.find("\n1,") + 1);
+    const auto fields = row.substr(0, row.find('\n'));
+    return std::stod(fields.substr(fields.find(",1.2,") + 5));
+  };
+  CHECK(gainOf(r.out) > 1.0);
+  const auto paper =
+      runCli("score --map " + mapPath() + " --candidates " + cands +
+                 " --step 6 --gain rse --model paper --unknown-band 0.2,0.8 --frontier-weight 0,0",
+             "score-format-paper");
+  REQUIRE(paper.status == 0);
+  CHECK(gainOf(paper.out) > 10.0);
+  CHECK(gainOf(paper.out) != gainOf(r.out));
 }
 
 // A small scanned scene (two walls and a floor, two scans, log-odds kept in .ot) so that the
