@@ -245,10 +245,19 @@ PointCloud readPcd(const std::string& path, std::string_view data) {
   }
   if (!found[0] || !found[1] || !found[2]) corrupt(path, "PCD FIELDS lack x, y or z");
 
+  // Never trust the header's count for memory: a record takes at least `stride` bytes in binary and two
+  // characters per value in ASCII, so the file's own size bounds what is reserved (and a header claiming
+  // more points than the file can hold is truncated, not a reason to allocate).
+  const std::size_t remaining = data.size() - pos;
+  const std::size_t min_record =
+      mode == "binary" ? std::max<std::size_t>(stride, 1) : std::max<std::size_t>(2 * values, 2);
   PointCloud cloud;
-  cloud.reserve(points);
+  cloud.reserve(std::min(points, remaining / min_record));
   if (mode == "binary") {
     if (!littleEndianHost()) corrupt(path, "binary PCD on a big-endian host is not supported");
+    if (stride == 0 || points > remaining / stride)
+      corrupt(path, "truncated binary PCD data (" + std::to_string(remaining) + " bytes for " +
+                        std::to_string(points) + " points of " + std::to_string(stride) + " bytes)");
     if (data.size() - pos < points * stride)
       corrupt(path, "truncated binary PCD data (" + std::to_string(data.size() - pos) + " of " +
                         std::to_string(points * stride) + " bytes)");
@@ -384,10 +393,17 @@ PointCloud readPly(const std::string& path, std::string_view data) {
   }
   if (!found[0] || !found[1] || !found[2]) corrupt(path, "PLY vertices lack x, y or z");
 
+  // The file's own size bounds what is reserved (see the PCD reader).
+  const std::size_t remaining = data.size() - pos;
   PointCloud cloud;
-  cloud.reserve(vertex->count);
+  cloud.reserve(
+      std::min(vertex->count, remaining / (binary ? std::max<std::size_t>(stride, 1)
+                                                  : std::max<std::size_t>(2 * vertex->props.size(), 2))));
   if (binary) {
     if (!littleEndianHost()) corrupt(path, "little-endian PLY on a big-endian host is not supported");
+    if (stride == 0 || vertex->count > remaining / stride || skip_bytes > remaining - vertex->count * stride)
+      corrupt(path, "truncated binary PLY data (" + std::to_string(remaining) + " bytes for " +
+                        std::to_string(vertex->count) + " vertices of " + std::to_string(stride) + " bytes)");
     const std::size_t need = skip_bytes + vertex->count * stride;
     if (data.size() - pos < need)
       corrupt(path, "truncated binary PLY data (" + std::to_string(data.size() - pos) + " of " +

@@ -146,6 +146,25 @@ TEST_CASE("corrupt, truncated, empty and wrong-format point clouds give one-line
        "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA binary_compressed\n",
        "not supported"},
       {"trunc.ply", ply_head + nine.substr(0, 30), "truncated binary PLY"},
+      // Headers claiming 10^12 points over a few bytes: an error from the file's size, no allocation.
+      {"huge.pcd",
+       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1000000000000\nHEIGHT 1\nPOINTS "
+       "1000000000000\nDATA binary\n" +
+           nine,
+       "truncated binary PCD"},
+      {"huge-ascii.pcd",
+       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1000000000000\nHEIGHT 1\nPOINTS "
+       "1000000000000\nDATA ascii\n1 2 3\n",
+       "truncated ASCII PCD"},
+      {"huge.ply",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\nproperty float x\nproperty float "
+       "y\nproperty float z\nend_header\n" +
+           nine,
+       "truncated binary PLY"},
+      {"huge-ascii.ply",
+       "ply\nformat ascii 1.0\nelement vertex 1000000000000\nproperty float x\nproperty float y\nproperty "
+       "float z\nend_header\n1 2 3\n",
+       "truncated ASCII PLY"},
       {"bigend.ply", "ply\nformat binary_big_endian 1.0\nelement vertex 1\nproperty float x\nend_header\n",
        "not supported"},
       {"nohead.ply", "ply\nformat ascii 1.0\nelement vertex 1\n", "no end_header"},
