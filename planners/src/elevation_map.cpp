@@ -104,9 +104,10 @@ void forEachBin(const Tile& tile, std::size_t column, const F& f) {
   }
 }
 
-/// The height rule (see ElevationMap). count/min/max of a bin do not depend on the order points
-/// arrived in, and bins are searched by iz, not by list position, so neither does the result.
-float columnHeight(const Tile& tile, std::size_t column, const ElevationMapOptions& o) noexcept {
+/// The floor bin of a column: the lowest bin with `min_floor_points` points, else its lowest bin;
+/// nullptr for an empty column. count/min/max of a bin do not depend on the order points arrived in,
+/// and bins are searched by iz, not by list position, so neither does the result.
+const Bin* floorBin(const Tile& tile, std::size_t column, const ElevationMapOptions& o) noexcept {
   const std::uint32_t need = static_cast<std::uint32_t>(std::max(1, o.min_floor_points));
   const Bin* lowest = nullptr;
   const Bin* floor = nullptr;
@@ -114,8 +115,13 @@ float columnHeight(const Tile& tile, std::size_t column, const ElevationMapOptio
     if (!lowest || bin.iz < lowest->iz) lowest = &bin;
     if (bin.count >= need && (!floor || bin.iz < floor->iz)) floor = &bin;
   });
-  if (!lowest) return std::numeric_limits<float>::quiet_NaN();
-  if (!floor) floor = lowest;
+  return floor ? floor : lowest;
+}
+
+/// The height rule (see ElevationMap).
+float columnHeight(const Tile& tile, std::size_t column, const ElevationMapOptions& o) noexcept {
+  const Bin* floor = floorBin(tile, column, o);
+  if (!floor) return std::numeric_limits<float>::quiet_NaN();
   const double ceiling = static_cast<double>(floor->zmin) + o.clearance;
   float h = floor->zmax;
   forEachBin(tile, column, [&](const Bin& bin) {
@@ -126,15 +132,8 @@ float columnHeight(const Tile& tile, std::size_t column, const ElevationMapOptio
 
 /// The floor rule (see ElevationMap::floorHeight()).
 float columnFloor(const Tile& tile, std::size_t column, const ElevationMapOptions& o) noexcept {
-  const std::uint32_t need = static_cast<std::uint32_t>(std::max(1, o.min_floor_points));
-  const Bin* lowest = nullptr;
-  const Bin* floor = nullptr;
-  forEachBin(tile, column, [&](const Bin& bin) {
-    if (!lowest || bin.iz < lowest->iz) lowest = &bin;
-    if (bin.count >= need && (!floor || bin.iz < floor->iz)) floor = &bin;
-  });
-  if (!lowest) return std::numeric_limits<float>::quiet_NaN();
-  return (floor ? floor : lowest)->zmax;
+  const Bin* floor = floorBin(tile, column, o);
+  return floor ? floor->zmax : std::numeric_limits<float>::quiet_NaN();
 }
 
 struct StoreImpl {

@@ -62,8 +62,6 @@ std::vector<double> referenceScores(const OccupancyMap& map, const ScoreOptions&
 // A rough terrain under the ROI: 0.07 m cells (not aligned to the voxels), heights in the lower third
 // of the box in random plateaus, so rays end on it at every angle.
 kernels::TerrainHeightfield roughTerrain(const Aabb& roi, std::uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   const double cell = 0.07;
   const int nx = static_cast<int>(std::ceil((roi.max.x() - roi.min.x()) / cell)) + 2;
   const int ny = static_cast<int>(std::ceil((roi.max.y() - roi.min.y()) / cell)) + 2;
@@ -77,7 +75,6 @@ kernels::TerrainHeightfield roughTerrain(const Aabb& roi, std::uint32_t seed) {
           static_cast<float>(z0 +
                              dz * (0.05 + 0.3 * std::uniform_real_distribution<double>(0.0, 1.0)(cell_rng)));
     }
-  (void)u;
   return kernels::TerrainHeightfield(roi.min.x() - cell, roi.min.y() - cell, cell, nx, ny, std::move(h));
 }
 
