@@ -4,9 +4,10 @@
 // rays into two unordered_sets, erases from the free set every key that is also occupied, and then
 // calls updateNode once per key. Its cost is the hashing of every ray key and a 16-level descent,
 // prune test and inner-node refresh per key. Here:
-//   1. The keys of each ray come from OctoMap's own computeRayKeys / coordToKeyChecked / inBBX (the
-//      same float arithmetic), computed in parallel chunks; each worker ORs them into its own sparse
-//      set of 8x8x8 "bricks" of bits (one hash lookup per brick, not per key). The union of sets is
+//   1. The keys of each ray are those of OctoMap's computeRayKeys / coordToKeyChecked / inBBX (the
+//      same walk with the same float arithmetic, without storing the keys or walking beyond the
+//      ROI), computed in parallel chunks; each worker ORs them into its own sparse set of 8x8x8
+//      "bricks" of bits (one hash lookup per brick, not per key). The union of sets is
 //      independent of which worker saw which ray, so the result does not depend on the thread count.
 //   2. Occupied wins: free bricks are masked with the occupied bricks.
 //   3. The keys are visited in Morton order (the octree's depth-first child order) and applied in
@@ -36,6 +37,8 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <optional>
 #include <vector>
 
 #include "vantage/engine/parallel.hpp"
@@ -176,47 +179,150 @@ class KeyBrickSet {
 };
 
 struct Worker {
-  octomap::KeyRay ray;
+  std::vector<OcTreeKey> run;  // one return's in-box keys
   KeyBrickSet free_keys;
   KeyBrickSet occupied_keys;
 };
 
-/// One return, exactly as OccupancyOcTreeBase::computeUpdate (OctoMap 1.9.7) treats it.
-void collectReturn(const octomap::OcTree& tree, const point3d& origin, const point3d& p, double maxrange,
-                   Worker& w) {
-  if (!tree.bbxSet()) {
+/// The ROI as OctoMap's bounding-box limit, in keys (inclusive), with a slab test for whole rays.
+struct KeyBox {
+  std::array<int, 3> lo{}, hi{};
+  std::array<double, 3> min{}, max{};  // the cells' extent widened by half a cell: a conservative slab
+
+  explicit KeyBox(const octomap::OcTree& tree) {
+    OcTreeKey a, b;
+    // OccupancyOcTreeBase::setBBXMin/Max derive bbx_min_key/bbx_max_key the same way
+    const bool ok = tree.coordToKeyChecked(tree.getBBXMin(), a) && tree.coordToKeyChecked(tree.getBBXMax(), b);
+    const double res = tree.getResolution();
+    for (int i = 0; i < 3; ++i) {
+      lo[i] = ok ? a[i] : 1;
+      hi[i] = ok ? b[i] : 0;  // an invalid box holds no key
+      min[i] = tree.keyToCoord(static_cast<octomap::key_type>(lo[i])) - res;
+      max[i] = tree.keyToCoord(static_cast<octomap::key_type>(hi[i])) + res;
+    }
+  }
+
+  [[nodiscard]] bool contains(const OcTreeKey& k) const {
+    return k[0] >= lo[0] && k[1] >= lo[1] && k[2] >= lo[2] && k[0] <= hi[0] && k[1] <= hi[1] && k[2] <= hi[2];
+  }
+
+  /// False only when the segment a-b stays more than half a cell away from every cell of the box, so
+  /// that no key of its walk can be inside (the walk visits the cells the segment crosses).
+  [[nodiscard]] bool mayTouch(const point3d& a, const point3d& b) const {
+    double t0 = 0.0, t1 = 1.0;
+    for (int i = 0; i < 3; ++i) {
+      const double o = a(i), d = static_cast<double>(b(i)) - o;
+      if (d == 0.0) {
+        if (o < min[i] || o > max[i]) return false;
+        continue;
+      }
+      double ta = (min[i] - o) / d, tb = (max[i] - o) / d;
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+      if (t0 > t1) return false;
+    }
+    return true;
+  }
+};
+
+/// The keys OctoMap's computeRayKeys (1.9.7, Amanatides & Woo) gives for origin -> end, with the same
+/// float and double arithmetic step for step, handed to visit() in ray order instead of stored. With a
+/// box, only the keys inside it are visited, and the walk stops once it has left the box: a walk moves
+/// monotonically along each axis, so it cannot come back. The visited keys are therefore exactly
+/// computeRayKeys' keys filtered by inBBX, without the steps beyond the box.
+enum class Walk { kOutOfRange, kDone, kLeftBox };  // kOutOfRange: computeRayKeys returns false
+
+template <class Visit>
+Walk walkRayKeys(const octomap::OcTree& tree, const point3d& origin, const point3d& end, const KeyBox* box,
+                 Visit&& visit) {
+  OcTreeKey key_origin, key_end;
+  if (!tree.coordToKeyChecked(origin, key_origin) || !tree.coordToKeyChecked(end, key_end))
+    return Walk::kOutOfRange;
+  if (key_origin == key_end) return Walk::kDone;
+
+  point3d direction = end - origin;
+  const auto length = static_cast<float>(direction.norm());
+  direction /= length;
+  const double resolution = tree.getResolution();
+  int step[3];
+  double t_max[3], t_delta[3];
+  OcTreeKey key = key_origin;
+  for (unsigned i = 0; i < 3; ++i) {
+    step[i] = direction(i) > 0.0 ? 1 : (direction(i) < 0.0 ? -1 : 0);
+    if (step[i] != 0) {
+      double border = tree.keyToCoord(key[i]);
+      border += static_cast<float>(step[i] * resolution * 0.5);
+      t_max[i] = (border - origin(i)) / direction(i);
+      t_delta[i] = resolution / std::fabs(direction(i));
+    } else {
+      t_max[i] = std::numeric_limits<double>::max();
+      t_delta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  if (box) {
+    for (int i = 0; i < 3; ++i) {
+      const bool past = (step[i] > 0 && key[i] > box->hi[i]) || (step[i] < 0 && key[i] < box->lo[i]) ||
+                        (step[i] == 0 && (key[i] < box->lo[i] || key[i] > box->hi[i]));
+      if (past) return Walk::kLeftBox;
+    }
+    if (box->contains(key)) visit(key);
+  } else {
+    visit(key);
+  }
+  for (;;) {
+    unsigned dim;
+    if (t_max[0] < t_max[1])
+      dim = t_max[0] < t_max[2] ? 0 : 2;
+    else
+      dim = t_max[1] < t_max[2] ? 1 : 2;
+    key[dim] = static_cast<octomap::key_type>(key[dim] + step[dim]);
+    t_max[dim] += t_delta[dim];
+    if (key == key_end) break;
+    if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > length) break;
+    if (box) {
+      if ((step[dim] > 0 && key[dim] > box->hi[dim]) || (step[dim] < 0 && key[dim] < box->lo[dim]))
+        return Walk::kLeftBox;
+      if (!box->contains(key)) continue;
+    }
+    visit(key);
+  }
+  return Walk::kDone;
+}
+
+/// One return, exactly as OccupancyOcTreeBase::computeUpdate (OctoMap 1.9.7) treats it. In the
+/// bounding-box case OctoMap adds the ray's keys from the last one back towards the sensor until one
+/// is outside the box. The in-box keys of a monotone walk are one run, so that is the whole run when
+/// the last key is inside, and nothing when the walk left the box before its end (possible only where
+/// rounding carries the walk one cell past an end point on the box's face).
+void collectReturn(const octomap::OcTree& tree, const KeyBox* box, const point3d& origin, const point3d& p,
+                   double maxrange, Worker& w) {
+  const auto free = [&w](const OcTreeKey& k) { w.free_keys.insert(k); };
+  if (!box) {
     if (maxrange < 0.0 || (p - origin).norm() <= maxrange) {
-      if (tree.computeRayKeys(origin, p, w.ray))
-        for (const auto& k : w.ray) w.free_keys.insert(k);
+      walkRayKeys(tree, origin, p, nullptr, free);
       OcTreeKey key;
       if (tree.coordToKeyChecked(p, key)) w.occupied_keys.insert(key);
     } else {
       const point3d direction = (p - origin).normalized();
       const point3d new_end = origin + direction * static_cast<float>(maxrange);
-      if (tree.computeRayKeys(origin, new_end, w.ray))
-        for (const auto& k : w.ray) w.free_keys.insert(k);
+      walkRayKeys(tree, origin, new_end, nullptr, free);
     }
   } else if (tree.inBBX(p) && (maxrange < 0.0 || (p - origin).norm() <= maxrange)) {
     OcTreeKey key;
     if (tree.coordToKeyChecked(p, key)) w.occupied_keys.insert(key);
-    if (tree.computeRayKeys(origin, p, w.ray)) {
-      // free space from the end point back towards the sensor, until the ray leaves the box
-      for (auto it = w.ray.rbegin(); it != w.ray.rend(); ++it) {
-        if (!tree.inBBX(*it)) break;
-        w.free_keys.insert(*it);
-      }
-    }
+    w.run.clear();
+    if (walkRayKeys(tree, origin, p, box, [&w](const OcTreeKey& k) { w.run.push_back(k); }) == Walk::kDone)
+      for (const auto& k : w.run) w.free_keys.insert(k);
   }
 }
 
 /// A void ray (no return): free space up to `range` along it, inside the bounding box when set.
-void collectVoidRay(const octomap::OcTree& tree, const point3d& origin, const point3d& dir, float range,
-                    Worker& w) {
+void collectVoidRay(const octomap::OcTree& tree, const KeyBox* box, const point3d& origin, const point3d& dir,
+                    float range, Worker& w) {
   const point3d end = origin + dir * range;
-  if (!tree.computeRayKeys(origin, end, w.ray)) return;
-  const bool bbx = tree.bbxSet();
-  for (const auto& k : w.ray)
-    if (!bbx || tree.inBBX(k)) w.free_keys.insert(k);
+  if (box && !box->mayTouch(origin, end)) return;
+  walkRayKeys(tree, origin, end, box, [&w](const OcTreeKey& k) { w.free_keys.insert(k); });
 }
 
 /// Access to the node count and size flag of an OcTree, which OctoMap keeps protected: a pointer to
@@ -339,6 +445,9 @@ void insertSweep(OccupancyMap& map, const Sweep& sweep, const InsertOptions& opt
   if (n_rays == 0) return;
 
   // 1. key sets, in parallel
+  std::optional<KeyBox> box;
+  if (tree.bbxSet()) box.emplace(tree);
+  const KeyBox* bbx = box ? &*box : nullptr;
   tbb::enumerable_thread_specific<Worker> workers;
   ThreadArena arena(options.threads);
   arena.execute([&] {
@@ -349,10 +458,10 @@ void insertSweep(OccupancyMap& map, const Sweep& sweep, const InsertOptions& opt
           for (std::size_t i = r.begin(); i < r.end(); ++i) {
             if (i < n_returns) {
               const auto& q = sweep.points[i];
-              collectReturn(tree, origin, point3d(q.x(), q.y(), q.z()), options.max_range, w);
+              collectReturn(tree, bbx, origin, point3d(q.x(), q.y(), q.z()), options.max_range, w);
             } else {
               const auto& d = sweep.void_directions[i - n_returns];
-              collectVoidRay(tree, origin, point3d(d.x(), d.y(), d.z()),
+              collectVoidRay(tree, bbx, origin, point3d(d.x(), d.y(), d.z()),
                              static_cast<float>(options.void_ray_range), w);
             }
           }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <random>
 #include <sstream>
 
 #include "support/synthetic_sweep.hpp"
@@ -201,6 +202,63 @@ TEST_CASE("void rays leave the map alone by default and clear free space when en
     const Eigen::Vector3d up = s.origin + 2.0 * s.void_directions.back().cast<double>();
     CHECK(fast.probability(up) < 0.5);
     CHECK_FALSE(plain.isKnown(up));
+  }
+}
+
+TEST_CASE("rays that start outside the ROI, graze its faces or end on them: the same keys as OctoMap's",
+          "[property]") {
+  // The walk skips rays that miss the box and stops where a ray leaves it; both must give exactly
+  // the keys of computeRayKeys filtered by the box. Adversarial rays: origins inside and outside,
+  // end points and directions on the box's faces, edges and voxel boundaries.
+  std::mt19937_64 rng(20261216);
+  const double res = 0.1;
+  const vantage::Aabb box{{-1.0, -0.8, -0.3}, {1.2, 0.9, 1.0}};
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const auto onGrid = [&](double v) { return std::round(v / res) * res; };
+  for (int trial = 0; trial < 12; ++trial) {
+    INFO("trial " << trial);
+    Sweep s;
+    s.origin = trial % 3 == 0 ? Eigen::Vector3d(0.05 * u(rng), 0.05 * u(rng), 0.3)
+                              : Eigen::Vector3d(3.0 * u(rng), 3.0 * u(rng), 0.3 + 1.5 * u(rng));
+    if (trial % 4 == 1) s.origin = s.origin.unaryExpr(onGrid);  // on voxel faces
+    for (int i = 0; i < 1500; ++i) {
+      Eigen::Vector3d p(box.min.x() + (box.max.x() - box.min.x()) * (0.5 + 0.6 * u(rng)),
+                        box.min.y() + (box.max.y() - box.min.y()) * (0.5 + 0.6 * u(rng)),
+                        box.min.z() + (box.max.z() - box.min.z()) * (0.5 + 0.6 * u(rng)));
+      const int axis = i % 3;
+      if (i % 5 == 0) p[axis] = (i % 2) ? box.min[axis] : box.max[axis];  // on a face
+      if (i % 7 == 0) p = p.unaryExpr(onGrid);                           // on voxel corners
+      s.points.emplace_back(p.cast<float>());
+      Eigen::Vector3d d = p - s.origin + Eigen::Vector3d(0.3 * u(rng), 0.3 * u(rng), 0.3 * u(rng));
+      if (i % 11 == 0) d[axis] = 0.0;  // parallel to a face
+      if (d.norm() > 1e-6) s.void_directions.emplace_back(d.normalized().cast<float>());
+    }
+    for (const bool roi : {false, true}) {
+      INFO("roi " << roi);
+      OccupancyMap fast(res), brute(res);
+      if (roi) {
+        fast.setRoi(box);
+        brute.setRoi(box);
+      }
+      InsertOptions o;
+      o.clear_void_rays = true;
+      o.void_ray_range = 6.0;
+      vantage::insertSweep(fast, s, o);
+      octomap::OcTree& t = brute.tree();
+      octomap::KeySet free_cells, occupied_cells;
+      t.computeUpdate(toOctomap(s.points), toPoint(s.origin), free_cells, occupied_cells, -1.0);
+      octomap::KeyRay ray;
+      for (const auto& d : s.void_directions) {
+        const octomap::point3d end = toPoint(s.origin) + octomap::point3d(d.x(), d.y(), d.z()) * 6.0f;
+        REQUIRE(t.computeRayKeys(toPoint(s.origin), end, ray));
+        for (const auto& k : ray)
+          if (!roi || t.inBBX(k)) free_cells.insert(k);
+      }
+      for (const auto& k : occupied_cells) free_cells.erase(k);
+      for (const auto& k : free_cells) t.updateNode(k, false);
+      for (const auto& k : occupied_cells) t.updateNode(k, true);
+      requireSameTree(fast, brute);
+    }
   }
 }
 
