@@ -272,19 +272,22 @@ struct RunRow {
   std::string terminated_by;
   double t_nbv_s = 0.0, t_planning_s = 0.0, t_all_s = 0.0;
   std::size_t rays_per_candidate = 0;
+  std::size_t collisions = 0;  // walked states whose body touches the scene
+  double min_clearance_m = 0.0;
   std::vector<double> coverage_per_scan_pct;
 };
 
 constexpr const char* kRunsHeader =
     "scene,config,gain,planner,seed,coverage_pct,distance_m,scans,terminated_by,t_nbv_s,t_planning_s,t_all_s,"
-    "rays_per_candidate,coverage_per_scan_pct";
+    "rays_per_candidate,collisions,min_clearance_m,coverage_per_scan_pct";
 
 std::string csvRow(const RunRow& r) {
   std::ostringstream o;
   o << csvField(r.scene) << ',' << csvField(r.config) << ',' << r.gain << ',' << r.planner << ',' << r.seed
     << ',' << fmt("%.4f", r.coverage_pct) << ',' << fmt("%.3f", r.distance_m) << ',' << r.scans << ','
     << r.terminated_by << ',' << fmt("%.3f", r.t_nbv_s) << ',' << fmt("%.3f", r.t_planning_s) << ','
-    << fmt("%.3f", r.t_all_s) << ',' << r.rays_per_candidate << ',';
+    << fmt("%.3f", r.t_all_s) << ',' << r.rays_per_candidate << ',' << r.collisions << ','
+    << fmt("%.3f", r.min_clearance_m) << ',';
   for (std::size_t k = 0; k < r.coverage_per_scan_pct.size(); ++k)
     o << (k ? ";" : "") << fmt("%.4f", r.coverage_per_scan_pct[k]);
   return o.str();
@@ -655,6 +658,8 @@ int runCompare(const CompareArgs& a) {
                r.t_planning_s,
                r.t_all_s,
                r.rays_per_candidate,
+               r.collisions,
+               r.min_clearance_m,
                {}};
     for (const auto& s : r.scans) row.coverage_per_scan_pct.push_back(100.0 * s.coverage);
     csv << csvRow(row) << '\n' << std::flush;

@@ -33,6 +33,7 @@ ig:
   frontier_weight:
     near: 1  # frontier weight: ray gain x (clamp(r_f, near, far) / far)^2, m (SPEC §2b)
     far: 1e+01  # frontier weight's far range, m; <= 0 disables it
+    dense: 0  # the weight grows as r^2 up to this range and as r beyond, m; <= 0: r^2 up to far
   ground_occludes: true  # candidate rays end below the known terrain (SPEC §2b)
   ground_margin: 0.1  # how far below the known floor a ray is cut, m
   angular_step_deg: 1  # candidate ray grid step, degrees (SPEC §2: 1.0)
@@ -79,6 +80,7 @@ goals:
   spacing: 2  # goals along a ring, m apart (at least)
   max: 48  # most goals per decision
   advantage: 1.5  # walk to a goal only when its utility is this x the best candidate's
+  transit_share: 1  # a transit steps to the best candidate making this share of the largest progress; 1: the nearest
   min_progress: 1  # a transit brings the robot this much closer to its goal, m
 
 termination:

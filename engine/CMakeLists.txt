@@ -50,6 +50,7 @@ target_sources(vantage_engine PRIVATE
   src/scene.cpp
   src/builtin_scenes.cpp
   src/lidar.cpp
+  src/path_safety.cpp
   ${_embedded})
 
 

@@ -130,6 +130,8 @@ struct Mission::Impl {
     if (!(o.stance_radius >= 0.0)) throw InputError("elevation.stance_radius must be >= 0");
     if (o.goals.enabled && (!(o.goals.near_offset >= 0.0) || !(o.goals.spacing > 0.0) || o.goals.max < 1))
       throw InputError("goals: near_offset must be >= 0, spacing > 0 and max >= 1");
+    if (o.goals.enabled && !(o.goals.transit_share >= 0.0 && o.goals.transit_share <= 1.0))
+      throw InputError("goals: transit_share must lie in [0, 1]");
     if (o.body_check && (!(o.body_floor_gap >= 0.0) || !(o.body_height > o.body_floor_gap)))
       throw InputError("traversability.body_height must exceed traversability.body_floor_gap >= 0");
     if (!(o.ground_margin >= 0.0) || !std::isfinite(o.ground_margin))
@@ -319,10 +321,11 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   }
   std::size_t chosen_goal = chosen;
   if (nbv && chosen >= candidates.size()) {
-    // The best view is a goal beyond the window. Walk towards it (to the RRT candidate nearest it) only
-    // when it beats the best RRT candidate by `advantage` and that step gets at least `min_progress`
-    // closer; otherwise drop it and look at the next goal. Each transit so brings the robot closer to
-    // its goal, so it cannot shuttle in front of an obstacle it has no way round yet.
+    // The best view is a goal beyond the window. Walk towards it only when it beats the best RRT
+    // candidate by `advantage` and a step gets at least `min_progress` closer; otherwise drop it and
+    // look at the next goal. The step is the best RRT candidate among those that make `transit_share`
+    // of the largest progress (1: the candidate nearest the goal). Each transit so brings the robot
+    // closer to its goal, so it cannot shuttle in front of an obstacle it has no way round yet.
     std::size_t best_local = 0;
     for (std::size_t k = 1; k < candidates.size(); ++k)
       if (decision.utilities[k] > decision.utilities[best_local]) best_local = k;  // strict: lower index
@@ -335,14 +338,21 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
     for (const std::size_t k : order) {
       if (!(decision.utilities[k] > options.goals.advantage * decision.utilities[best_local])) break;
       const Pose2& g = poses[k];
-      std::size_t step_to = 0;
-      double best_d = std::numeric_limits<double>::infinity();
+      const double from = std::hypot(pose.x - g.x, pose.y - g.y);
+      const auto progress = [&](std::size_t c) {
+        return from - std::hypot(candidates.poses[c].x - g.x, candidates.poses[c].y - g.y);
+      };
+      double most = -std::numeric_limits<double>::infinity();
+      for (std::size_t c = 0; c < candidates.size(); ++c) most = std::max(most, progress(c));
+      if (most < options.goals.min_progress) continue;
+      const double need = std::max(options.goals.min_progress, options.goals.transit_share * most);
+      std::optional<std::size_t> step_to;
       for (std::size_t c = 0; c < candidates.size(); ++c) {
-        const double d = std::hypot(candidates.poses[c].x - g.x, candidates.poses[c].y - g.y);
-        if (d < best_d) best_d = d, step_to = c;  // strict: lower index on ties
+        if (progress(c) < need) continue;
+        if (!step_to || decision.utilities[c] > decision.utilities[*step_to]) step_to = c;  // strict: lower index
       }
-      if (std::hypot(pose.x - g.x, pose.y - g.y) - best_d < options.goals.min_progress) continue;
-      chosen = step_to;
+      if (!step_to) continue;
+      chosen = *step_to;
       chosen_goal = k;
       rec.transit = true;
       rec.far_goal = g;

@@ -112,6 +112,8 @@ Table makeTable(MissionConfig& c) {
   t.real("ig.frontier_weight.near", m.ig.weight_near,
          "frontier weight: ray gain x (clamp(r_f, near, far) / far)^2, m (SPEC §2b)");
   t.real("ig.frontier_weight.far", m.ig.weight_far, "frontier weight's far range, m; <= 0 disables it");
+  t.real("ig.frontier_weight.dense", m.ig.weight_dense,
+         "the weight grows as r^2 up to this range and as r beyond, m; <= 0: r^2 up to far");
   t.boolean("ig.ground_occludes", m.ground_occludes, "candidate rays end below the known terrain (SPEC §2b)");
   t.real("ig.ground_margin", m.ground_margin, "how far below the known floor a ray is cut, m");
   t.real("ig.angular_step_deg", m.ig.rays.angular_step_deg,
@@ -166,6 +168,8 @@ Table makeTable(MissionConfig& c) {
   t.integer("goals.max", m.goals.max, "most goals per decision", 1);
   t.real("goals.advantage", m.goals.advantage,
          "walk to a goal only when its utility is this x the best candidate's");
+  t.real("goals.transit_share", m.goals.transit_share,
+         "a transit steps to the best candidate making this share of the largest progress; 1: the nearest");
   t.real("goals.min_progress", m.goals.min_progress,
          "a transit brings the robot this much closer to its goal, m");
   t.real("termination.absolute", m.termination.absolute, "stop when U_best < this (Eq. 10); 0 disables");

@@ -238,8 +238,14 @@ std::string reportHtml(const MissionResult& r) {
     << "</b>, seed " << r.seed << ", "
     << (r.threads > 0 ? std::to_string(r.threads) + (r.threads == 1 ? " thread" : " threads")
                       : std::string("all hardware threads"))
-    << "; ended by <b>" << io::xmlEscape(r.terminated_by)
-    << "</b>.</p>\n<table><tr><th>c<sub>p</sub> %</th><th>d<sub>t</sub> m</th><th>n<sub>s</sub></th>"
+    << "; ended by <b>" << io::xmlEscape(r.terminated_by) << "</b>.</p>\n"
+    << (r.collisions > 0
+            ? "<p style=\"color:#b00\"><b>Collision: " + std::to_string(r.collisions) + " of " +
+                  std::to_string(r.path_states) + " walked states touch the scene</b> (min clearance " +
+                  fixed(r.min_clearance_m, 3) + " m).</p>\n"
+            : "<p>No collision: the smallest clearance of the body along the walked path is " +
+                  fixed(r.min_clearance_m, 3) + " m (" + std::to_string(r.path_states) + " states checked).</p>\n")
+    << "<table><tr><th>c<sub>p</sub> %</th><th>d<sub>t</sub> m</th><th>n<sub>s</sub></th>"
        "<th>t<sub>all</sub></th><th>t<sub>nbv</sub> "
        "s</th><th>rays/candidate</th><th>candidates</th></tr>\n<tr><td>"
     << fixed(100.0 * r.coverage, 2) << "</td><td>" << fixed(r.distance_m, 2) << "</td><td>" << r.scans.size()
@@ -287,6 +293,9 @@ std::string missionMetricsJson(const MissionResult& r) {
   j["distance_m"] = r.distance_m;
   j["scans"] = r.scans.size();
   j["terminated_by"] = r.terminated_by;
+  j["collisions"] = r.collisions;
+  j["min_clearance_m"] = r.min_clearance_m;
+  j["path_states"] = r.path_states;
   j["rays_per_candidate"] = r.rays_per_candidate;
   j["candidates"] = r.candidates;
   j["t_all_s"] = r.t_all_s;

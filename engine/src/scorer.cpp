@@ -311,6 +311,7 @@ struct Scorer::Impl {
     p.model = o.model;
     p.weight_near = o.weight_near;
     p.weight_far = o.weight_far;
+    p.weight_dense = o.weight_dense;
     kernels::validate(p);
     if (o.roi && !o.roi->valid())
       throw InputError("region of interest must be a finite box with min <= max on every axis");

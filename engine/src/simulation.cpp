@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "vantage/engine/coverage.hpp"
+#include "vantage/engine/parallel.hpp"
+#include "vantage/engine/path_safety.hpp"
 #include "vantage/kernels/error.hpp"
 #include "vantage/kernels/gain.hpp"
 
@@ -94,6 +96,14 @@ const MissionResult& SimulatedMission::run(const ScanCallback& on_scan) {
   r.t_planning_s = decisions ? planning_sum / decisions : 0.0;
   r.t_all_s = r.distance_m / o.walk_speed + static_cast<double>(r.scans.size()) * o.scan_duration + compute;
   r.terrain = s.mission.terrainLayer();
+  const BodyShape body{o.traversability.footprint_radius, o.body_floor_gap, o.body_height};
+  ThreadArena arena(o.threads);
+  arena.execute([&] {
+    const PathSafety safety = PathSafetyChecker(s.scene, body).check(r.path);
+    r.path_states = safety.states;
+    r.collisions = safety.collisions;
+    r.min_clearance_m = safety.min_clearance_m;
+  });
   return r;
 }
 

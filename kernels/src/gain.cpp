@@ -62,6 +62,8 @@ void validate(const GainParams& params) {
   if (!std::isfinite(params.weight_near) || !std::isfinite(params.weight_far) || params.weight_near < 0.0 ||
       (params.weight_far > 0.0 && params.weight_near > params.weight_far))
     throw InputError("frontier weight ranges must satisfy 0 <= near <= far (far <= 0 disables the weight)");
+  if (!std::isfinite(params.weight_dense))
+    throw InputError("frontier weight's dense range must be a finite number of metres");
 }
 
 }  // namespace vantage::kernels

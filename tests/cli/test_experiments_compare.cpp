@@ -68,7 +68,7 @@ struct Run {
 
 const char* kHeader =
     "scene,config,gain,planner,seed,coverage_pct,distance_m,scans,terminated_by,t_nbv_s,t_planning_s,t_all_s,"
-    "rays_per_candidate,coverage_per_scan_pct";
+    "rays_per_candidate,collisions,min_clearance_m,coverage_per_scan_pct";
 
 std::vector<Run> readRuns(const fs::path& csv) {
   const auto ls = lines(vantage::test::readFile(csv));
@@ -77,7 +77,7 @@ std::vector<Run> readRuns(const fs::path& csv) {
   std::vector<Run> runs;
   for (std::size_t i = 1; i < ls.size(); ++i) {
     const auto f = split(ls[i], ',');
-    REQUIRE(f.size() == 14);
+    REQUIRE(f.size() == 16);
     Run r;
     r.scene = f[0], r.config = f[1], r.gain = f[2], r.planner = f[3];
     r.seed = std::stoi(f[4]);
@@ -87,7 +87,9 @@ std::vector<Run> readRuns(const fs::path& csv) {
     r.terminated_by = f[8];
     r.t_nbv = std::stod(f[9]);
     CHECK(std::stoi(f[12]) > 0);  // rays per candidate
-    for (const auto& c : split(f[13], ';')) r.per_scan.push_back(std::stod(c));
+    CHECK(f[13] == "0");  // no walked state touches the scene
+    CHECK(std::stod(f[14]) >= 0.0);
+    for (const auto& c : split(f[15], ';')) r.per_scan.push_back(std::stod(c));
     runs.push_back(r);
   }
   return runs;
@@ -332,7 +334,7 @@ TEST_CASE("vantage experiments compare gives the same outputs for any thread cou
     std::string s;
     for (const auto& line : lines(vantage::test::readFile(dir / t / "runs.csv"))) {
       auto f = split(line, ',');
-      REQUIRE(f.size() == 14);
+      REQUIRE(f.size() == 16);
       f.erase(f.begin() + 9, f.begin() + 12);
       for (const auto& x : f) s += x + ",";
       s += "\n";

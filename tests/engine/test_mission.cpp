@@ -88,6 +88,10 @@ TEST_CASE("a short mission on the car raises coverage, walks valid paths and end
   CHECK(r.scans[0].coverage > 0.02);
   CHECK(r.scans.back().coverage > r.scans[0].coverage + 0.05);
   CHECK(r.coverage == r.scans.back().coverage);
+  // The walked path, checked against the car's mesh every 5 cm, keeps the body clear of it.
+  CHECK(r.path_states > r.path.size());
+  CHECK(r.collisions == 0);
+  CHECK(r.min_clearance_m > 0.0);
   // Decisions: each chose a candidate with a finite utility and a path of positive length to it.
   double walked = 0.0;
   for (std::size_t k = 0; k + 1 < r.scans.size(); ++k) {
@@ -236,7 +240,7 @@ TEST_CASE(
   };
   const auto m1 = metrics("1");
   for (const char* key : {"scene", "gain", "seed", "coverage", "distance_m", "scans", "rays_per_candidate",
-                          "candidates", "terminated_by"})
+                          "candidates", "terminated_by", "collisions", "min_clearance_m", "path_states"})
     CHECK(m1.contains(key));
   CHECK(m1["scene"] == "car");
   CHECK(m1["scans"] == 2);

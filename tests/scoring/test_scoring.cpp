@@ -43,6 +43,7 @@ kernels::GainParams paramsOf(const ScoreOptions& o) {
   p.model = o.model;
   p.weight_near = o.weight_near;
   p.weight_far = o.weight_far;
+  p.weight_dense = o.weight_dense;
   return p;
 }
 
@@ -106,6 +107,7 @@ void compareWithReference(const OccupancyMap& map, const std::vector<CandidateVi
         o.unknown_high = mc.model == GainModel::Transparent ? 0.55 : 0.8;
         o.weight_near = mc.weight ? 0.2 : 0.0;
         o.weight_far = mc.weight ? 0.9 : 0.0;
+        o.weight_dense = mc.weight && cutoff > 0.0 ? 0.5 : 0.0;  // both weight rules
         Scorer scorer(o);
         scorer.setMap(map);
         if (mc.terrain) scorer.setTerrain(terrain);
@@ -586,6 +588,30 @@ TEST_CASE("frontier weight scales a ray by its clamped frontier distance squared
     const double w = std::pow(std::clamp(r, 1.0, 10.0) / 10.0, 2.0);
     CHECK(a.gain() == Approx(w * 1.5 * h5).epsilon(1e-14));
   }
+}
+
+TEST_CASE("frontier weight beyond the dense range grows linearly", "[unit]") {
+  kernels::GainParams p = paramsOf(GainKind::OcclusionAware, 0.0);
+  p.model = GainModel::Transparent;
+  p.weight_near = 1.0;
+  p.weight_far = 10.0;
+  p.weight_dense = 2.5;
+  const double h5 = kernels::entropy(0.5);
+  // g(r) = r² up to 2.5 m, 2.5·r beyond; w = g(clamp(r, 1, 10)) / g(10) = g / 25
+  const std::pair<double, double> expect[] = {{0.4, 1.0 / 25.0}, {2.0, 4.0 / 25.0},  {2.5, 6.25 / 25.0},
+                                              {4.0, 10.0 / 25.0}, {10.0, 1.0},       {14.0, 1.0}};
+  for (const auto& [r, w] : expect) {
+    kernels::RayGainAccumulator a(p);
+    a.add(0.5, h5, 1, std::log1p(-0.5), r);
+    INFO("r = " << r);
+    CHECK(a.gain() == Approx(w * h5).epsilon(1e-14));
+  }
+  p.weight_dense = 10.0;  // at or beyond far: the r² rule
+  kernels::RayGainAccumulator a(p);
+  a.add(0.5, h5, 1, std::log1p(-0.5), 4.0);
+  CHECK(a.gain() == Approx(0.16 * h5).epsilon(1e-14));
+  p.weight_dense = std::nan("");
+  CHECK_THROWS_AS(kernels::validate(p), InputError);
 }
 
 TEST_CASE("terrain clip ends a ray where it first passes below the height field", "[unit]") {

@@ -101,6 +101,10 @@ struct MissionOptions {
     double advantage = 1.5;
     /// `goals.min_progress`, m: a transit must bring the robot at least this much closer to its goal.
     double min_progress = 1.0;
+    /// `goals.transit_share`: the step of a transit is the RRT candidate of highest utility among those
+    /// that make at least this share of the largest progress towards the goal (and min_progress), so
+    /// that the scan on the way sees what it can. 1: the candidate nearest the goal.
+    double transit_share = 1.0;
   } goals;
   /// `termination.*` (Eq. 10). Relative form so one value serves objects of every size: stop when U_best
   /// falls below 20 % of the first decision's on `patience` consecutive decisions. Under the default

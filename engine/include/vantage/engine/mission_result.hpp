@@ -57,6 +57,11 @@ struct MissionResult {
   std::vector<ScanRecord> scans;
   std::vector<Pose2> path;    ///< every state walked, in order
   double distance_m = 0.0;    ///< d_t
+  /// Walked path against the scene's meshes (PathSafetyChecker with the mission's body): states
+  /// checked (every 5 cm), states whose body touches a mesh, and the smallest clearance, m (capped at 2).
+  std::size_t path_states = 0;
+  std::size_t collisions = 0;
+  double min_clearance_m = 0.0;
   double coverage = 0.0;      ///< final c_p (0–1)
   std::string terminated_by;  ///< "utility_threshold", "scan_budget", "no_candidates", "no_path"
   double t_all_s = 0.0;       ///< walking + scan actions + measured computation (SPEC §4)

@@ -36,6 +36,11 @@ struct ScoreOptions {
   /// the air around the robot, not the object.
   double weight_near = 1.0;
   double weight_far = 10.0;
+  /// `ig.frontier_weight.dense`, m: beyond this range the weight grows as r, not r² (kernels::GainParams):
+  /// the sweep's rows lie 2° apart (VLP-16 beams; the roll moves them 2° a revolution, onto each other),
+  /// 8.6 cm at 2.5 m, twice the coverage tolerance, so a farther surface is only partly covered by one
+  /// sweep. 0: r² up to far.
+  double weight_dense = 0.0;
   kernels::RayPatternOptions rays;  ///< `ig.angular_step_deg` 1°, ±55°, `ig.max_range` 20 m (SPEC §2)
   double min_visibility = 1e-4;     ///< `ig.min_visibility` (SPEC §2 default; 0 disables the cutoff)
   /// `ig.unknown_low` / `ig.unknown_high`. 0.45–0.55: only never-observed voxels (0.5) are unknown; air

@@ -69,6 +69,11 @@ struct GainParams {
   /// far <= 0 disables it (w = 1).
   double weight_near = 0.0;
   double weight_far = 0.0;
+  /// `ig.frontier_weight.dense`, m: the range up to which one sweep samples a surface densely enough
+  /// to cover it. Beyond it the sweep's rows are farther apart than the coverage tolerance, so a ray
+  /// stands for r·dense·Ω of covered surface, not r²·Ω: w = g(clamp(r_f, near, far)) / g(far) with
+  /// g(r) = r² up to dense and dense·r beyond. dense <= 0 or >= far: the plain r² rule.
+  double weight_dense = 0.0;
 };
 
 /// Validates params; throws vantage::InputError for a negative or non-finite cutoff or an empty band.
@@ -96,7 +101,9 @@ class RayGainAccumulator {
         high_(params.unknown_high),
         occ_(params.occupied_threshold),
         near_(params.weight_near),
-        far_(params.weight_far) {}
+        far_(params.weight_far),
+        dense_(params.weight_dense > 0.0 && params.weight_dense < params.weight_far ? params.weight_dense
+                                                                                  : params.weight_far) {}
 
   /// Consumes k voxels of probability p (entropy h = entropy(p), passed in so a kernel can cache it).
   /// Returns false when nothing later on this ray can change the result: the occupied endpoint was
@@ -193,8 +200,9 @@ class RayGainAccumulator {
   /// occupied endpoint) gives 0 for RSE.
   [[nodiscard]] double gain() const noexcept {
     if (far_ <= 0.0 || gain_ == 0.0) return gain_;
-    const double r = std::clamp(frontier_, near_, far_) / far_;
-    return gain_ * (r * r);
+    const double r = std::clamp(frontier_, near_, far_);
+    const auto g = [this](double x) { return x <= dense_ ? x * x : dense_ * x; };
+    return gain_ * (g(r) / g(far_));
   }
   /// The frontier distance (see add(..., t_entry)); NaN when the ray has none or weighting is off.
   [[nodiscard]] double frontier() const noexcept {
@@ -232,6 +240,7 @@ class RayGainAccumulator {
   bool transparent_;  // GainModel::Transparent: observed free space is transparent
   double cutoff_, low_, high_, occ_;
   double near_, far_;  // frontier weighting (far_ <= 0: off)
+  double dense_;       // r² up to here, linear beyond (dense_ == far_: r² throughout)
   double frontier_ = 0.0;
   bool frontier_set_ = false;
   double visibility_ = 1.0;
