@@ -38,6 +38,7 @@ ig:
   ground_margin: 0.1  # how far below the known floor a ray is cut, m
   angular_step_deg: 1  # candidate ray grid step, degrees (SPEC §2: 1.0)
   max_range: 2e+01  # candidate ray length, m (SPEC §2: 20)
+  roll_scan_fov: false  # candidate rays only where the rolling sweep samples (lidar beams and roll); false: the whole band
   min_visibility: 0.0001  # visibility cutoff (SPEC §2: 1e-4); 0 disables
   unknown_low: 0.45  # unknown band lower bound (SPEC §2: 0.2)
   unknown_high: 0.55  # unknown band upper bound (SPEC §2: 0.8)
@@ -82,6 +83,8 @@ goals:
   advantage: 1.5  # walk to a goal only when its utility is this x the best candidate's
   transit_share: 1  # a transit steps to the best candidate making this share of the largest progress; 1: the nearest
   min_progress: 1  # a transit brings the robot this much closer to its goal, m
+  around: true  # progress to a goal counts the walk round the ROI; false: the straight-line distance
+  commit: true  # keep the last transit's goal while it still qualifies
 
 termination:
   absolute: 0  # stop when U_best < this (Eq. 10); 0 disables

@@ -82,6 +82,36 @@ std::vector<Pose2> viewGoalRings(const Aabb& roi, const MissionOptions::Goals& g
   return out;
 }
 
+double distanceAroundRoi(const Aabb& roi, double offset, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const double x0 = roi.min.x() - offset, y0 = roi.min.y() - offset;
+  const double w = roi.max.x() - roi.min.x() + 2.0 * offset, h = roi.max.y() - roi.min.y() + 2.0 * offset;
+  const double perimeter = 2.0 * (w + h);
+  // Position along the rectangle's boundary (counter-clockwise from (x0, y0), as the rings) of the
+  // boundary point nearest p, and p's distance from it.
+  const auto place = [&](const Eigen::Vector2d& p, double& off) {
+    const double u = std::clamp(p.x(), x0, x0 + w), v = std::clamp(p.y(), y0, y0 + h);
+    const bool inside = u == p.x() && v == p.y();
+    double s = 0.0;
+    if (inside) {  // nearest side
+      const double d[4] = {p.y() - y0, x0 + w - p.x(), y0 + h - p.y(), p.x() - x0};
+      const int side = static_cast<int>(std::min_element(d, d + 4) - d);
+      off = d[side];
+      const double along[4] = {p.x() - x0, w + (p.y() - y0), w + h + (x0 + w - p.x()), 2.0 * w + h + (y0 + h - p.y())};
+      return along[side];
+    }
+    off = std::hypot(p.x() - u, p.y() - v);
+    if (v == y0 && u < x0 + w) s = u - x0;
+    else if (u == x0 + w && v < y0 + h) s = w + (v - y0);
+    else if (v == y0 + h && u > x0) s = w + h + (x0 + w - u);
+    else s = 2.0 * w + h + (y0 + h - v);
+    return s;
+  };
+  double oa = 0.0, ob = 0.0;
+  const double sa = place(a, oa), sb = place(b, ob);
+  const double along = std::abs(sa - sb);
+  return std::min(along, perimeter - along) + std::abs(oa - ob);
+}
+
 PlannerKind parsePlannerKind(const std::string& name) {
   if (name == "nbv") return PlannerKind::kNbv;
   if (name == "random") return PlannerKind::kRandom;
@@ -172,6 +202,7 @@ struct Mission::Impl {
   int scans = 0;
   int circle_next = 0;
   int low_decisions = 0;  // consecutive decisions that met the termination rule
+  std::optional<Eigen::Vector2d> committed_goal;  // the last transit's goal (goals.commit)
 };
 
 PointCloud Mission::Impl::objectVoxels(double ground_z) const {
@@ -334,14 +365,23 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
       return decision.utilities[a] > decision.utilities[b];
     });
+    if (options.goals.commit && committed_goal) {  // the last transit's goal first, when still offered
+      const auto it = std::find_if(order.begin(), order.end(), [&](std::size_t k) {
+        return poses[k].x == committed_goal->x() && poses[k].y == committed_goal->y();
+      });
+      if (it != order.end()) std::rotate(order.begin(), it, it + 1);
+    }
     chosen = chosen_goal = best_local;
     for (const std::size_t k : order) {
-      if (!(decision.utilities[k] > options.goals.advantage * decision.utilities[best_local])) break;
+      if (!(decision.utilities[k] > options.goals.advantage * decision.utilities[best_local])) continue;
       const Pose2& g = poses[k];
-      const double from = std::hypot(pose.x - g.x, pose.y - g.y);
-      const auto progress = [&](std::size_t c) {
-        return from - std::hypot(candidates.poses[c].x - g.x, candidates.poses[c].y - g.y);
+      const Eigen::Vector2d goal_xy(g.x, g.y);
+      const auto distance = [&](const Pose2& p) {
+        return options.goals.around ? distanceAroundRoi(roi, options.goals.near_offset, {p.x, p.y}, goal_xy)
+                                    : std::hypot(p.x - g.x, p.y - g.y);
       };
+      const double from = distance(pose);
+      const auto progress = [&](std::size_t c) { return from - distance(candidates.poses[c]); };
       double most = -std::numeric_limits<double>::infinity();
       for (std::size_t c = 0; c < candidates.size(); ++c) most = std::max(most, progress(c));
       if (most < options.goals.min_progress) continue;
@@ -358,6 +398,8 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
       rec.far_goal = g;
       break;
     }
+    committed_goal.reset();
+    if (rec.transit) committed_goal = Eigen::Vector2d(rec.far_goal.x, rec.far_goal.y);
     // Eq. 10 on the utility of what the robot can act on.
     const auto first = selector.firstBestUtility();
     converged =

@@ -119,6 +119,8 @@ Table makeTable(MissionConfig& c) {
   t.real("ig.angular_step_deg", m.ig.rays.angular_step_deg,
          "candidate ray grid step, degrees (SPEC §2: 1.0)");
   t.real("ig.max_range", m.ig.rays.max_range, "candidate ray length, m (SPEC §2: 20)");
+  t.boolean("ig.roll_scan_fov", m.ig.rays.roll_scan,
+            "candidate rays only where the rolling sweep samples (lidar beams and roll); false: the whole band");
   t.real("ig.min_visibility", m.ig.min_visibility, "visibility cutoff (SPEC §2: 1e-4); 0 disables");
   t.real("ig.unknown_low", m.ig.unknown_low, "unknown band lower bound (SPEC §2: 0.2)");
   t.real("ig.unknown_high", m.ig.unknown_high, "unknown band upper bound (SPEC §2: 0.8)");
@@ -172,6 +174,9 @@ Table makeTable(MissionConfig& c) {
          "a transit steps to the best candidate making this share of the largest progress; 1: the nearest");
   t.real("goals.min_progress", m.goals.min_progress,
          "a transit brings the robot this much closer to its goal, m");
+  t.boolean("goals.around", m.goals.around,
+            "progress to a goal counts the walk round the ROI; false: the straight-line distance");
+  t.boolean("goals.commit", m.goals.commit, "keep the last transit's goal while it still qualifies");
   t.real("termination.absolute", m.termination.absolute, "stop when U_best < this (Eq. 10); 0 disables");
   t.real("termination.relative", m.termination.relative,
          "stop when U_best < this x the first U_best; 0 disables");

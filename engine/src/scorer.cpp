@@ -780,7 +780,12 @@ void Scorer::setOptions(const ScoreOptions& options) {
   const bool same_pattern = options.rays.angular_step_deg == impl_->options.rays.angular_step_deg &&
                             options.rays.min_elevation_deg == impl_->options.rays.min_elevation_deg &&
                             options.rays.max_elevation_deg == impl_->options.rays.max_elevation_deg &&
-                            options.rays.max_range == impl_->options.rays.max_range;
+                            options.rays.max_range == impl_->options.rays.max_range &&
+                            options.rays.roll_scan == impl_->options.rays.roll_scan &&
+                            options.rays.beam_min_deg == impl_->options.rays.beam_min_deg &&
+                            options.rays.beam_max_deg == impl_->options.rays.beam_max_deg &&
+                            options.rays.roll_min_deg == impl_->options.rays.roll_min_deg &&
+                            options.rays.roll_max_deg == impl_->options.rays.roll_max_deg;
   if (!same_pattern) impl_->pattern = kernels::RayPattern(options.rays);
   const bool same_roi = options.roi.has_value() == impl_->options.roi.has_value() &&
                         (!options.roi || (options.roi->min == impl_->options.roi->min &&

@@ -1,6 +1,7 @@
 // The simulated mission loop: scan → Mission::addScan → walk → scan, with coverage after each scan.
 #include "vantage/engine/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -19,9 +20,13 @@ struct SimulatedMission::Impl {
         mission(withSensor(o, l), s.roi()),
         coverage(s.object(), coverageOptions(o)) {}
 
-  // The candidates' sensor stands where the simulated one does.
+  // The candidates' sensor stands where the simulated one does, and sees what it sees.
   static MissionOptions withSensor(MissionOptions o, const LidarOptions& l) {
     o.sensor_height = l.mount_height;
+    o.ig.rays.beam_min_deg = l.min_elevation_deg;
+    o.ig.rays.beam_max_deg = l.max_elevation_deg;
+    o.ig.rays.roll_min_deg = std::min(l.roll_start_deg, l.roll_end_deg);
+    o.ig.rays.roll_max_deg = std::max(l.roll_start_deg, l.roll_end_deg);
     return o;
   }
 

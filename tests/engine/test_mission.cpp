@@ -345,6 +345,28 @@ TEST_CASE("view goal rings lie on the grown ROI rectangle, evenly spaced, facing
   CHECK(vantage::viewGoalRings(roi, g).size() == 20);
 }
 
+TEST_CASE("distance round the ROI: along the grown rectangle the shorter way, plus the offset", "[unit]") {
+  const vantage::Aabb roi{{-3.0, -1.0, 0.0}, {5.0, 3.0, 2.0}};
+  // Grown by 2: x in [-5, 7], y in [-3, 5]; perimeter 40.
+  const auto d = [&](double ax, double ay, double bx, double by) {
+    return vantage::distanceAroundRoi(roi, 2.0, {ax, ay}, {bx, by});
+  };
+  CHECK(d(0.0, -3.0, 0.0, -3.0) == Approx(0.0).margin(1e-12));
+  CHECK(d(0.0, -3.0, 4.0, -3.0) == Approx(4.0));  // along the south side
+  CHECK(d(0.0, -3.0, 0.0, 5.0) == Approx(18.0));  // south to north, the west way: 5 + 8 + 5
+  CHECK(d(6.0, -3.0, 7.0, 4.0) == Approx(1.0 + 7.0));  // round the south-east corner
+  CHECK(d(-4.0, -3.0, -5.0, 4.0) == Approx(1.0 + 7.0));  // and the south-west one, the other way
+  // Off the rectangle: the nearest boundary point, plus the difference of the offsets.
+  CHECK(d(0.0, -6.0, 0.0, -3.0) == Approx(3.0));
+  CHECK(d(0.0, -6.0, 0.0, 8.0) == Approx(18.0));
+  // Inside (against the wall, between the ROI and the ring): projected to the nearest side.
+  CHECK(d(0.0, -2.5, 0.0, 5.0) == Approx(18.0 + 0.5));
+  // Straight through the object it would be 8 m; round it, from the middle of the south side to the
+  // middle of the north side, 20 m: the straight line is what led a robot into the wall.
+  CHECK(d(1.0, -3.0, 1.0, 5.0) == Approx(20.0));
+  CHECK(d(1.0, 5.0, 1.0, -3.0) == Approx(20.0));
+}
+
 TEST_CASE("body check: cells under occupied or unseen voxels at body height are obstructed", "[unit]") {
   vantage::planners::ElevationMapOptions eo;
   eo.length = 2.0;

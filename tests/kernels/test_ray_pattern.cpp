@@ -1,6 +1,7 @@
 // The candidate ray pattern of SPEC §2.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
 
 #include "vantage/kernels/error.hpp"
@@ -54,5 +55,50 @@ TEST_CASE("bad ray pattern options are rejected", "[unit]") {
   CHECK_THROWS_AS(RayPattern(o), vantage::InputError);
   o = {};
   o.max_range = 0.0;
+  CHECK_THROWS_AS(RayPattern(o), vantage::InputError);
+}
+
+TEST_CASE("roll-scan field of view: the sides to ±55°, ahead and behind only near the horizon", "[unit]") {
+  const double deg = std::acos(-1.0) / 180.0;
+  const auto dir = [&](double az, double el) {
+    return std::array<double, 3>{std::cos(el * deg) * std::cos(az * deg), std::cos(el * deg) * std::sin(az * deg),
+                                 std::sin(el * deg)};
+  };
+  const auto covers = [&](double az, double el) {
+    const auto d = dir(az, el);
+    return vantage::kernels::rollScanCovers(d[0], d[1], d[2], -15.0, 15.0, -40.0, 40.0);
+  };
+  CHECK(covers(90.0, 54.9));
+  CHECK(covers(270.0, -54.9));
+  CHECK_FALSE(covers(90.0, 55.5));
+  CHECK(covers(0.0, 14.9));
+  CHECK(covers(180.0, -14.9));
+  // Straight ahead the rolled beams reach asin(sin 15° / cos β)-ish: about 19.6° up.
+  CHECK(covers(0.0, 19.0));
+  CHECK_FALSE(covers(0.0, 20.5));
+  CHECK_FALSE(covers(0.0, 45.0));
+  CHECK(covers(45.0, 40.0));
+  CHECK_FALSE(covers(20.0, 50.0));
+  // Every direction a VLP-16 rolling from +40° to −40° fires (the simulator's model: the beam's
+  // direction rolled about x) is covered.
+  for (int b = 0; b < 16; ++b)
+    for (int f = 0; f < 1800 * 40; f += 37) {
+      const double e = (-15.0 + 2.0 * b) * deg, a = 2.0 * std::acos(-1.0) * (f % 1800) / 1800.0;
+      const double roll = (40.0 - 80.0 * f / (1800.0 * 40 - 1)) * deg;
+      const double x = std::cos(e) * std::cos(a), y = std::cos(e) * std::sin(a), z = std::sin(e);
+      const double yr = y * std::cos(roll) - z * std::sin(roll), zr = y * std::sin(roll) + z * std::cos(roll);
+      INFO("beam " << b << " firing " << f);
+      REQUIRE(vantage::kernels::rollScanCovers(x, yr, zr, -15.0, 15.0 + 1e-9, -40.0 - 1e-9, 40.0 + 1e-9));
+    }
+  // The pattern keeps the covered directions only, in grid order: 80 % of the band.
+  RayPatternOptions o;
+  o.roll_scan = true;
+  const RayPattern p(o);
+  CHECK(p.size() == 31760);
+  CHECK(p.elevationCount() == 110);
+  for (std::size_t r = 0; r < p.size(); ++r)
+    REQUIRE(vantage::kernels::rollScanCovers(p.dx()[r], p.dy()[r], p.dz()[r], -15.0, 15.0, -40.0, 40.0));
+  o.roll_min_deg = 10.0;
+  o.roll_max_deg = -10.0;
   CHECK_THROWS_AS(RayPattern(o), vantage::InputError);
 }

@@ -105,6 +105,14 @@ struct MissionOptions {
     /// that make at least this share of the largest progress towards the goal (and min_progress), so
     /// that the scan on the way sees what it can. 1: the candidate nearest the goal.
     double transit_share = 1.0;
+    /// `goals.around`: progress towards a goal is measured walking round the ROI (along the inner
+    /// ring's rectangle, plus the distance off it), not in a straight line, which would lead the
+    /// robot into the wall between it and a goal on the far side. false: straight-line distance.
+    bool around = true;
+    /// `goals.commit`: keep walking to the goal of the last transit while it still qualifies, rather
+    /// than to whichever goal now scores best: goals of near-equal utility on the far side would
+    /// otherwise alternate and the robot shuttle between their routes.
+    bool commit = true;
   } goals;
   /// `termination.*` (Eq. 10). Relative form so one value serves objects of every size: stop when U_best
   /// falls below 20 % of the first decision's on `patience` consecutive decisions. Under the default
@@ -121,6 +129,12 @@ struct MissionOptions {
 /// lower-left corner anticlockwise, each goal facing the ROI's centre. The mission keeps those outside
 /// the traversability window or on ground it has not seen.
 [[nodiscard]] std::vector<Pose2> viewGoalRings(const Aabb& roi, const MissionOptions::Goals& goals);
+
+/// The walk from a to b round the ROI (`goals.around`): along the boundary of the ROI's xy rectangle
+/// inflated by `offset`, the shorter way, between the boundary points nearest a and b, plus the
+/// difference of their distances from the boundary. Symmetric; 0 for a == b.
+[[nodiscard]] double distanceAroundRoi(const Aabb& roi, double offset, const Eigen::Vector2d& a,
+                                       const Eigen::Vector2d& b);
 
 /// What the mission decided after a scan.
 struct MissionStep {
