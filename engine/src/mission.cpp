@@ -355,8 +355,10 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
     // The best view is a goal beyond the window. Walk towards it only when it beats the best RRT
     // candidate by `advantage` and a step gets at least `min_progress` closer; otherwise drop it and
     // look at the next goal. The step is the best RRT candidate among those that make `transit_share`
-    // of the largest progress (1: the candidate nearest the goal). Each transit so brings the robot
-    // closer to its goal, so it cannot shuttle in front of an obstacle it has no way round yet.
+    // of the largest progress (1: the candidate nearest the goal). Distance is the walk round the ROI
+    // (`around`; a straight line would lead into the wall between the robot and a goal on the far
+    // side), and the last transit's goal is tried first (`commit`), so goals of near-equal utility on
+    // the far side do not alternate. Each transit so brings the robot closer to one goal.
     std::size_t best_local = 0;
     for (std::size_t k = 1; k < candidates.size(); ++k)
       if (decision.utilities[k] > decision.utilities[best_local]) best_local = k;  // strict: lower index

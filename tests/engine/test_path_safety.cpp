@@ -4,8 +4,10 @@
 
 #include <cmath>
 
+#include "vantage/engine/mission_config.hpp"
 #include "vantage/engine/path_safety.hpp"
 #include "vantage/engine/scene.hpp"
+#include "vantage/engine/simulation.hpp"
 #include "vantage/kernels/error.hpp"
 
 using vantage::BodyShape;
@@ -75,4 +77,25 @@ TEST_CASE("path safety: exact clearance to a box, only inside the body's height 
   CHECK_THROWS_AS(PathSafetyChecker(scene, {0.0, 0.15, 0.7}), vantage::InputError);
   CHECK_THROWS_AS(PathSafetyChecker(scene, {0.45, 0.7, 0.7}), vantage::InputError);
   CHECK_THROWS_AS((void)c.check(path, 0.0), vantage::InputError);
+}
+
+TEST_CASE("missions on every built-in scene, seeds 1-3: no walked state touches the scene",
+          "[integration][slow]") {
+  // The default configuration (the real LiDAR, 150 candidates, 1-degree rays, the view goals), a
+  // budget of 12 scans: long enough to walk round every object and onto the helicopter's deck.
+  for (const auto& name : vantage::builtinSceneNames()) {
+    const Scene scene = vantage::builtinScene(name);
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      vantage::MissionConfig c;
+      c.mission.seed = seed;
+      c.mission.max_scans = 12;
+      vantage::SimulatedMission sim(scene, c.mission, c.lidar);
+      const auto& r = sim.run();
+      INFO(name << " seed " << seed << ": " << r.collisions << " of " << r.path_states
+                << " states collide, min clearance " << r.min_clearance_m << " m");
+      CHECK(r.path_states > r.path.size());
+      CHECK(r.collisions == 0);
+      CHECK(r.min_clearance_m > 0.0);
+    }
+  }
 }

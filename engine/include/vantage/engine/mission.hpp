@@ -88,8 +88,8 @@ struct MissionOptions {
   /// window (12 m), so an object side that is farther away (the far side of a helicopter seen from one
   /// side, most of a building larger than the window) has no candidate. Each decision also scores goals on
   /// rings around the ROI; when the best of them has a higher utility than every RRT candidate, the robot
-  /// walks towards it: it takes the RRT candidate nearest that goal (a transit scan) and decides again
-  /// there. U_best, and so the termination rule, counts the goals too.
+  /// walks towards it: it takes an RRT candidate that brings it closer to that goal round the ROI (a
+  /// transit scan) and decides again there. U_best, and so the termination rule, counts the goals too.
   struct Goals {
     bool enabled = true;       ///< `goals.enabled`
     double near_offset = 2.0;  ///< `goals.near_offset`, m beyond the ROI's xy rectangle: the inner ring
