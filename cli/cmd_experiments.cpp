@@ -22,6 +22,7 @@
 #include "mission_run.hpp"
 #include "vantage/engine/mission_config.hpp"
 #include "vantage/engine/simulation.hpp"
+#include "vantage/io/atomic_file.hpp"
 #include "vantage/io/svg.hpp"
 #include "vantage/kernels/error.hpp"
 #include "vantage/kernels/gain.hpp"
@@ -125,7 +126,7 @@ int runTable1(const Table1Args& a) {
     }
   }
   fs::create_directories(a.out);
-  std::ofstream((fs::path(a.out) / "table1.md").string()) << md.str();
+  io::writeFileAtomically((fs::path(a.out) / "table1.md").string(), md.str());
   std::cout << "table: " << (fs::path(a.out) / "table1.md").string() << std::endl;
   return 0;
 }
@@ -571,11 +572,11 @@ std::vector<fs::path> writeCoverageCharts(const ComparePlan& p, const std::vecto
         if (p.gains.size() > 1) name += "-" + gain;
         title += " (" + column.label + ", " + gain + ")";
         const fs::path file = out / (name + ".svg");
-        std::ofstream f(file, std::ios::binary);
-        f << io::lineChartSvg(
-            title, "scan", "coverage c_p (%)", series, 0.0, 100.0,
-            "Mean over seeds " + seeds + "; a run that ended early keeps its final coverage at later scans.");
-        if (!f) throw FileError("cannot write '" + file.string() + "'");
+        io::writeFileAtomically(
+            file.string(),
+            io::lineChartSvg(
+                title, "scan", "coverage c_p (%)", series, 0.0, 100.0,
+                "Mean over seeds " + seeds + "; a run that ended early keeps its final coverage at later scans."));
         files.push_back(file);
       }
   return files;
@@ -611,9 +612,9 @@ int runCompare(const CompareArgs& a) {
   const fs::path out(a.out);
   createDirectory(out / "runs");
   const fs::path csv_path = out / "runs.csv";
-  std::ofstream csv(csv_path, std::ios::binary);
-  if (!csv) throw FileError("cannot write '" + csv_path.string() + "'");
-  csv << kRunsHeader << '\n' << std::flush;
+  // Rewritten whole after every run: a reader sees the finished runs, never half a row.
+  std::string csv = std::string(kRunsHeader) + "\n";
+  io::writeFileAtomically(csv_path.string(), csv);
 
   std::size_t gain_count = 0;
   for (const auto& c : p.columns) gain_count += c.gains.size();
@@ -662,8 +663,8 @@ int runCompare(const CompareArgs& a) {
                r.min_clearance_m,
                {}};
     for (const auto& s : r.scans) row.coverage_per_scan_pct.push_back(100.0 * s.coverage);
-    csv << csvRow(row) << '\n' << std::flush;
-    if (!csv) throw FileError("cannot write '" + csv_path.string() + "'");
+    csv += csvRow(row) + "\n";
+    io::writeFileAtomically(csv_path.string(), csv);
     rows.push_back(std::move(row));
 
     if (!a.quiet) {
@@ -679,9 +680,7 @@ int runCompare(const CompareArgs& a) {
   }
 
   const fs::path summary_path = out / "summary.md";
-  std::ofstream summary(summary_path, std::ios::binary);
-  summary << summaryMarkdown(p, rows, a.ceiling);
-  if (!summary) throw FileError("cannot write '" + summary_path.string() + "'");
+  io::writeFileAtomically(summary_path.string(), summaryMarkdown(p, rows, a.ceiling));
   const auto charts = writeCoverageCharts(p, rows, a.ceiling, out);
   std::cout << "runs: " << csv_path.string() << "\nsummary: " << summary_path.string() << "\ncharts:";
   for (const auto& f : charts) std::cout << ' ' << f.filename().string();

@@ -16,6 +16,7 @@
 #include "vantage/engine/occupancy_map.hpp"
 #include "vantage/engine/scene.hpp"
 #include "vantage/engine/sweep_processing.hpp"
+#include "vantage/io/atomic_file.hpp"
 #include "vantage/io/point_cloud_io.hpp"
 #include "vantage/kernels/error.hpp"
 
@@ -129,9 +130,7 @@ Command addScanCommand(CLI::App& root) {
                         {"occupied_leaves", map.occupiedLeafCount()}};
             j["seconds"] = {{"scene", load_s},      {"bvh", bvh_s},       {"simulate", simulate_s},
                             {"process", process_s}, {"insert", insert_s}, {"write", write_s}};
-            std::ofstream out(dir / "scan.json", std::ios::trunc);
-            out << j.dump(2) << '\n';
-            if (!out) throw FileError("cannot write '" + (dir / "scan.json").string() + "'");
+            io::writeFileAtomically((dir / "scan.json").string(), j.dump(2) + "\n");
             std::cout << j.dump(2) << '\n';
             return 0;
           }};

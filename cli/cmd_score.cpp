@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "commands.hpp"
+#include "vantage/io/atomic_file.hpp"
 #include "vantage/io/candidates_csv.hpp"
 #include "vantage/vantage.hpp"
 
@@ -168,11 +169,7 @@ Command addScoreCommand(CLI::App& root) {
         if (args->out.empty()) {
           std::cout << csv.str() << std::flush;
         } else {
-          std::ofstream out(args->out, std::ios::binary);
-          if (!out) throw FileError("cannot write '" + args->out + "'");
-          out << csv.str();
-          out.close();
-          if (!out) throw FileError("error while writing '" + args->out + "'");
+          io::writeFileAtomically(args->out, csv.str());
         }
         return 0;
       }};

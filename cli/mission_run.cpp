@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "vantage/engine/simulation.hpp"
+#include "vantage/io/atomic_file.hpp"
 #include "vantage/io/point_cloud_io.hpp"
 
 namespace vantage::cli {
@@ -53,8 +54,7 @@ MissionResult runOne(const Scene& scene, const MissionConfig& c, const std::stri
   sim.mission().map().save((d / "map.ot").string());
   sim.mission().map().save((d / "map.bt").string());
   io::writePly((d / "cloud.ply").string(), sim.mission().cloud());
-  std::ofstream cfg(d / "config.yaml");
-  cfg << describeMissionConfig(c);
+  io::writeFileAtomically((d / "config.yaml").string(), describeMissionConfig(c));
   return r;
 }
 

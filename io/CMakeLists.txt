@@ -2,6 +2,7 @@
 # Sits on kernels only.
 vantage_add_layer(io
   SOURCES
+    src/atomic_file.cpp
     src/candidates_csv.cpp
     src/config_tree.cpp
     src/svg.cpp

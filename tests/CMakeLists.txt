@@ -8,6 +8,7 @@ add_executable(vantage_tests
   kernels/test_entropy.cpp
   kernels/test_ray_pattern.cpp
   io/test_candidates_csv.cpp
+  io/test_atomic_file.cpp
   io/test_config_tree.cpp
   io/test_svg.cpp
   planners/test_costs.cpp

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "vantage/engine/mission_result.hpp"
+#include "vantage/io/atomic_file.hpp"
 #include "vantage/io/candidates_csv.hpp"
 #include "vantage/io/svg.hpp"
 #include "vantage/kernels/error.hpp"
@@ -20,9 +21,7 @@ namespace fs = std::filesystem;
 using io::formatRoundTrip;
 
 void writeText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw FileError("cannot write '" + path.string() + "'");
+  io::writeFileAtomically(path.string(), text);
 }
 
 std::string fixed(double v, int digits) {

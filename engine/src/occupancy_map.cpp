@@ -11,6 +11,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "vantage/io/atomic_file.hpp"
 #include "vantage/kernels/error.hpp"
 
 namespace vantage {
@@ -92,8 +93,9 @@ void OccupancyMap::save(const std::string& path) const {
   if (ext == ".bt") {
     // OcTree::writeBinaryConst writes this header and then the data, but also prints " done." on
     // stderr; writing the same bytes here keeps a library's output clean.
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    if (out) {
+    io::AtomicFile file(path);
+    std::ofstream& out = file.stream();
+    {
       out << "# Octomap OcTree binary file\n# (feel free to add / change comments, but leave the first line "
              "as it "
              "is!)\n#\n";
@@ -102,10 +104,13 @@ void OccupancyMap::save(const std::string& path) const {
       out << "res " << tree_->getResolution() << std::endl;
       out << "data" << std::endl;
       tree_->writeBinaryData(out);
-      ok = out.good();
+      file.commit();
+      ok = true;
     }
   } else if (ext == ".ot") {
-    ok = tree_->write(path);
+    io::AtomicFile file(path);
+    ok = tree_->write(file.stream());
+    if (ok) file.commit();
   } else {
     throw InputError("map file '" + path + "' must end in .bt or .ot");
   }

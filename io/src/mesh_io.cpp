@@ -17,6 +17,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "vantage/io/atomic_file.hpp"
 #include "vantage/kernels/error.hpp"
 
 namespace vantage::io {
@@ -174,8 +175,8 @@ TriangleMesh readMeshFromMemory(const void* data, std::size_t size, const std::s
 }
 
 void writeMeshPly(const std::string& path, const TriangleMesh& mesh) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw FileError("cannot write mesh file '" + path + "'");
+  AtomicFile file(path);
+  std::ofstream& out = file.stream();
   out << "ply\nformat binary_little_endian 1.0\ncomment written by vantage (metres, Z up)\n"
       << "element vertex " << mesh.vertices.size()
       << "\nproperty float x\nproperty float y\nproperty float z\n"
@@ -188,8 +189,7 @@ void writeMeshPly(const std::string& path, const TriangleMesh& mesh) {
     out.write(reinterpret_cast<const char*>(&n), 1);
     out.write(reinterpret_cast<const char*>(t.data()), 12);
   }
-  out.close();
-  if (!out) throw FileError("cannot write mesh file '" + path + "'");
+  file.commit();
 }
 
 }  // namespace vantage::io

@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "vantage/io/atomic_file.hpp"
 #include "vantage/kernels/error.hpp"
 
 namespace vantage::io {
@@ -494,8 +495,8 @@ PointCloud readPointCloud(const std::string& path) {
 }
 
 void writePly(const std::string& path, const PointCloud& points) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw FileError("cannot write point cloud file '" + path + "'");
+  AtomicFile file(path);
+  std::ofstream& out = file.stream();
   out << "ply\nformat binary_little_endian 1.0\nelement vertex " << points.size()
       << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
   const bool swap = !littleEndianHost();
@@ -506,8 +507,7 @@ void writePly(const std::string& path, const PointCloud& points) {
       for (int a = 0; a < 3; ++a) std::reverse(&buf[i * 12 + 4 * a], &buf[i * 12 + 4 * a + 4]);
   }
   out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
-  out.close();
-  if (!out) throw FileError("cannot write point cloud file '" + path + "'");
+  file.commit();
 }
 
 }  // namespace vantage::io

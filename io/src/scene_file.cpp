@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "vantage/io/atomic_file.hpp"
 #include "vantage/kernels/error.hpp"
 
 namespace vantage::io {
@@ -210,11 +211,10 @@ void writeSceneFile(const std::string& path, const SceneDescription& d) {
   e << YAML::Key << "start" << YAML::Value;
   emitVec(e, {d.start.x, d.start.y, d.start.yaw});
   e << YAML::EndMap;
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw FileError("cannot write scene file '" + path + "'");
-  out << "# Vantage scene file (metres, radians; mesh paths relative to this file)\n" << e.c_str() << '\n';
-  out.close();
-  if (!out) throw FileError("cannot write scene file '" + path + "'");
+  AtomicFile file(path);
+  file.stream() << "# Vantage scene file (metres, radians; mesh paths relative to this file)\n" << e.c_str()
+                << '\n';
+  file.commit();
 }
 
 TriangleMesh placeMesh(const TriangleMesh& mesh, const MeshPlacement& p) {

@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "vantage/io/atomic_file.hpp"
 #include "vantage/kernels/error.hpp"
 
 namespace vantage::io {
@@ -41,9 +42,7 @@ std::string px(double v) {
 }
 
 void writeText(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw FileError("cannot write '" + path + "'");
+  writeFileAtomically(path, text);
 }
 
 // "Nice" tick step for a span (1, 2 or 5 times a power of ten).
