@@ -1,4 +1,5 @@
 // `vantage simulate`: the active-mapping mission on a simulated scene, with its report.
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 
@@ -11,6 +12,8 @@ namespace vantage::cli {
 namespace {
 
 namespace fs = std::filesystem;
+
+volatile std::sig_atomic_t g_interrupted = 0;  // set by the SIGINT handler of `simulate`
 
 struct SimulateArgs {
   std::string scene = "facade";  // the paper's headline site
@@ -73,13 +76,21 @@ Command addSimulateCommand(CLI::App& root) {
                       << kernels::gainKindName(c.mission.ig.gain) << ", planner "
                       << plannerKindName(c.mission.planner) << ", seed " << c.mission.seed << ", "
                       << c.mission.planning.candidates << " candidates, output " << out << std::endl;
-            const MissionResult r = runOne(scene, c, out, !a->quiet);
+            // SIGINT ends the mission after the scan in progress, with its outputs written (status
+            // 130); a second SIGINT is the default: immediate.
+            g_interrupted = 0;
+            const auto previous = std::signal(SIGINT, [](int) {
+              g_interrupted = 1;
+              std::signal(SIGINT, SIG_DFL);
+            });
+            const MissionResult r = runOne(scene, c, out, !a->quiet, &g_interrupted);
+            std::signal(SIGINT, previous == SIG_ERR ? SIG_DFL : previous);
             std::cout << "done: coverage " << fmt("%.2f", 100.0 * r.coverage) << " %, " << r.scans.size()
                       << " scans, " << fmt("%.2f", r.distance_m) << " m walked, t_all "
                       << formatMinutesSeconds(r.t_all_s) << ", t_nbv " << fmt("%.3f", r.t_nbv_s) << " s ("
                       << r.rays_per_candidate << " rays/candidate), ended by " << r.terminated_by
                       << "\nreport: " << (fs::path(out) / "report.html").string() << std::endl;
-            return 0;
+            return r.terminated_by == "interrupted" ? 130 : 0;
           }};
 }
 

@@ -43,11 +43,13 @@ std::string fmt(const char* format, double value) {
   return buf;
 }
 
-MissionResult runOne(const Scene& scene, const MissionConfig& c, const std::string& dir, bool verbose) {
+MissionResult runOne(const Scene& scene, const MissionConfig& c, const std::string& dir, bool verbose,
+                     const volatile std::sig_atomic_t* interrupted) {
   SimulatedMission sim(scene, c.mission, c.lidar);
   const std::size_t rays = sim.mission().raysPerCandidate();
   const MissionResult& r = sim.run([&](const ScanRecord& s, const MissionStep& step) {
     if (verbose) printScan(s, step, rays);
+    if (interrupted && *interrupted) sim.requestStop();
   });
   writeMissionReport(r, dir);
   const fs::path d(dir);

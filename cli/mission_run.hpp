@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <string>
 
 #include "vantage/engine/mission_config.hpp"
@@ -18,8 +19,11 @@ extern const CLI::Validator kNonNegative;
 [[nodiscard]] std::string fmt(const char* format, double value);
 
 /// Runs one simulated mission and writes its report, map (map.ot, map.bt), cloud (cloud.ply) and
-/// configuration (config.yaml) into dir (created). With `verbose`, prints one line per scan.
+/// configuration (config.yaml) into dir (created). With `verbose`, prints one line per scan. When
+/// `interrupted` is given and becomes non-zero (a signal handler's flag), the mission ends after the
+/// scan in progress (`terminated_by` "interrupted") and its outputs are still written.
 /// Returns the result.
-MissionResult runOne(const Scene& scene, const MissionConfig& config, const std::string& dir, bool verbose);
+MissionResult runOne(const Scene& scene, const MissionConfig& config, const std::string& dir, bool verbose,
+                     const volatile std::sig_atomic_t* interrupted = nullptr);
 
 }  // namespace vantage::cli

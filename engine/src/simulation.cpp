@@ -2,6 +2,7 @@
 #include "vantage/engine/simulation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 
@@ -42,6 +43,7 @@ struct SimulatedMission::Impl {
   Mission mission;
   CoverageEvaluator coverage;
   MissionResult result;
+  std::atomic<bool> stop{false};
 };
 
 SimulatedMission::SimulatedMission(const Scene& scene, const MissionOptions& options,
@@ -91,6 +93,10 @@ const MissionResult& SimulatedMission::run(const ScanCallback& on_scan) {
       r.terminated_by = outcomeName(step.outcome);
       break;
     }
+    if (s.stop.load()) {
+      r.terminated_by = "interrupted";
+      break;
+    }
     for (std::size_t k = 1; k < step.path.size(); ++k) r.path.push_back(step.path[k]);
     r.distance_m += step.record.path_length;
     pose = step.goal;
@@ -110,6 +116,10 @@ const MissionResult& SimulatedMission::run(const ScanCallback& on_scan) {
     r.min_clearance_m = safety.min_clearance_m;
   });
   return r;
+}
+
+void SimulatedMission::requestStop() noexcept {
+  impl_->stop.store(true);
 }
 
 const MissionResult& SimulatedMission::result() const noexcept {

@@ -63,7 +63,7 @@ struct MissionResult {
   std::size_t collisions = 0;
   double min_clearance_m = 0.0;
   double coverage = 0.0;      ///< final c_p (0–1)
-  std::string terminated_by;  ///< "utility_threshold", "scan_budget", "no_candidates", "no_path"
+  std::string terminated_by;  ///< "utility_threshold", "scan_budget", "no_candidates", "no_path", "interrupted"
   double t_all_s = 0.0;       ///< walking + scan actions + measured computation (SPEC §4)
   double t_compute_s = 0.0;   ///< measured computation only
   double t_nbv_s = 0.0;       ///< mean per decision

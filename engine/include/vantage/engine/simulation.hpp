@@ -27,6 +27,12 @@ class SimulatedMission {
   /// Runs until the mission ends; returns the result (also kept, see result()).
   const MissionResult& run(const ScanCallback& on_scan = {});
 
+  /// Asks run() to end after the scan in progress (its decision included) instead of walking on:
+  /// the result is complete up to that scan and `terminated_by` is "interrupted". May be called
+  /// from another thread or from the scan callback; not from a signal handler (set a flag there and
+  /// call this from the callback).
+  void requestStop() noexcept;
+
   [[nodiscard]] const MissionResult& result() const noexcept;
   [[nodiscard]] const Mission& mission() const noexcept;
 
