@@ -78,6 +78,25 @@ void insertBoth(OccupancyMap& fast, OccupancyMap& ref, const Sweep& s, InsertOpt
   ref.tree().insertPointCloud(toOctomap(s.points), toPoint(s.origin), o.max_range, o.lazy_eval, false);
 }
 
+/// Reference insertion with void rays: OctoMap's own sets (occupied wins), each void ray a free-only
+/// ray of `range` metres (its keys inside the map's ROI when one is set), applied key by key with
+/// updateNode.
+void bruteInsertWithVoidRays(OccupancyMap& brute, const Sweep& s, float range) {
+  octomap::OcTree& t = brute.tree();
+  octomap::KeySet free_cells, occupied_cells;
+  t.computeUpdate(toOctomap(s.points), toPoint(s.origin), free_cells, occupied_cells, -1.0);
+  octomap::KeyRay ray;
+  for (const auto& d : s.void_directions) {
+    const octomap::point3d end = toPoint(s.origin) + octomap::point3d(d.x(), d.y(), d.z()) * range;
+    REQUIRE(t.computeRayKeys(toPoint(s.origin), end, ray));
+    for (const auto& k : ray)
+      if (!t.bbxSet() || t.inBBX(k)) free_cells.insert(k);
+  }
+  for (const auto& k : occupied_cells) free_cells.erase(k);
+  for (const auto& k : free_cells) t.updateNode(k, false);
+  for (const auto& k : occupied_cells) t.updateNode(k, true);
+}
+
 SyntheticWorld roomWithSpheres() {
   SyntheticWorld w;
   w.spheres = {{{2.0, 1.5, 1.0}, 0.8}, {{-2.5, -1.0, 0.6}, 0.5}, {{4.0, -2.0, 2.2}, 0.4}};
@@ -170,8 +189,7 @@ TEST_CASE("void rays leave the map alone by default and clear free space when en
   insertBoth(plain, ref, s, {});
   requireSameTree(plain, ref);
 
-  // Reference for clearing: OctoMap's own sets (occupied wins), void rays as free-only rays of the
-  // configured length, applied key by key with updateNode.
+  // Reference for clearing: bruteInsertWithVoidRays.
   for (const bool roi : {false, true}) {
     OccupancyMap fast(0.1), brute(0.1);
     const vantage::Aabb box{{-3.0, -3.0, -0.5}, {3.0, 3.0, 2.5}};
@@ -183,20 +201,7 @@ TEST_CASE("void rays leave the map alone by default and clear free space when en
     o.clear_void_rays = true;
     o.void_ray_range = 4.0;
     vantage::insertSweep(fast, s, o);
-
-    octomap::OcTree& t = brute.tree();
-    octomap::KeySet free_cells, occupied_cells;
-    t.computeUpdate(toOctomap(s.points), toPoint(s.origin), free_cells, occupied_cells, -1.0);
-    octomap::KeyRay ray;
-    for (const auto& d : s.void_directions) {
-      const octomap::point3d end = toPoint(s.origin) + octomap::point3d(d.x(), d.y(), d.z()) * 4.0f;
-      REQUIRE(t.computeRayKeys(toPoint(s.origin), end, ray));
-      for (const auto& k : ray)
-        if (!roi || t.inBBX(k)) free_cells.insert(k);
-    }
-    for (const auto& k : occupied_cells) free_cells.erase(k);
-    for (const auto& k : free_cells) t.updateNode(k, false);
-    for (const auto& k : occupied_cells) t.updateNode(k, true);
+    bruteInsertWithVoidRays(brute, s, 4.0f);
     requireSameTree(fast, brute);
     // 2 m along an upward (void) beam: cleared when enabled (inside the ROI), unknown in the plain map
     const Eigen::Vector3d up = s.origin + 2.0 * s.void_directions.back().cast<double>();
@@ -244,19 +249,7 @@ TEST_CASE("rays that start outside the ROI, graze its faces or end on them: the 
       o.clear_void_rays = true;
       o.void_ray_range = 6.0;
       vantage::insertSweep(fast, s, o);
-      octomap::OcTree& t = brute.tree();
-      octomap::KeySet free_cells, occupied_cells;
-      t.computeUpdate(toOctomap(s.points), toPoint(s.origin), free_cells, occupied_cells, -1.0);
-      octomap::KeyRay ray;
-      for (const auto& d : s.void_directions) {
-        const octomap::point3d end = toPoint(s.origin) + octomap::point3d(d.x(), d.y(), d.z()) * 6.0f;
-        REQUIRE(t.computeRayKeys(toPoint(s.origin), end, ray));
-        for (const auto& k : ray)
-          if (!roi || t.inBBX(k)) free_cells.insert(k);
-      }
-      for (const auto& k : occupied_cells) free_cells.erase(k);
-      for (const auto& k : free_cells) t.updateNode(k, false);
-      for (const auto& k : occupied_cells) t.updateNode(k, true);
+      bruteInsertWithVoidRays(brute, s, 6.0f);
       requireSameTree(fast, brute);
     }
   }
