@@ -40,7 +40,10 @@ class OccupancyMap {
   OccupancyMap& operator=(const OccupancyMap& other);
 
   /// Reads a `.bt` or `.ot` file (chosen by content, not extension). Throws vantage::FileError when
-  /// the file cannot be opened and vantage::InputError when it is not a valid OcTree file.
+  /// the file cannot be opened and vantage::InputError when it is not a valid OcTree file: another
+  /// tree type, a header without id/size/res/data, a resolution outside [0.1 mm, 1 km], nodes deeper
+  /// than the tree's 16 levels, fewer or more nodes than the header says, or a non-finite log-odds.
+  /// The file is checked before OctoMap reads it, so memory stays within a constant times its size.
   [[nodiscard]] static OccupancyMap load(const std::string& path);
   /// Writes `.bt` (compact: free/occupied only) or `.ot` (full: log-odds kept), by the path's
   /// extension. Throws vantage::InputError for another extension, vantage::FileError on failure.
