@@ -1,4 +1,5 @@
-// Point cloud readers (PCD v0.7, PLY, plain "x y z" text; optionally bzip2) and a binary PLY writer.
+// Point cloud readers (PCD v0.7 ascii, binary and binary_compressed, PLY, plain "x y z" text; optionally
+// bzip2) and a binary PLY writer.
 #include "vantage/io/point_cloud_io.hpp"
 
 #include <bzlib.h>
@@ -11,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string_view>
 #include <vector>
@@ -37,7 +39,7 @@ std::string bunzip(const std::string& path, const std::string& packed) {
   bz_stream s{};
   if (BZ2_bzDecompressInit(&s, 0, 0) != BZ_OK) throw FileError("cannot initialise bzip2 for '" + path + "'");
   std::string out;
-  std::vector<char> buf(1 << 20);
+  std::vector<char> buf(1 << 16);  // a chunk of output at a time; `out` grows by what the stream really holds
   s.next_in = const_cast<char*>(packed.data());  // libbz2's API is not const-correct; it does not write here
   s.avail_in = static_cast<unsigned>(packed.size());
   int rc = BZ_OK;
@@ -157,6 +159,37 @@ bool littleEndianHost() {
   return b == 1;
 }
 
+/// LZF decompression (liblzf's lzf_d.c, the codec of PCL's binary_compressed PCD): a control byte
+/// below 32 starts a run of ctrl + 1 literal bytes; otherwise its top three bits (7: plus the next
+/// byte) give the length - 2 of a copy from earlier output, at an offset from its low five bits and
+/// the following byte. Returns false unless `in` decodes to exactly out.size() bytes.
+bool lzfDecompress(std::string_view in, std::vector<char>& out) {
+  std::size_t ip = 0, op = 0;
+  while (ip < in.size()) {
+    const unsigned ctrl = static_cast<unsigned char>(in[ip++]);
+    if (ctrl < 32) {
+      const std::size_t run = ctrl + 1;
+      if (run > in.size() - ip || run > out.size() - op) return false;
+      std::memcpy(out.data() + op, in.data() + ip, run);
+      ip += run;
+      op += run;
+    } else {
+      std::size_t len = ctrl >> 5;
+      if (ip >= in.size()) return false;
+      if (len == 7) {
+        len += static_cast<unsigned char>(in[ip++]);
+        if (ip >= in.size()) return false;
+      }
+      const std::size_t back =
+          ((static_cast<std::size_t>(ctrl & 31u) << 8) | static_cast<unsigned char>(in[ip++])) + 1;
+      len += 2;
+      if (back > op || len > out.size() - op) return false;
+      for (std::size_t k = 0; k < len; ++k, ++op) out[op] = out[op - back];  // may overlap: byte by byte
+    }
+  }
+  return op == out.size();
+}
+
 // ---- PCD v0.7 (pointclouds.org/documentation/tutorials/pcd_file_format) ---------------------
 PointCloud readPcd(const std::string& path, std::string_view data) {
   std::vector<std::string> fields;
@@ -184,7 +217,8 @@ PointCloud readPcd(const std::string& path, std::string_view data) {
     } else if (key == "SIZE") {
       for (std::size_t i = 1; i < t.size(); ++i) {
         scalars.resize(std::max(scalars.size(), i));
-        scalars[i - 1].size = static_cast<int>(countArg(i));
+        const std::size_t bytes = countArg(i);
+        scalars[i - 1].size = bytes <= 8 ? static_cast<int>(bytes) : 0;  // 0: rejected below
       }
       n_sizes = t.size() - 1;
     } else if (key == "TYPE") {
@@ -223,13 +257,15 @@ PointCloud readPcd(const std::string& path, std::string_view data) {
         ((s.kind == 'I' || s.kind == 'U') && (s.size == 1 || s.size == 2 || s.size == 4 || s.size == 8));
     if (!ok) corrupt(path, "unsupported PCD TYPE/SIZE combination");
   }
-  if (!have_points) points = width * height;
-  if (points != width * height) corrupt(path, "PCD POINTS does not equal WIDTH x HEIGHT");
+  std::size_t grid = 0;
+  if (__builtin_mul_overflow(width, height, &grid)) corrupt(path, "PCD WIDTH x HEIGHT overflows");
+  if (!have_points) points = grid;
+  if (points != grid) corrupt(path, "PCD POINTS does not equal WIDTH x HEIGHT");
   if (points == 0) corrupt(path, "PCD file holds no points");
 
   // byte offset and value index of x, y, z
   std::size_t stride = 0, values = 0;
-  std::size_t off[3] = {0, 0, 0}, idx[3] = {0, 0, 0};
+  std::size_t off[3] = {0, 0, 0}, idx[3] = {0, 0, 0}, field_size[3] = {0, 0, 0};
   Scalar type[3];
   bool found[3] = {false, false, false};
   for (std::size_t f = 0; f < fields.size(); ++f) {
@@ -237,12 +273,19 @@ PointCloud readPcd(const std::string& path, std::string_view data) {
       if (fields[f] == std::string(1, static_cast<char>('x' + a))) {
         off[a] = stride;
         idx[a] = values;
+        field_size[a] = static_cast<std::size_t>(scalars[f].size) * counts[f];
         type[a] = scalars[f];
         found[a] = true;
       }
     }
-    stride += static_cast<std::size_t>(scalars[f].size) * counts[f];
-    values += counts[f];
+    // A COUNT near 2^64 would wrap the record's size and put x, y, z outside it.
+    std::size_t field_bytes = 0;
+    if (counts[f] == 0 ||
+        __builtin_mul_overflow(static_cast<std::size_t>(scalars[f].size), counts[f], &field_bytes) ||
+        __builtin_add_overflow(stride, field_bytes, &stride) ||
+        __builtin_add_overflow(values, counts[f], &values))
+      corrupt(path, "PCD SIZE x COUNT of the fields overflow at field '" + fields[f] + "' (COUNT " +
+                        std::to_string(counts[f]) + ")");
   }
   if (!found[0] || !found[1] || !found[2]) corrupt(path, "PCD FIELDS lack x, y or z");
 
@@ -293,8 +336,38 @@ PointCloud readPcd(const std::string& path, std::string_view data) {
     if (read < points)
       corrupt(path, "truncated ASCII PCD data (" + std::to_string(read) + " of " + std::to_string(points) +
                         " points)");
+  } else if (mode == "binary_compressed") {
+    // PCL's layout: compressed and uncompressed sizes (uint32 each), then LZF data that unpacks to the
+    // fields one after another, each for all points (x x x ... y y y ...).
+    if (!littleEndianHost()) corrupt(path, "binary_compressed PCD on a big-endian host is not supported");
+    std::uint32_t packed_size = 0, unpacked_size = 0;
+    if (remaining < 8) corrupt(path, "truncated binary_compressed PCD data (no sizes)");
+    std::memcpy(&packed_size, data.data() + pos, 4);
+    std::memcpy(&unpacked_size, data.data() + pos + 4, 4);
+    if (packed_size > remaining - 8)
+      corrupt(path, "truncated binary_compressed PCD data (" + std::to_string(remaining - 8) + " of " +
+                        std::to_string(packed_size) + " compressed bytes)");
+    if (stride == 0 || points > unpacked_size / stride || points * stride != unpacked_size)
+      corrupt(path, "binary_compressed PCD unpacks to " + std::to_string(unpacked_size) + " bytes, " +
+                        std::to_string(points) + " points of " + std::to_string(stride) + " bytes need " +
+                        (stride != 0 && points <= std::numeric_limits<std::size_t>::max() / stride
+                             ? std::to_string(points * stride)
+                             : std::string("more")));
+    // One LZF step (3 bytes) yields at most 264 bytes: a larger claim is corrupt, whatever it says.
+    if (unpacked_size / 88 > packed_size)
+      corrupt(path, "binary_compressed PCD claims " + std::to_string(unpacked_size) + " bytes from " +
+                        std::to_string(packed_size) + " compressed, more than LZF can produce");
+    std::vector<char> unpacked(unpacked_size);
+    if (!lzfDecompress(data.substr(pos + 8, packed_size), unpacked))
+      corrupt(path, "corrupt binary_compressed PCD data (LZF)");
+    for (std::size_t i = 0; i < points; ++i) {
+      double v[3];
+      for (int a = 0; a < 3; ++a)
+        v[a] = readScalar(unpacked.data() + points * off[a] + i * field_size[a], type[a]);
+      keep(cloud, v[0], v[1], v[2]);
+    }
   } else {
-    corrupt(path, "PCD DATA '" + mode + "' is not supported (ascii or binary)");
+    corrupt(path, "PCD DATA '" + mode + "' is not supported (ascii, binary or binary_compressed)");
   }
   if (cloud.empty()) corrupt(path, "holds no valid points");
   return cloud;
@@ -373,8 +446,13 @@ PointCloud readPly(const std::string& path, std::string_view data) {
     }
     if (e.has_list)
       corrupt(path, "PLY element '" + e.name + "' with list properties before the vertices is not supported");
-    for (const auto& p : e.props) skip_bytes += static_cast<std::size_t>(p.second.size) * e.count;
-    skip_lines += e.count;
+    for (const auto& p : e.props) {
+      std::size_t bytes = 0;
+      if (__builtin_mul_overflow(static_cast<std::size_t>(p.second.size), e.count, &bytes) ||
+          __builtin_add_overflow(skip_bytes, bytes, &skip_bytes))
+        corrupt(path, "PLY element '" + e.name + "' claims more data than any file holds");
+    }
+    skip_lines = e.count > data.size() ? data.size() : skip_lines + e.count;  // each takes a line at least
   }
   if (!vertex) corrupt(path, "PLY file has no vertex element");
   if (vertex->has_list) corrupt(path, "PLY vertex element has a list property");

@@ -4,6 +4,7 @@
 
 #include <bzlib.h>
 
+#include <cstdint>
 #include <cstring>
 
 #include "test_util.hpp"
@@ -113,6 +114,30 @@ TEST_CASE("PCD ASCII with extra fields and COUNT, PLY ASCII and binary, text rou
   CHECK(readPointCloud((dir / "d.ply.bz2").string()) == cloud);
 }
 
+TEST_CASE("binary_compressed PCD: PCL's LZF layout, one field after another", "[unit]") {
+  const auto dir = scratchDir("pcio-lzf");
+  // Four points: x all 1.0 (a literal float, then a 12-byte back reference 4 bytes back), y and z
+  // as literal runs; the uncompressed layout is x x x x y y y y z z z z.
+  std::string lzf;
+  const std::string one = binaryFloats({1.0f});
+  lzf += '\x03' + one;
+  lzf += std::string("\xe0\x03\x03", 3);  // length 7 + 3 + 2 = 12, offset 3 + 1
+  lzf += '\x0f' + binaryFloats({2, 3, 4, 5});
+  lzf += '\x0f' + binaryFloats({-1, -2, -3, -4});
+  std::string file =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 4\nHEIGHT 1\nPOINTS 4\nDATA "
+      "binary_compressed\n";
+  const std::uint32_t sizes[2] = {static_cast<std::uint32_t>(lzf.size()), 48};
+  file.append(reinterpret_cast<const char*>(sizes), 8);
+  writeFile(dir / "c.pcd", file + lzf);
+  const PointCloud c = readPointCloud((dir / "c.pcd").string());
+  CHECK(c == PointCloud{{1, 2, -1}, {1, 3, -2}, {1, 4, -3}, {1, 5, -4}});
+  // The same with one byte of the compressed data missing.
+  writeFile(dir / "short.pcd", file + lzf.substr(0, lzf.size() - 1));
+  CHECK_THROWS_WITH(readPointCloud((dir / "short.pcd").string()),
+                    Catch::Contains("truncated binary_compressed"));
+}
+
 TEST_CASE("corrupt, truncated, empty and wrong-format point clouds give one-line errors", "[unit]") {
   const auto dir = scratchDir("pcio-bad");
   CHECK_THROWS_AS(readPointCloud((dir / "missing.pcd").string()), vantage::FileError);
@@ -144,7 +169,39 @@ TEST_CASE("corrupt, truncated, empty and wrong-format point clouds give one-line
        "different lengths"},
       {"compressed.pcd",
        "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA binary_compressed\n",
+       "truncated binary_compressed PCD data (no sizes)"},
+      {"lzf.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA lzf\n",
        "not supported"},
+      // An LZF back reference before the start of the output.
+      {"lzf-back.pcd",
+       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA binary_compressed\n" +
+           std::string("\x03\x00\x00\x00\x0c\x00\x00\x00\xe0\x03\x03", 11),
+       "corrupt binary_compressed PCD data"},
+      // 10^9 points of 12 bytes claimed to unpack from 3 bytes: refused before any allocation.
+      {"lzf-bomb.pcd",
+       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 100000000\nPOINTS 100000000\nDATA "
+       "binary_compressed\n" +
+           std::string("\x03\x00\x00\x00\x00\x8c\x86\x47\xe0\xff\x00", 11),
+       "more than LZF can produce"},
+      // Header numbers that wrap 64-bit arithmetic.
+      {"count-wrap.pcd",
+       "VERSION 0.7\nFIELDS a x y z\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 4611686018427387902 1 1 1\nWIDTH "
+       "1\nPOINTS "
+       "1\nDATA ascii\n1 2 3\n",
+       "overflow"},
+      {"size-huge.pcd",
+       "VERSION 0.7\nFIELDS x y z\nSIZE 4294967300 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+       "unsupported PCD TYPE/SIZE"},
+      {"grid-wrap.pcd",
+       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 9223372036854775809\nHEIGHT 2\nPOINTS "
+       "2\nDATA ascii\n1 2 3\n4 5 6\n",
+       "overflows"},
+      {"element-wrap.ply",
+       "ply\nformat binary_little_endian 1.0\nelement junk 4611686018427387904\nproperty int k\nelement "
+       "vertex 1\n"
+       "property float x\nproperty float y\nproperty float z\nend_header\n" +
+           nine.substr(0, 12),
+       "claims more data"},
       {"trunc.ply", ply_head + nine.substr(0, 30), "truncated binary PLY"},
       // Headers claiming 10^12 points over a few bytes: an error from the file's size, no allocation.
       {"huge.pcd",

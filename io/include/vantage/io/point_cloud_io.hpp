@@ -1,4 +1,4 @@
-// Point cloud files: PCD (ASCII and binary), PLY (ASCII and binary little-endian), and plain
+// Point cloud files: PCD (ASCII, binary and binary_compressed), PLY (ASCII and binary little-endian), and plain
 // "x y z" text, each optionally bzip2-compressed (.bz2); PLY writing.
 #pragma once
 
