@@ -43,8 +43,21 @@ std::vector<CandidateRow> readCandidatesCsv(const std::string& path) {
   for (char c : line)
     if (c != ' ' && c != '\t' && c != '\r') header.push_back(c);
   if (header.size() >= 3 && static_cast<unsigned char>(header[0]) == 0xEF) header.erase(0, 3);  // UTF-8 BOM
-  if (header != "x,y,z,yaw")
-    throw InputError(path + ":1: header must be 'x,y,z,yaw', got '" + trim(line) + "'");
+  if (header != "x,y,z,yaw") {
+    // Bytes outside printable ASCII are shown as \xNN: a binary file's first bytes would garble the terminal.
+    std::string shown;
+    for (const char c : trim(line).substr(0, 80)) {
+      const auto u = static_cast<unsigned char>(c);
+      if (u >= 0x20 && u < 0x7f) {
+        shown.push_back(c);
+      } else {
+        char hex[5];
+        std::snprintf(hex, sizeof hex, "\\x%02x", u);
+        shown += hex;
+      }
+    }
+    throw InputError(path + ":1: header must be 'x,y,z,yaw', got '" + shown + "'");
+  }
 
   std::vector<CandidateRow> rows;
   std::size_t number = 1;

@@ -17,8 +17,13 @@ namespace {
 void flatten(const YAML::Node& node, const std::string& prefix, std::map<std::string, std::string>& scalars,
              std::map<std::string, std::vector<std::string>>& lists, const std::string& origin) {
   for (const auto& kv : node) {
-    const std::string key =
-        prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>();
+    // A key that is itself a list or a mapping ("? [a, b]: 1", "{[x]: 1}") has no dotted name;
+    // as<std::string>() would throw yaml-cpp's own exception past every caller.
+    if (!kv.first.IsScalar())
+      throw InputError(origin + ": a key " + (prefix.empty() ? "" : "under '" + prefix + "' ") +
+                       "is a list or a mapping, expected a name (line " +
+                       std::to_string(kv.first.Mark().line + 1) + ")");
+    const std::string key = prefix.empty() ? kv.first.Scalar() : prefix + "." + kv.first.Scalar();
     const YAML::Node& v = kv.second;
     if (v.IsMap()) {
       flatten(v, key, scalars, lists, origin);
@@ -82,7 +87,10 @@ std::vector<std::string> ConfigTree::keys() const {
 
 std::string ConfigTree::getString(const std::string& key) const {
   const auto it = scalars_.find(key);
-  if (it == scalars_.end()) throw InputError(origin_ + ": missing key '" + key + "'");
+  if (it == scalars_.end()) {
+    if (lists_.count(key)) throw InputError(origin_ + ": '" + key + "' must be a single value, got a list");
+    throw InputError(origin_ + ": missing key '" + key + "'");
+  }
   markUsed(key);
   return it->second;
 }
@@ -110,7 +118,10 @@ bool ConfigTree::getBool(const std::string& key) const {
 
 std::vector<double> ConfigTree::getDoubles(const std::string& key) const {
   const auto it = lists_.find(key);
-  if (it == lists_.end()) throw InputError(origin_ + ": missing list '" + key + "'");
+  if (it == lists_.end()) {
+    if (scalars_.count(key)) throw InputError(origin_ + ": '" + key + "' must be a list, got a single value");
+    throw InputError(origin_ + ": missing list '" + key + "'");
+  }
   markUsed(key);
   std::vector<double> out;
   for (const auto& s : it->second) out.push_back(toDouble(s, key, origin_));

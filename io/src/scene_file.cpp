@@ -29,7 +29,8 @@ class Parser {
   void allowOnly(const YAML::Node& map, const std::string& where, const std::set<std::string>& keys) const {
     if (!map.IsMap()) fail(where, "must be a mapping");
     for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) fail(where, "has a key that is a list or a mapping, expected a name");
+      const std::string k = kv.first.Scalar();
       if (keys.count(k) == 0) fail(where.empty() ? k : where + "." + k, "is not a known key");
     }
   }
