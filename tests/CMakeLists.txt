@@ -14,7 +14,8 @@ add_executable(vantage_tests
   planners/test_costs.cpp
   engine/test_occupancy_map.cpp
   engine/test_parallel.cpp
-  cli/test_cli.cpp)
+  cli/test_cli.cpp
+  cli/test_cli_bad_input.cpp)
 
 # --- information-gain scoring ---
 target_sources(vantage_tests PRIVATE
