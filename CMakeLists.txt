@@ -27,6 +27,7 @@ option(VANTAGE_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(VantageTargets)
+include(VantageSanitizers)
 include(GNUInstallDirs)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -1,11 +1,13 @@
-# Shared by scripts/mission.sh, scripts/test.sh and scripts/bench.sh: installs the Debian packages
-# Vantage builds against (only those missing), then configures and builds the Release tree in
-# build/release. Sourced, not run.
+# Shared by scripts/mission.sh, scripts/test.sh, scripts/bench.sh and scripts/fuzz.sh: installs the
+# Debian packages Vantage builds against (only those missing), then configures and builds a tree:
+# by default the Release tree in build/release; a caller may set BUILD_DIR and CMAKE_ARGS first.
+# Sourced, not run.
 set -euo pipefail
 
 VANTAGE_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${VANTAGE_BUILD_DIR:-$VANTAGE_ROOT/build/release}"
 JOBS="${VANTAGE_JOBS:-$(nproc)}"
+CMAKE_ARGS=(-DCMAKE_BUILD_TYPE=Release)
 
 VANTAGE_PACKAGES=(
   build-essential cmake ninja-build pkg-config
@@ -18,12 +20,13 @@ VANTAGE_PACKAGES=(
 say() { printf '==> %s\n' "$*"; }
 
 install_packages() {
+  # Extra arguments are further packages a caller needs (clang for the fuzzers).
   local missing=()
-  for p in "${VANTAGE_PACKAGES[@]}"; do
+  for p in "${VANTAGE_PACKAGES[@]}" "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if [ ${#missing[@]} -eq 0 ]; then
-    say "all ${#VANTAGE_PACKAGES[@]} Debian packages already installed"
+    say "all $((${#VANTAGE_PACKAGES[@]} + $#)) Debian packages already installed"
     return
   fi
   local sudo=""
@@ -36,8 +39,8 @@ install_packages() {
 configure_and_build() {
   # Extra arguments are build targets; none builds everything.
   if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
-    say "configuring $BUILD_DIR (Release)"
-    cmake -S "$VANTAGE_ROOT" -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release
+    say "configuring $BUILD_DIR (${CMAKE_ARGS[*]})"
+    cmake -S "$VANTAGE_ROOT" -B "$BUILD_DIR" -G Ninja "${CMAKE_ARGS[@]}"
   else
     say "reusing the build in $BUILD_DIR"
   fi

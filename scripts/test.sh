@@ -1,10 +1,52 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds Vantage in Release and runs the test suite (all labels but
-# `slow`). Extra arguments go to ctest, e.g. `scripts/test.sh -L slow` for the slow tests.
+# Installs what is missing, builds Vantage and runs the test suite. Extra arguments go to ctest,
+# e.g. `scripts/test.sh -L slow` for the slow tests.
+#
+#   scripts/test.sh                                Release in build/release, every label but `slow`
+#   scripts/test.sh --sanitize address,undefined   ASan + UBSan in build/asan: the unit, property and
+#                                                  integration labels
+#   scripts/test.sh --sanitize thread              TSan in build/tsan: the determinism label (every
+#                                                  test that runs work on several threads and compares)
+#
+# The sanitizer trees are built at -O1 with line tables, and only the test program and the `vantage`
+# program it runs. A sanitizer report fails the test it occurs in (docs/RELIABILITY.md).
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+SANITIZE=""
+if [ "${1:-}" = "--sanitize" ]; then
+  SANITIZE="${2:?--sanitize needs address,undefined or thread}"
+  shift 2
+fi
+DEFAULT_CTEST=(-LE slow)
+TARGETS=()
+case "$SANITIZE" in
+  "") ;;
+  address,undefined | undefined,address | address | undefined)
+    BUILD_DIR="${VANTAGE_BUILD_DIR:-$VANTAGE_ROOT/build/asan}"
+    CMAKE_ARGS=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
+                "-DVANTAGE_SANITIZE=$SANITIZE" -DVANTAGE_BUILD_BENCH=OFF)
+    TARGETS=(vantage_tests)
+    # The embedding check builds a consumer against the installed, uninstrumented package: not for
+    # a sanitizer tree. Determinism runs under TSan instead.
+    DEFAULT_CTEST=(-L "unit|property|integration" -LE slow -E consumer_project)
+    export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1}"
+    export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+    ;;
+  thread)
+    BUILD_DIR="${VANTAGE_BUILD_DIR:-$VANTAGE_ROOT/build/tsan}"
+    CMAKE_ARGS=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
+                -DVANTAGE_SANITIZE=thread -DVANTAGE_BUILD_BENCH=OFF)
+    TARGETS=(vantage_tests)
+    DEFAULT_CTEST=(-L determinism -LE slow)
+    export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1 history_size=7 second_deadlock_stack=1 suppressions=$VANTAGE_ROOT/tests/tsan.supp}"
+    ;;
+  *)
+    echo "scripts/test.sh: --sanitize takes address,undefined or thread, got '$SANITIZE'" >&2
+    exit 2
+    ;;
+esac
 install_packages
-configure_and_build
-say "running the tests (ctest -LE slow)"
+configure_and_build "${TARGETS[@]}"
+if [ $# -eq 0 ]; then set -- "${DEFAULT_CTEST[@]}"; fi
+say "running the tests (ctest $*)${SANITIZE:+ under $SANITIZE}"
 cd "$BUILD_DIR"
-if [ $# -eq 0 ]; then set -- -LE slow; fi
 ctest --output-on-failure -j "$JOBS" --timeout 1500 "$@"

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <random>
+#include <thread>
 
 #include "test_util.hpp"
 #include "vantage/engine/terrain_occlusion.hpp"
@@ -465,6 +466,29 @@ TEST_CASE("scores do not depend on the thread count or the progress callback", "
     }
 }
 
+TEST_CASE("score() called concurrently on one Scorer gives the serial scores", "[determinism]") {
+  // The threading guarantee of Scorer: score() is const and may run from several threads at once.
+  const OccupancyMap map = randomMap(7, 32, 0.05);
+  std::vector<CandidateView> cands;
+  for (int i = 0; i < 8; ++i) cands.push_back({Eigen::Vector3d(0.1 + 0.1 * i, 0.6, 0.4), 0.5 * i});
+  ScoreOptions o = coarseOptions(3.0, 3.0);
+  o.threads = 2;
+  Scorer s(o);
+  s.setMap(map);
+  const auto serial = s.score(cands);
+  std::vector<CandidateScore> concurrent[3];
+  std::vector<std::thread> callers;
+  for (auto& out : concurrent) callers.emplace_back([&s, &cands, &out] { out = s.score(cands); });
+  for (auto& t : callers) t.join();
+  for (const auto& r : concurrent) {
+    REQUIRE(r.size() == serial.size());
+    for (std::size_t i = 0; i < cands.size(); ++i) {
+      CHECK(r[i].gain == serial[i].gain);  // bitwise
+      CHECK(r[i].voxels == serial[i].voxels);
+    }
+  }
+}
+
 TEST_CASE("setOptions keeps the scene only when it can: gain kind changes rescore, model changes need setMap",
           "[unit]") {
   const OccupancyMap map = randomMap(11, 32, 0.05);
@@ -598,7 +622,7 @@ TEST_CASE("frontier weight beyond the dense range grows linearly", "[unit]") {
   p.weight_dense = 2.5;
   const double h5 = kernels::entropy(0.5);
   // g(r) = r² up to 2.5 m, 2.5·r beyond; w = g(clamp(r, 1, 10)) / g(10) = g / 25
-  const std::pair<double, double> expect[] = {{0.4, 1.0 / 25.0}, {2.0, 4.0 / 25.0},  {2.5, 6.25 / 25.0},
+  const std::pair<double, double> expect[] = {{0.4, 1.0 / 25.0},  {2.0, 4.0 / 25.0}, {2.5, 6.25 / 25.0},
                                               {4.0, 10.0 / 25.0}, {10.0, 1.0},       {14.0, 1.0}};
   for (const auto& [r, w] : expect) {
     kernels::RayGainAccumulator a(p);

@@ -1,0 +1,36 @@
+# Sanitizer and fuzzing builds, for people working on Vantage (scripts/test.sh --sanitize,
+# scripts/fuzz.sh; docs/RELIABILITY.md). Both instrument every target of the tree, so they are
+# set here for the whole build rather than per target, and only when asked for.
+#
+#   VANTAGE_SANITIZE=address,undefined   AddressSanitizer + UndefinedBehaviorSanitizer
+#   VANTAGE_SANITIZE=thread              ThreadSanitizer
+#   VANTAGE_BUILD_FUZZERS=ON             the libFuzzer targets of tests/fuzz (clang only), which
+#                                        also instrument the libraries for coverage, ASan and UBSan
+
+set(VANTAGE_SANITIZE "" CACHE STRING "Comma-separated sanitizers for the whole tree (address,undefined or thread)")
+option(VANTAGE_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (requires clang)" OFF)
+
+set(_vantage_sanitize "${VANTAGE_SANITIZE}")
+if(VANTAGE_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VANTAGE_BUILD_FUZZERS needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  if(_vantage_sanitize STREQUAL "")
+    set(_vantage_sanitize "address,undefined")
+  endif()
+  # Coverage instrumentation for the libraries; only the fuzz executables link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
+if(NOT _vantage_sanitize STREQUAL "")
+  if(_vantage_sanitize MATCHES "thread" AND _vantage_sanitize MATCHES "address")
+    message(FATAL_ERROR "VANTAGE_SANITIZE: thread cannot be combined with address")
+  endif()
+  # Frame pointers keep the reports' stacks whole; the build type decides optimisation and debug info.
+  add_compile_options(-fsanitize=${_vantage_sanitize} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${_vantage_sanitize})
+  if(_vantage_sanitize MATCHES "undefined")
+    # A UBSan report fails the run instead of printing and carrying on.
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
