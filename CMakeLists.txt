@@ -68,6 +68,10 @@ if(VANTAGE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
+if(VANTAGE_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()
+
 # ---- install / export -------------------------------------------------------------------------
 include(CMakePackageConfigHelpers)
 install(TARGETS vantage vantage_kernels vantage_io vantage_planners vantage_engine

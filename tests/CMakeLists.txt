@@ -10,6 +10,7 @@ add_executable(vantage_tests
   io/test_candidates_csv.cpp
   io/test_atomic_file.cpp
   io/test_config_tree.cpp
+  io/test_fuzz_regressions.cpp
   io/test_svg.cpp
   planners/test_costs.cpp
   engine/test_occupancy_map.cpp

@@ -1,0 +1,3 @@
+object:
+  mesh: mesh.obj
+start: [0, -5, 0]
