@@ -57,7 +57,8 @@ void expectOneLineError(const fs::path& dir, const std::string& command, const B
   writeFile(file, bad.content);
   std::string args = command;
   args.replace(args.find("{}"), 2, quoted(file));
-  const auto r = runCli(args, "bad-input");
+  const auto r =
+      runCli(args, dir.filename().string());  // one capture file per test case: ctest runs them at once
   INFO("vantage " << args << "\n-> status " << r.status << ", stderr: " << r.err);
   CHECK(r.status == 2);
   CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
@@ -132,7 +133,7 @@ TEST_CASE("vantage map: bad point clouds get one line naming the file, status 2,
   writeFile(dir / "ok.xyz", "1 2 3\n");
   const auto r =
       runCli("map --cloud " + quoted(dir / "ok.xyz") + " --origin nan,0,0 --out " + quoted(dir / "m.bt"),
-             "bad-input");
+             dir.filename().string());
   CHECK(r.status == 2);
   CHECK_THAT(r.err, Catch::Contains("--origin must be three finite numbers"));
   CHECK_FALSE(fs::exists(dir / "m.bt"));
@@ -231,7 +232,7 @@ TEST_CASE(
     const BadFile scene{"bad-mesh.yaml", std::string("object: {mesh: ") + mesh + "}\nstart: [0, 0, 0]\n",
                         what};
     writeFile(dir / scene.name, scene.content);
-    const auto r = runCli("scene info " + quoted(dir / scene.name), "bad-input");
+    const auto r = runCli("scene info " + quoted(dir / scene.name), dir.filename().string());
     INFO(r.err);
     CHECK(r.status == 2);
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
