@@ -7,6 +7,7 @@ set -euo pipefail
 VANTAGE_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${VANTAGE_BUILD_DIR:-$VANTAGE_ROOT/build/release}"
 JOBS="${VANTAGE_JOBS:-$(nproc)}"
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$VANTAGE_ROOT}"
 CMAKE_ARGS=(-DCMAKE_BUILD_TYPE=Release)
 
 VANTAGE_PACKAGES=(
@@ -14,7 +15,7 @@ VANTAGE_PACKAGES=(
   libeigen3-dev liboctomap-dev libembree-dev libtbb-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libassimp-dev libnanoflann-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libbz2-dev
-  libstb-dev catch2 libbenchmark-dev
+  libstb-dev catch2 libbenchmark-dev ccache
 )
 
 say() { printf '==> %s\n' "$*"; }
@@ -39,8 +40,12 @@ install_packages() {
 configure_and_build() {
   # Extra arguments are build targets; none builds everything.
   if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
+    local launcher=()
+    # ccache: CI and each tree (release, asan, fuzz) rebuild the same sources; paths are taken relative
+    # to the checkout so that a fresh clone elsewhere hits the same entries.
+    if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
     say "configuring $BUILD_DIR (${CMAKE_ARGS[*]})"
-    cmake -S "$VANTAGE_ROOT" -B "$BUILD_DIR" -G Ninja "${CMAKE_ARGS[@]}"
+    cmake -S "$VANTAGE_ROOT" -B "$BUILD_DIR" -G Ninja "${launcher[@]}" "${CMAKE_ARGS[@]}"
   else
     say "reusing the build in $BUILD_DIR"
   fi
