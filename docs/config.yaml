@@ -36,6 +36,9 @@ ig:
     dense: 0  # the weight grows as r^2 up to this range and as r beyond, m; <= 0: r^2 up to far
   ground_occludes: true  # candidate rays end below the known terrain (SPEC §2b)
   ground_margin: 0.1  # how far below the known floor a ray is cut, m
+  unresolved:
+    factor: 1  # after each scan, unknown voxels its pose reached and left unknown weigh this x (SPEC §2b); 1: off
+    min_visibility: 0.5  # a voxel counts as reached from this visibility up
   angular_step_deg: 1  # candidate ray grid step, degrees (SPEC §2: 1.0)
   max_range: 2e+01  # candidate ray length, m (SPEC §2: 20)
   roll_scan_fov: false  # candidate rays only where the rolling sweep samples (lidar beams and roll); false: the whole band

@@ -16,5 +16,6 @@ vantage_add_layer(kernels
 # --- information-gain scoring ---
 target_sources(vantage_kernels PRIVATE
   src/gain.cpp
+  src/information_weights.cpp
   src/reference_walk.cpp
   src/terrain.cpp)

@@ -6,6 +6,7 @@ include(Catch)
 add_executable(vantage_tests
   main.cpp
   kernels/test_entropy.cpp
+  kernels/test_information_weights.cpp
   kernels/test_ray_pattern.cpp
   io/test_candidates_csv.cpp
   io/test_atomic_file.cpp

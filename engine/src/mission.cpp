@@ -166,6 +166,10 @@ struct Mission::Impl {
       throw InputError("traversability.body_height must exceed traversability.body_floor_gap >= 0");
     if (!(o.ground_margin >= 0.0) || !std::isfinite(o.ground_margin))
       throw InputError("ig.ground_margin must be >= 0");
+    if (!(o.unresolved.factor > 0.0 && o.unresolved.factor <= 1.0))
+      throw InputError("ig.unresolved.factor must lie in (0, 1]");
+    if (!(o.unresolved.min_visibility > 0.0 && o.unresolved.min_visibility <= 1.0))
+      throw InputError("ig.unresolved.min_visibility must lie in (0, 1]");
     if (o.max_scans < 1) throw InputError("mission.max_scans must be at least 1");
     if (!(o.sensor_height > 0.0)) throw InputError("mission.sensor_height must be positive");
     if (o.planner == PlannerKind::kCircle && o.circle_scans < 1)
@@ -193,6 +197,8 @@ struct Mission::Impl {
   ThreadArena arena;
   OccupancyMap map;
   Scorer scorer;
+  kernels::InformationWeights unresolved;  // ig.unresolved: information weights of voxels scans left unknown
+  std::optional<kernels::RayPattern> sensed;  // ig.unresolved: the candidate rays the rolling sweep samples
   planners::ElevationMap elevation;
   planners::NbvSelector selector;
   std::optional<planners::TraversabilityMap> traversability;
@@ -330,9 +336,23 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
     }
   std::vector<double> gains(poses.size(), 0.0);
   if (nbv) {
-    scorer.setMap(map);
-    if (options.ground_occludes)
-      scorer.setTerrain(terrainFromElevation(elevation, roi, options.ground_margin));
+    std::optional<kernels::TerrainHeightfield> terrain;
+    if (options.ground_occludes) terrain = terrainFromElevation(elevation, roi, options.ground_margin);
+    if (options.unresolved.factor < 1.0) {
+      // What this scan should have resolved, seen as the candidate it was, and did not (SPEC §2b). Only
+      // the directions the rolling sweep samples: what it cannot look at, it has not failed to see.
+      if (!sensed) {
+        kernels::RayPatternOptions ro = options.ig.rays;
+        ro.roll_scan = true;
+        sensed.emplace(ro);
+      }
+      const auto missed = kernels::unresolvedVoxels(
+          map.tree(), *sensed, sweep.origin, pose.yaw, roi, options.ig.unknown_low,
+          options.ig.unknown_high, options.unresolved.min_visibility, terrain ? &*terrain : nullptr);
+      for (const auto& v : missed) unresolved.scale(v, options.unresolved.factor);
+    }
+    scorer.setMap(map, &unresolved);
+    if (terrain) scorer.setTerrain(std::move(*terrain));
     std::vector<CandidateView> views;
     views.reserve(poses.size());
     for (const auto& c : poses) {

@@ -116,6 +116,10 @@ Table makeTable(MissionConfig& c) {
          "the weight grows as r^2 up to this range and as r beyond, m; <= 0: r^2 up to far");
   t.boolean("ig.ground_occludes", m.ground_occludes, "candidate rays end below the known terrain (SPEC §2b)");
   t.real("ig.ground_margin", m.ground_margin, "how far below the known floor a ray is cut, m");
+  t.real("ig.unresolved.factor", m.unresolved.factor,
+         "after each scan, unknown voxels its pose reached and left unknown weigh this x (SPEC §2b); 1: off");
+  t.real("ig.unresolved.min_visibility", m.unresolved.min_visibility,
+         "a voxel counts as reached from this visibility up");
   t.real("ig.angular_step_deg", m.ig.rays.angular_step_deg,
          "candidate ray grid step, degrees (SPEC §2: 1.0)");
   t.real("ig.max_range", m.ig.rays.max_range, "candidate ray length, m (SPEC §2: 20)");

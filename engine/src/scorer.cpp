@@ -230,10 +230,11 @@ inline VoxelIndex voxelAt(const RayD& r, double t, double inv_res) noexcept {
 
 // Sort-and-sweep merge along axis a: boxes with equal probability bits, equal extents on the
 // other two axes and touching faces along a become one box.
-void mergeAlong(int a, std::vector<Box>& boxes, std::vector<double>& prob) {
+void mergeAlong(int a, std::vector<Box>& boxes, std::vector<double>& prob, std::vector<double>& weight) {
   const int b = (a + 1) % 3, c = (a + 2) % 3;
   struct Key {
     std::uint64_t p;  // probability bits: only bit-identical probabilities merge
+    std::uint64_t w;  // and bit-identical information weights
     std::int32_t lb, hb, lc, hc, la;
     std::uint32_t index;
   };
@@ -242,34 +243,38 @@ void mergeAlong(int a, std::vector<Box>& boxes, std::vector<double>& prob) {
                     [&](const tbb::blocked_range<std::uint32_t>& r) {
                       for (std::uint32_t i = r.begin(); i < r.end(); ++i) {
                         const Box& x = boxes[i];
-                        std::uint64_t bits;
+                        std::uint64_t bits, wbits;
                         std::memcpy(&bits, &prob[i], sizeof bits);
-                        keys[i] = {bits, x.lo[b], x.hi[b], x.lo[c], x.hi[c], x.lo[a], i};
+                        std::memcpy(&wbits, &weight[i], sizeof wbits);
+                        keys[i] = {bits, wbits, x.lo[b], x.hi[b], x.lo[c], x.hi[c], x.lo[a], i};
                       }
                     });
   // No two boxes of a partition share a key (same lower face on a and same extents on b and c would
   // be the same box), so the order is total and the parallel sort's result is unique.
   tbb::parallel_sort(keys.begin(), keys.end(), [](const Key& x, const Key& y) {
-    return std::tie(x.p, x.lb, x.hb, x.lc, x.hc, x.la) < std::tie(y.p, y.lb, y.hb, y.lc, y.hc, y.la);
+    return std::tie(x.p, x.w, x.lb, x.hb, x.lc, x.hc, x.la) < std::tie(y.p, y.w, y.lb, y.hb, y.lc, y.hc, y.la);
   });
   std::vector<Box> out;
-  std::vector<double> out_p;
+  std::vector<double> out_p, out_w;
   out.reserve(boxes.size());
   out_p.reserve(boxes.size());
+  out_w.reserve(boxes.size());
   const Key* last = nullptr;
   for (const Key& k : keys) {
     const Box& x = boxes[k.index];
-    if (last && last->p == k.p && last->lb == k.lb && last->hb == k.hb && last->lc == k.lc &&
+    if (last && last->p == k.p && last->w == k.w && last->lb == k.lb && last->hb == k.hb && last->lc == k.lc &&
         last->hc == k.hc && out.back().hi[a] == x.lo[a]) {
       out.back().hi[a] = x.hi[a];
       continue;
     }
     out.push_back(x);
     out_p.push_back(prob[k.index]);
+    out_w.push_back(weight[k.index]);
     last = &k;
   }
   boxes.swap(out);
   prob.swap(out_p);
+  weight.swap(out_w);
 }
 
 }  // namespace
@@ -282,7 +287,11 @@ struct Scorer::Impl {
   kernels::TerrainHeightfield terrain;
   double res = 0.0;
   std::vector<Box> boxes;
-  std::vector<double> prob, ent, log_q;  // per box: P_o, H(P_o), ln(1 − P_o)
+  std::vector<double> prob, ent, log_q;  // per box: P_o, w·I(P_o), ln(1 − P_o)
+  std::vector<double> weight;            // per box: the information weight w (1 unless setMap() had weights)
+  // Per box: the probability the accumulator sees. P_o, except for unresolved voxels (w < 1 in the
+  // unknown band), which are opaque: just above the occupied threshold, so they end the ray.
+  std::vector<double> step_p;
   GeometryData geometry_data, solid_data;
   std::vector<unsigned> solid_ids;  // boxes outside the unknown band or occupied: what ends an unknown run
   // Transparent model: the main scene holds only the boxes that are not observed free space, and a ray
@@ -320,7 +329,7 @@ struct Scorer::Impl {
     params = p;
   }
 
-  void build(const OccupancyMap& map);
+  void build(const OccupancyMap& map, const kernels::InformationWeights* weights);
   void scoreRange(const CandidateView* cands, std::size_t n, CandidateScore* out) const;
   void rayBlock(const CandidateView& c, std::size_t r0, std::size_t r1, double& gain,
                 std::size_t& voxels) const;
@@ -330,7 +339,8 @@ struct Scorer::Impl {
   void query8(QueryContext& ctx, const int* valid) const;
 };
 
-void Scorer::Impl::build(const OccupancyMap& map) {
+void Scorer::Impl::build(const OccupancyMap& map, const kernels::InformationWeights* weights) {
+  if (weights && weights->empty()) weights = nullptr;
   const auto start = std::chrono::steady_clock::now();
   res = map.resolution();
   roi = options.roi ? options.roi : (map.roi() ? map.roi() : map.knownBounds());
@@ -338,6 +348,8 @@ void Scorer::Impl::build(const OccupancyMap& map) {
   prob.clear();
   ent.clear();
   log_q.clear();
+  weight.clear();
+  step_p.clear();
   std::size_t leaves = 0;
   if (roi) {
     const octomap::OcTree& tree = map.tree();
@@ -345,7 +357,7 @@ void Scorer::Impl::build(const OccupancyMap& map) {
     const int depth = static_cast<int>(tree.getTreeDepth());
     const std::int64_t half_range = std::int64_t{1} << (depth - 1);
     // Emits box [lo, lo + size)³ clipped to the ROI's voxel range (rays never leave it).
-    auto emit = [&](const std::array<std::int64_t, 3>& lo, std::int64_t size, double p) {
+    auto emit = [&](const std::array<std::int64_t, 3>& lo, std::int64_t size, double p, double w) {
       Box b;
       for (int a = 0; a < 3; ++a) {
         const std::int64_t l = std::max(lo[a], rlo[a]), h = std::min(lo[a] + size, rhi[a] + 1);
@@ -355,43 +367,53 @@ void Scorer::Impl::build(const OccupancyMap& map) {
       }
       boxes.push_back(b);
       prob.push_back(p);
+      weight.push_back(w);
     };
     // One pass over the tree: known leaves become boxes of their probability, and missing children
     // (never observed) become unknown boxes (P_o = 0.5), so the boxes partition the ROI and every
-    // point of a ray lies in exactly one box.
-    std::function<void(const octomap::OcTreeNode*, std::array<std::int64_t, 3>, std::int64_t)> visit =
-        [&](const octomap::OcTreeNode* node, std::array<std::int64_t, 3> lo, std::int64_t size) {
+    // point of a ray lies in exactly one box. A cube holding a voxel with an information weight is
+    // split down to single voxels around it (`p` is then the probability the parts inherit).
+    std::function<void(const octomap::OcTreeNode*, double, std::array<std::int64_t, 3>, std::int64_t)> visit =
+        [&](const octomap::OcTreeNode* node, double p, std::array<std::int64_t, 3> lo, std::int64_t size) {
           for (int a = 0; a < 3; ++a)
             if (lo[a] > rhi[a] || lo[a] + size <= rlo[a]) return;  // outside the ROI
-          if (!node) {
-            emit(lo, size, 0.5);
-            return;
-          }
-          if (!tree.nodeHasChildren(node)) {
-            ++leaves;
-            emit(lo, size, node->getOccupancy());
-            return;
-          }
           const std::int64_t h = size / 2;
-          for (unsigned i = 0; i < 8; ++i) {
-            const std::array<std::int64_t, 3> c = {lo[0] + ((i & 1) ? h : 0), lo[1] + ((i & 2) ? h : 0),
-                                                   lo[2] + ((i & 4) ? h : 0)};
-            visit(tree.nodeChildExists(node, i) ? tree.getNodeChild(node, i) : nullptr, c, h);
+          auto child = [&](unsigned i) {
+            return std::array<std::int64_t, 3>{lo[0] + ((i & 1) ? h : 0), lo[1] + ((i & 2) ? h : 0),
+                                               lo[2] + ((i & 4) ? h : 0)};
+          };
+          if (node && tree.nodeHasChildren(node)) {
+            for (unsigned i = 0; i < 8; ++i)
+              visit(tree.nodeChildExists(node, i) ? tree.getNodeChild(node, i) : nullptr, 0.5, child(i), h);
+            return;
           }
+          if (node) {
+            ++leaves;
+            p = node->getOccupancy();
+          }
+          if (weights && size > 1 && weights->anyIn(lo, size)) {
+            for (unsigned i = 0; i < 8; ++i) visit(nullptr, p, child(i), h);
+            return;
+          }
+          emit(lo, size, p, weights && size == 1 ? weights->at(lo) : 1.0);
         };
-    visit(tree.getRoot(), {-half_range, -half_range, -half_range}, 2 * half_range);
+    visit(tree.getRoot(), 0.5, {-half_range, -half_range, -half_range}, 2 * half_range);
     // One round of x, y, z merging: 525k -> 119k boxes on the benchmark map, 3x faster scoring;
     // a second round only merges another 0.02% (measured).
     ThreadArena merge_arena(options.threads);
     merge_arena.execute([&] {
-      for (int a = 0; a < 3; ++a) mergeAlong(a, boxes, prob);
+      for (int a = 0; a < 3; ++a) mergeAlong(a, boxes, prob, weight);
     });
     ent.resize(prob.size());
     log_q.resize(prob.size());
+    step_p.resize(prob.size());
+    const double opaque_p = std::nextafter(params.occupied_threshold, 2.0);
     for (std::size_t i = 0; i < prob.size(); ++i) {
-      ent[i] =
-          kernels::voxelInformation(params, prob[i]);  // H(p) for OA/RSE, the unknown indicator for UV/RSV
-      log_q[i] = std::log1p(-prob[i]);
+      const bool opaque = weight[i] < 1.0 && prob[i] >= params.unknown_low && prob[i] <= params.unknown_high;
+      step_p[i] = opaque ? opaque_p : prob[i];
+      // H(p) for OA/RSE, the unknown indicator for UV/RSV; times the voxel's information weight
+      ent[i] = weight[i] * kernels::voxelInformation(params, prob[i]);
+      log_q[i] = std::log1p(-step_p[i]);
     }
   }
 
@@ -409,13 +431,13 @@ void Scorer::Impl::build(const OccupancyMap& map) {
   // visibility cutoff: one query instead of a walk through every unknown box to the run's end.
   solid_ids.clear();
   for (unsigned i = 0; i < boxes.size(); ++i)
-    if (prob[i] > params.occupied_threshold || prob[i] < params.unknown_low || prob[i] > params.unknown_high)
+    if (step_p[i] > params.occupied_threshold || step_p[i] < params.unknown_low || step_p[i] > params.unknown_high)
       solid_ids.push_back(i);
   sparse = params.model == kernels::GainModel::Transparent;
   scene_ids.clear();
   if (sparse)
     for (unsigned i = 0; i < boxes.size(); ++i)
-      if (!(prob[i] < params.unknown_low)) scene_ids.push_back(i);
+      if (!(step_p[i] < params.unknown_low)) scene_ids.push_back(i);
   main_ids = sparse ? scene_ids.data() : nullptr;
   geometry_data = {boxes.data(), res, main_ids};
   solid_data = {boxes.data(), res, solid_ids.data()};
@@ -650,7 +672,7 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
           q.t_cur = t_cur;
           q.t_end = t_end;
           querySolid(ctx);
-          if (q.best != kNoBox) acc.add(prob[q.best], ent[q.best], 1, log_q[q.best]);
+          if (q.best != kNoBox) acc.add(step_p[q.best], ent[q.best], 1, log_q[q.best]);
           reached_end = true;  // a void ray (no solid box) gives nothing either
           break;
         }
@@ -702,7 +724,7 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
         // Entry of the run's first voxel, for the frontier weight: the segment's start for the ray's
         // first box (its start voxel is entered at t0), else the box's entry face.
         const double t_entry = have_prev || gap > 0 ? t_in : L.t_start;
-        if (!acc.add(prob[id], ent[id], k, log_q[id], t_entry) || tx >= t_end) {
+        if (!acc.add(step_p[id], ent[id], k, log_q[id], t_entry) || tx >= t_end) {
           reached_end = true;
           break;
         }
@@ -767,8 +789,8 @@ Scorer::~Scorer() = default;
 Scorer::Scorer(Scorer&&) noexcept = default;
 Scorer& Scorer::operator=(Scorer&&) noexcept = default;
 
-void Scorer::setMap(const OccupancyMap& map) {
-  impl_->build(map);
+void Scorer::setMap(const OccupancyMap& map, const kernels::InformationWeights* weights) {
+  impl_->build(map, weights);
 }
 
 void Scorer::setTerrain(kernels::TerrainHeightfield terrain) {
@@ -802,11 +824,15 @@ void Scorer::setOptions(const ScoreOptions& options) {
   }
   // The per-box information depends on the gain kind (entropy or unknown indicator).
   for (std::size_t i = 0; i < impl_->prob.size(); ++i)
-    impl_->ent[i] = kernels::voxelInformation(impl_->params, impl_->prob[i]);
+    impl_->ent[i] = impl_->weight[i] * kernels::voxelInformation(impl_->params, impl_->prob[i]);
 }
 
 const ScoreOptions& Scorer::options() const noexcept {
   return impl_->options;
+}
+
+const kernels::RayPattern& Scorer::pattern() const noexcept {
+  return impl_->pattern;
 }
 
 std::vector<CandidateScore> Scorer::score(const std::vector<CandidateView>& candidates,

@@ -25,7 +25,8 @@ bool toKey(const VoxelIndex& c, octomap::OcTreeKey& key) {
 
 WalkResult referenceRayGain(const octomap::OcTree& tree, const Eigen::Vector3d& origin,
                             const Eigen::Vector3d& direction, double max_range, const Aabb& roi,
-                            const GainParams& params, const TerrainHeightfield* terrain) {
+                            const GainParams& params, const TerrainHeightfield* terrain,
+                            const InformationWeights* weights) {
   WalkResult out;
   double t0 = 0.0, t1 = 0.0;
   if (!clipSegment(origin, direction, max_range, roi, t0, t1)) return out;
@@ -42,7 +43,12 @@ WalkResult referenceRayGain(const octomap::OcTree& tree, const Eigen::Vector3d& 
         octomap::OcTreeKey key;
         const octomap::OcTreeNode* node = toKey(c, key) ? tree.search(key) : nullptr;
         const double p = node ? node->getOccupancy() : 0.5;  // no node: never observed, P_o = 0.5
-        return acc.add(p, voxelInformation(params, p), 1, 0.0, t_entry);
+        const double w = weights ? weights->at(c) : 1.0;
+        // An unresolved voxel still in the unknown band is opaque: it ends the ray as an occupied
+        // endpoint does, adding w·I(v) (SPEC §2b).
+        const bool opaque = w < 1.0 && p >= params.unknown_low && p <= params.unknown_high;
+        const double step_p = opaque ? std::nextafter(params.occupied_threshold, 2.0) : p;
+        return acc.add(step_p, w * voxelInformation(params, p), 1, 0.0, t_entry);
       });
   out.gain = acc.gain();
   out.voxels = static_cast<std::size_t>(visited);
@@ -51,13 +57,14 @@ WalkResult referenceRayGain(const octomap::OcTree& tree, const Eigen::Vector3d& 
 
 WalkResult referenceCandidateGain(const octomap::OcTree& tree, const RayPattern& pattern,
                                   const Eigen::Vector3d& origin, double yaw, const Aabb& roi,
-                                  const GainParams& params, const TerrainHeightfield* terrain) {
+                                  const GainParams& params, const TerrainHeightfield* terrain,
+                                  const InformationWeights* weights) {
   WalkResult out;
   const double c = std::cos(yaw), s = std::sin(yaw);
   const double range = pattern.options().max_range;
   for (std::size_t r = 0; r < pattern.size(); ++r) {
     const WalkResult w =
-        referenceRayGain(tree, origin, worldDirection(pattern, r, c, s), range, roi, params, terrain);
+        referenceRayGain(tree, origin, worldDirection(pattern, r, c, s), range, roi, params, terrain, weights);
     out.gain += w.gain;
     out.voxels += w.voxels;
   }

@@ -129,6 +129,14 @@ TEST_CASE("a mission is identical for 1 and 2 threads and for two missions in on
   MissionConfig other = smallConfig(3, 2);
   other.mission.seed = 12;
   CHECK(describe(runCar(other)) != describe(a));
+
+  // Unresolved voxels (ig.unresolved): the weights each scan leaves change the decisions, and the
+  // same for any thread count.
+  MissionConfig u1 = smallConfig(3, 1), u2 = smallConfig(3, 2);
+  u1.mission.unresolved.factor = u2.mission.unresolved.factor = 0.25;
+  const auto du1 = describe(runCar(u1));
+  CHECK(du1 == describe(runCar(u2)));
+  CHECK(du1 != describe(a));
 }
 
 TEST_CASE("mission configuration: the printed defaults read back, keys override, unknown keys fail",
@@ -165,6 +173,10 @@ TEST_CASE("mission configuration: the printed defaults read back, keys override,
   CHECK_THAT(message("ig:\n  gain: xyz\n"), Catch::Contains("ig.gain"));
   CHECK_THAT(message("mission:\n  max_scans: 0\n"), Catch::Contains("mission.max_scans"));
   CHECK_THAT(message("ig:\n  max_range: far\n"), Catch::Contains("ig.max_range"));
+  MissionConfig u;
+  vantage::applyMissionConfig(
+      vantage::io::ConfigTree::fromString("ig:\n  unresolved:\n    factor: 0.25\n", "u.yaml"), u);
+  CHECK(u.mission.unresolved.factor == 0.25);
 }
 
 TEST_CASE("docs/config.yaml is the printed default configuration", "[unit]") {

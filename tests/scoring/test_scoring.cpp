@@ -50,13 +50,14 @@ kernels::GainParams paramsOf(const ScoreOptions& o) {
 // Reference G_c for every candidate, with the same ROI rule as the Scorer.
 std::vector<double> referenceScores(const OccupancyMap& map, const ScoreOptions& o, const Aabb& roi,
                                     const std::vector<CandidateView>& cands,
-                                    const kernels::TerrainHeightfield* terrain = nullptr) {
+                                    const kernels::TerrainHeightfield* terrain = nullptr,
+                                    const kernels::InformationWeights* weights = nullptr) {
   const kernels::RayPattern pattern(o.rays);
   const kernels::GainParams p = paramsOf(o);
   std::vector<double> out;
   for (const auto& c : cands)
     out.push_back(
-        kernels::referenceCandidateGain(map.tree(), pattern, c.origin, c.yaw, roi, p, terrain).gain);
+        kernels::referenceCandidateGain(map.tree(), pattern, c.origin, c.yaw, roi, p, terrain, weights).gain);
   return out;
 }
 
@@ -79,23 +80,50 @@ kernels::TerrainHeightfield roughTerrain(const Aabb& roi, std::uint32_t seed) {
   return kernels::TerrainHeightfield(roi.min.x() - cell, roi.min.y() - cell, cell, nx, ny, std::move(h));
 }
 
+// Information weights (SPEC §2b, "unresolved voxels") on about a tenth of the ROI's voxels: single
+// voxels and 4³ clusters (as a scan leaves them), factors of repeated scans, some outside the ROI.
+kernels::InformationWeights randomWeights(const Aabb& roi, double res, std::uint32_t seed) {
+  kernels::InformationWeights w;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const kernels::VoxelIndex lo = kernels::voxelOf(roi.min, res), hi = kernels::voxelOf(roi.max, res);
+  const double factors[] = {0.5, 0.25, 0.125, 0.7};
+  const std::int64_t n = (hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
+  for (std::int64_t k = 0; k < std::max<std::int64_t>(n / 200, 8); ++k) {
+    kernels::VoxelIndex c;
+    for (int a = 0; a < 3; ++a)
+      c[a] = lo[a] - 2 + static_cast<std::int64_t>(u(rng) * static_cast<double>(hi[a] - lo[a] + 5));
+    const double f = factors[static_cast<int>(u(rng) * 4) % 4];
+    const int side = u(rng) < 0.5 ? 1 : 4;
+    for (int i = 0; i < side; ++i)
+      for (int j = 0; j < side; ++j)
+        for (int l = 0; l < side; ++l) w.scale({c[0] + i, c[1] + j, c[2] + l}, f);
+  }
+  return w;
+}
+
 // One model configuration of the comparison battery.
 struct ModelCase {
   const char* name;
   GainModel model;
-  bool weight, terrain;
+  bool weight, terrain, unresolved;
 };
 
 // Compares the Scorer with the reference walk for every gain, both cutoffs and every model
 // configuration (SPEC §2 tolerances; SPEC §2b: each model has its reference walk).
+// `unresolved` false leaves out the cases with information weights (whose voxels are not uniform).
 void compareWithReference(const OccupancyMap& map, const std::vector<CandidateView>& cands, ScoreOptions o,
-                          const Aabb& roi, const std::string& what) {
-  const ModelCase cases[] = {{"paper", GainModel::Paper, false, false},
-                             {"transparent", GainModel::Transparent, false, false},
-                             {"transparent+weight+terrain", GainModel::Transparent, true, true},
-                             {"paper+weight+terrain", GainModel::Paper, true, true}};
+                          const Aabb& roi, const std::string& what, bool unresolved = true) {
+  const ModelCase cases[] = {{"paper", GainModel::Paper, false, false, false},
+                             {"transparent", GainModel::Transparent, false, false, false},
+                             {"transparent+weight+terrain", GainModel::Transparent, true, true, false},
+                             {"paper+weight+terrain", GainModel::Paper, true, true, false},
+                             {"transparent+weight+terrain+unresolved", GainModel::Transparent, true, true, true},
+                             {"paper+unresolved", GainModel::Paper, false, false, true}};
   const kernels::TerrainHeightfield terrain = roughTerrain(roi, 17);
+  const kernels::InformationWeights weights = randomWeights(roi, map.resolution(), 23);
   for (const ModelCase& mc : cases) {
+    if (mc.unresolved && !unresolved) continue;
     for (GainKind kind : {GainKind::OcclusionAware, GainKind::RearSideEntropy, GainKind::UnobservedVoxel,
                           GainKind::RearSideVoxel}) {
       for (double cutoff : {0.0, 1e-4}) {
@@ -109,10 +137,11 @@ void compareWithReference(const OccupancyMap& map, const std::vector<CandidateVi
         o.weight_far = mc.weight ? 0.9 : 0.0;
         o.weight_dense = mc.weight && cutoff > 0.0 ? 0.5 : 0.0;  // both weight rules
         Scorer scorer(o);
-        scorer.setMap(map);
+        scorer.setMap(map, mc.unresolved ? &weights : nullptr);
         if (mc.terrain) scorer.setTerrain(terrain);
         const auto fast = scorer.score(cands);
-        const auto ref = referenceScores(map, o, roi, cands, mc.terrain ? &terrain : nullptr);
+        const auto ref = referenceScores(map, o, roi, cands, mc.terrain ? &terrain : nullptr,
+                                         mc.unresolved ? &weights : nullptr);
         const double tol = cutoff == 0.0 ? 1e-9 : 1e-5;
         for (std::size_t i = 0; i < cands.size(); ++i) {
           INFO(what << " model=" << mc.name << " gain=" << kernels::gainKindName(kind) << " cutoff=" << cutoff
@@ -426,8 +455,9 @@ TEST_CASE("production kernel matches the reference walk on adversarial cases", "
                                               {{0.40, 0.40, 0.40}, -half + 0.78539816339744831},
                                               {{0.40, 0.4321, 0.40}, -half},
                                               {{0.40, 0.40, 0.40}, 0.0}};
-    compareWithReference(uniform, cands, o, full, "boundary rays, uniform map");
-    compareWithReference(OccupancyMap(res), cands, o, full, "boundary rays, unknown map");
+    // Information weights would make the map non-uniform: left out here.
+    compareWithReference(uniform, cands, o, full, "boundary rays, uniform map", false);
+    compareWithReference(OccupancyMap(res), cands, o, full, "boundary rays, unknown map", false);
   }
 }
 

@@ -73,6 +73,17 @@ struct MissionOptions {
   /// `ig.ground_margin`, m: how far below the known floor a ray must pass to be cut. 0.10 m = two map
   /// voxels: the ground's own occupied voxels (3 cm range noise) still end the rays that reach them.
   double ground_margin = 0.10;
+  /// `ig.unresolved.*` (SPEC §2b, "unresolved voxels"): after each scan, the voxels of the unknown band
+  /// that the scan's own pose, scored as a candidate on the rays the rolling sweep samples
+  /// (kernels::rollScanCovers), reaches with visibility >= `min_visibility` and that the scan left
+  /// unknown have their information multiplied by `factor`, and are opaque to later candidates'
+  /// rays. A view that promised them and did not deliver (holes in a surface the map shows, the
+  /// ground's unseen layer) and what lies behind them (an object's closed interior) then stop drawing
+  /// the next views. factor 1 turns it off.
+  struct Unresolved {
+    double factor = 1.0;          ///< `ig.unresolved.factor`, in (0, 1]
+    double min_visibility = 0.5;  ///< `ig.unresolved.min_visibility`, in (0, 1]
+  } unresolved;
   planners::ElevationMapOptions elevation;         ///< `elevation.*` (SPEC §1 step 4)
   planners::TraversabilityOptions traversability;  ///< `traversability.*` (SPEC §1 step 5)
   /// `traversability.body_check`: inside the ROI, a cell is unsafe where the occupancy map holds an occupied

@@ -13,6 +13,7 @@
 #include "vantage/engine/occupancy_map.hpp"
 #include "vantage/kernels/gain.hpp"
 #include "vantage/kernels/geometry.hpp"
+#include "vantage/kernels/information_weights.hpp"
 #include "vantage/kernels/ray_pattern.hpp"
 #include "vantage/kernels/terrain.hpp"
 
@@ -87,8 +88,11 @@ class Scorer {
   Scorer(const Scorer&) = delete;
   Scorer& operator=(const Scorer&) = delete;
 
-  /// (Re)builds the scene from the map's leaves inside the ROI. Call after every map update.
-  void setMap(const OccupancyMap& map);
+  /// (Re)builds the scene from the map's leaves inside the ROI. Call after every map update. With
+  /// `weights` (SPEC §2b, "unresolved voxels"), a voxel's information is w(v)·I(v), and a voxel with
+  /// w < 1 still in the unknown band ends the ray; the weights are copied into the scene and kept until
+  /// the next setMap().
+  void setMap(const OccupancyMap& map, const kernels::InformationWeights* weights = nullptr);
   /// The terrain known to the robot (SPEC §2b, "The ground occludes"): every ray ends where it first
   /// passes below it. An empty field (the default) ends no ray. Kept until replaced.
   void setTerrain(kernels::TerrainHeightfield terrain);
@@ -96,6 +100,8 @@ class Scorer {
   /// new gain kind or cutoff); otherwise setMap() must be called again before score().
   void setOptions(const ScoreOptions& options);
   [[nodiscard]] const ScoreOptions& options() const noexcept;
+  /// The candidate ray pattern (unrotated) of the current options.
+  [[nodiscard]] const kernels::RayPattern& pattern() const noexcept;
 
   /// One score per candidate, in input order. Throws vantage::InputError for a non-finite candidate
   /// and std::logic_error when no map was set.

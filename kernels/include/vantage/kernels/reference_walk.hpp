@@ -8,6 +8,7 @@
 #include <cstddef>
 
 #include "vantage/kernels/gain.hpp"
+#include "vantage/kernels/information_weights.hpp"
 #include "vantage/kernels/geometry.hpp"
 #include "vantage/kernels/ray_pattern.hpp"
 #include "vantage/kernels/terrain.hpp"
@@ -25,17 +26,20 @@ struct WalkResult {
 };
 
 /// Gain of the single ray o + t·d (d unit), t ∈ [0, max_range], clipped to roi and, when `terrain` is
-/// given, ended where it first passes below it (SPEC §2b).
+/// given, ended where it first passes below it (SPEC §2b). With `weights`, each voxel's information
+/// is w(v)·I(v), and a voxel with w < 1 still in the unknown band is opaque (ends the ray).
 [[nodiscard]] WalkResult referenceRayGain(const octomap::OcTree& tree, const Eigen::Vector3d& origin,
                                           const Eigen::Vector3d& direction, double max_range, const Aabb& roi,
                                           const GainParams& params,
-                                          const TerrainHeightfield* terrain = nullptr);
+                                          const TerrainHeightfield* terrain = nullptr,
+                                          const InformationWeights* weights = nullptr);
 
 /// G_c of one candidate: every ray of the pattern rotated by yaw about z, from origin.
 /// \note Threading guarantees: reads the tree only; concurrent calls on one tree are safe.
 [[nodiscard]] WalkResult referenceCandidateGain(const octomap::OcTree& tree, const RayPattern& pattern,
                                                 const Eigen::Vector3d& origin, double yaw, const Aabb& roi,
                                                 const GainParams& params,
-                                                const TerrainHeightfield* terrain = nullptr);
+                                                const TerrainHeightfield* terrain = nullptr,
+                                                const InformationWeights* weights = nullptr);
 
 }  // namespace vantage::kernels
