@@ -15,7 +15,7 @@ vantage_add_layer(engine
 target_include_directories(vantage_engine SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 
 # --- information-gain scoring (Embree over octree leaves) ---
-target_sources(vantage_engine PRIVATE src/scorer.cpp)
+target_sources(vantage_engine PRIVATE src/scorer.cpp src/score_settings.cpp)
 
 
 

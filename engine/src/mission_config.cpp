@@ -14,16 +14,6 @@
 namespace vantage {
 namespace {
 
-/// The shortest decimal that reads back as exactly v (0.1, not 0.10000000000000001).
-std::string shortestRoundTrip(double v) {
-  char buf[40];
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
-
 struct Entry {
   std::string key;
   std::string doc;
@@ -34,7 +24,7 @@ struct Entry {
 class Table {
  public:
   void real(const std::string& key, double& field, const std::string& doc) {
-    entries_.push_back({key, doc, [&field] { return shortestRoundTrip(field); },
+    entries_.push_back({key, doc, [&field] { return io::formatShortest(field); },
                         [&field, key](const io::ConfigTree& t) { field = t.getDouble(key); }});
   }
   template <class Int>

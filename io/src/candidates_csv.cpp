@@ -73,4 +73,13 @@ std::string formatRoundTrip(double value) {
   return buf;
 }
 
+std::string formatShortest(double value) {
+  char buf[40];
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, value);
+    if (std::strtod(buf, nullptr) == value) break;
+  }
+  return buf;
+}
+
 }  // namespace vantage::io

@@ -20,4 +20,8 @@ struct CandidateRow {
 /// Formats a double so that it round-trips exactly (printf "%.17g").
 [[nodiscard]] std::string formatRoundTrip(double value);
 
+/// The shortest decimal that reads back as exactly `value` ("0.1", not "0.10000000000000001"), for
+/// messages and documented defaults that a person reads.
+[[nodiscard]] std::string formatShortest(double value);
+
 }  // namespace vantage::io
