@@ -23,6 +23,7 @@ endif()
 option(VANTAGE_BUILD_TESTS "Build the Catch2 test suite" ${_vantage_top})
 option(VANTAGE_BUILD_BENCH "Build the Google Benchmark executables" ${_vantage_top})
 option(VANTAGE_BUILD_CLI "Build the vantage command-line program" ${_vantage_top})
+option(VANTAGE_BUILD_PYTHON "Build the Python package vantage (pybind11)" ${_vantage_top})
 option(VANTAGE_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
@@ -59,6 +60,13 @@ endif()
 if(VANTAGE_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
   enable_testing()
+endif()
+
+if(VANTAGE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
+if(VANTAGE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 

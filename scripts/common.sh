@@ -13,6 +13,7 @@ VANTAGE_PACKAGES=(
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libassimp-dev libnanoflann-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libbz2-dev
   libstb-dev catch2 libbenchmark-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 
 say() { printf '==> %s\n' "$*"; }
