@@ -80,12 +80,20 @@ endforeach()
 catch_discover_tests(vantage_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow)
 
 # Embedding check: install Vantage into a prefix inside the build tree, then configure, build and
-# run the consumer project in tests/consumer against the installed package only.
+# run the consumer project in tests/consumer against the installed package only: the smoke test, the
+# two programs of docs/EMBEDDING.md (checked to be quoted there as they are), and the Python package.
+set(_consumer_python "")
+if(TARGET vantage_python)
+  set(_consumer_python -D PYTHON=${VANTAGE_PYTHON_EXECUTABLE} -D PYTHON_DIR=${VANTAGE_PYTHON_INSTALL_DIR})
+endif()
 add_test(NAME consumer_project_against_installed_package
   COMMAND ${CMAKE_COMMAND}
     -D VANTAGE_BINARY_DIR=${PROJECT_BINARY_DIR}
     -D CONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
     -D WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
     -D BUILD_TYPE=$<CONFIG>
+    -D EMBEDDING_DOC=${PROJECT_SOURCE_DIR}/docs/EMBEDDING.md
+    -D MAP=${CMAKE_CURRENT_SOURCE_DIR}/data/octree_bt/geb079.bt
+    ${_consumer_python}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(consumer_project_against_installed_package PROPERTIES LABELS integration TIMEOUT 900)

@@ -1,5 +1,7 @@
 # Installs the Vantage build tree into WORK_DIR/prefix, then configures, builds and runs the consumer
-# project against that prefix. Run by CTest (see tests/CMakeLists.txt).
+# project against that prefix. Run by CTest (see tests/CMakeLists.txt). With EMBEDDING_DOC, checks that
+# the guide quotes its two programs as they are here; with MAP, runs them and checks their output; with
+# PYTHON and PYTHON_DIR, imports the installed Python package from the prefix.
 foreach(_v VANTAGE_BINARY_DIR CONSUMER_SOURCE_DIR WORK_DIR)
   if(NOT DEFINED ${_v})
     message(FATAL_ERROR "run_consumer.cmake needs -D ${_v}=...")
@@ -22,8 +24,66 @@ run(${CMAKE_COMMAND} --install ${VANTAGE_BINARY_DIR} --prefix ${WORK_DIR}/prefix
 run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE_DIR} -B ${WORK_DIR}/build
     -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix)
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build --config ${BUILD_TYPE})
-if(EXISTS ${WORK_DIR}/build/consumer)
-  run(${WORK_DIR}/build/consumer)
-else()
-  run(${WORK_DIR}/build/${BUILD_TYPE}/consumer)
+function(program name out)
+  if(EXISTS ${WORK_DIR}/build/${name})
+    set(${out} ${WORK_DIR}/build/${name} PARENT_SCOPE)
+  else()
+    set(${out} ${WORK_DIR}/build/${BUILD_TYPE}/${name} PARENT_SCOPE)
+  endif()
+endfunction()
+
+# Runs a command and returns its standard output in `out`; fails on a non-zero status.
+function(run_output out)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE text ERROR_VARIABLE err)
+  message(STATUS "${text}")
+  if(NOT rc EQUAL 0)
+    string(REPLACE ";" " " cmd "${ARGN}")
+    message(FATAL_ERROR "failed (${rc}): ${cmd}\n${err}")
+  endif()
+  set(${out} "${text}" PARENT_SCOPE)
+endfunction()
+
+function(expect text regex what)
+  if(NOT text MATCHES "${regex}")
+    message(FATAL_ERROR "${what}: output does not match '${regex}':\n${text}")
+  endif()
+endfunction()
+
+program(consumer _consumer)
+run(${_consumer})
+
+if(EMBEDDING_DOC)
+  file(READ ${EMBEDDING_DOC} _doc)
+  foreach(_source score_map.cpp mission_loop.cpp)
+    file(READ ${CONSUMER_SOURCE_DIR}/${_source} _code)
+    string(FIND "${_doc}" "${_code}" _at)
+    if(_at EQUAL -1)
+      message(FATAL_ERROR "${EMBEDDING_DOC} does not quote tests/consumer/${_source} as it is")
+    endif()
+  endforeach()
+endif()
+
+if(MAP)
+  program(score_map _score_map)
+  run_output(_out ${_score_map} ${MAP})
+  set(_row "x +-?[0-9]+\\.[0-9] m: gain +[0-9]+\\.[0-9] over 9900 rays\n")
+  string(REGEX MATCHALL "${_row}" _rows "${_out}")
+  string(REGEX REPLACE "${_row}" "" _rest "${_out}")
+  list(LENGTH _rows _n)
+  if(NOT _n EQUAL 8 OR NOT _rest STREQUAL "")
+    message(FATAL_ERROR "score_map: expected 8 rows 'x ... m: gain ... over 9900 rays', got:\n${_out}")
+  endif()
+
+  program(mission_loop _mission_loop)
+  run_output(_out ${_mission_loop})
+  expect("${_out}" "^scan 1 at [^\n]*, goal\nscan 2 at " mission_loop)
+  expect("${_out}" "\nmap: [1-9][0-9]* leaves, [1-9][0-9]* occupied\n$" mission_loop)
+endif()
+
+if(PYTHON AND PYTHON_DIR)
+  run_output(_out ${CMAKE_COMMAND} -E env PYTHONPATH=${WORK_DIR}/prefix/${PYTHON_DIR} PYTHONDONTWRITEBYTECODE=1
+             ${PYTHON} -c "import vantage\nprint(vantage.__file__)\nprint(vantage.Scorer().options['gain'])")
+  if(NOT _out STREQUAL "${WORK_DIR}/prefix/${PYTHON_DIR}/vantage/__init__.py\noa\n")
+    message(FATAL_ERROR "the installed Python package is not the one imported:\n${_out}")
+  endif()
 endif()

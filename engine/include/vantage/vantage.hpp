@@ -3,6 +3,7 @@
 
 #include "vantage/engine/build_info.hpp"
 #include "vantage/engine/lidar.hpp"
+#include "vantage/engine/mission.hpp"
 #include "vantage/engine/occupancy_map.hpp"
 #include "vantage/engine/parallel.hpp"
 #include "vantage/engine/scene.hpp"
