@@ -1,7 +1,9 @@
 // vantage.OccupancyMap and vantage.read_point_cloud: the occupancy map (.bt / .ot files, insertion of
 // sweeps from numpy arrays) as `vantage map` builds it.
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -87,11 +89,11 @@ release the GIL, and calls that modify the map wait for readers to finish.
            "ValueError for a resolution that is not a positive number.")
       .def_static(
           "load",
-          [](const std::string& path) {
+          [](const std::filesystem::path& path) {
             std::optional<OccupancyMap> map;
             {
               py::gil_scoped_release nogil;
-              map.emplace(OccupancyMap::load(path));
+              map.emplace(OccupancyMap::load(path.string()));
             }
             return std::make_unique<MapHandle>(std::move(*map));
           },
@@ -145,9 +147,9 @@ Raises ValueError for non-finite input.
 )doc")
       .def(
           "save",
-          [](const MapHandle& h, const std::string& path) {
+          [](const MapHandle& h, const std::filesystem::path& path) {
             reading(h, [&](const OccupancyMap& map) {
-              map.save(path);
+              map.save(path.string());
               return 0;
             });
           },
@@ -218,11 +220,11 @@ Raises ValueError for non-finite input.
 
   m.def(
       "read_point_cloud",
-      [](const std::string& path) {
+      [](const std::filesystem::path& path) {
         PointCloud cloud;
         {
           py::gil_scoped_release nogil;
-          cloud = io::readPointCloud(path);
+          cloud = io::readPointCloud(path.string());
         }
         return toArray(std::move(cloud));
       },

@@ -140,8 +140,9 @@ Raises ValueError for an invalid setting, with ``vantage score``'s message.
 Scores candidates: an (N, 4) array of x, y, z (sensor origin, metres) and yaw (radians). Returns a
 dict of numpy arrays of length N, in input order: ``gain`` (G_c, Eq. 2), ``gain_per_ray`` and
 ``rays`` (|R_c|). ``progress(done, total)``, when given, is called every few candidates (holding the
-GIL; an exception it raises, or Ctrl-C, ends the scoring). Raises RuntimeError before ``set_map``
-and ValueError for a non-finite candidate.
+GIL; an exception it raises, or Ctrl-C, ends the scoring; it must not call ``set_map`` on this
+scorer, which waits for the scoring to end). Without it, Ctrl-C is seen when the scoring returns.
+Raises RuntimeError before ``set_map`` and ValueError for a non-finite candidate.
 )doc")
       .def_property_readonly(
           "options", [](const ScorerHandle& h) { return optionsDict(h.scorer.options()); },

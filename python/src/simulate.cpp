@@ -1,6 +1,7 @@
 // vantage.Scene and vantage.simulate: the simulated worlds and whole missions on them, configured as
 // `vantage simulate` is (defaults, then a configuration file or mapping, then the explicit keywords).
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #if defined(__SSE__) || defined(_M_X64)
 #include <xmmintrin.h>
@@ -8,6 +9,7 @@
 #endif
 
 #include <exception>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -195,10 +197,9 @@ the region of interest and the robot's start pose. Immutable; safe to share betw
           "known ones.")
       .def_static(
           "load",
-          [](const py::handle& path) {
-            const auto p = py::module_::import("os").attr("fspath")(path).cast<std::string>();
+          [](const std::filesystem::path& path) {
             py::gil_scoped_release nogil;
-            return std::make_shared<Scene>(Scene::fromFile(p));
+            return std::make_shared<Scene>(Scene::fromFile(path.string()));
           },
           py::arg("path"),
           "Reads a scene file (YAML naming meshes and their placement). Raises OSError when a file cannot be "

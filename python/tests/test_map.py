@@ -59,9 +59,9 @@ def test_the_roi_limits_insertion_and_round_trips(tmp_path):
     octree.roi = None
     assert octree.roi is None
 
-    for name in ("m.ot", "m.bt"):
-        octree.save(str(tmp_path / name))
-        back = vantage.OccupancyMap.load(str(tmp_path / name))
+    for path in (tmp_path / "m.ot", str(tmp_path / "m.bt")):  # a path or a string
+        octree.save(path)
+        back = vantage.OccupancyMap.load(path)
         assert back.leaf_count == octree.leaf_count and back.resolution == octree.resolution
     with pytest.raises(ValueError):
         octree.save(str(tmp_path / "m.txt"))

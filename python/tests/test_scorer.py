@@ -243,28 +243,39 @@ def test_progress_is_reported_and_may_stop_the_scoring(fixture_octree):
 
 
 @pytest.mark.unit
-def test_score_releases_the_gil_and_may_run_in_threads(fixture_octree):
-    scorer = vantage.Scorer(step=2.0)
+def test_score_releases_the_gil(fixture_octree):
+    scorer = vantage.Scorer(step=1.5)
+    scorer.set_map(fixture_octree)
+    candidates = random_candidates(40)
+    worker = threading.Thread(target=scorer.score, args=(candidates,))
+    start = last = time.perf_counter()
+    longest = 0.0
+    worker.start()
+    while worker.is_alive():  # this loop needs the GIL: it would stall for the whole call if score() kept it
+        now = time.perf_counter()
+        longest = max(longest, now - last)
+        last = now
+    elapsed = time.perf_counter() - start
+    assert elapsed > 0.2, "too little work to tell"
+    assert longest < 0.5 * elapsed, (longest, elapsed)
+
+
+@pytest.mark.unit
+def test_score_may_run_in_several_threads_at_once(fixture_octree):
+    scorer = vantage.Scorer(step=3.0)
     scorer.set_map(fixture_octree)
     candidates = random_candidates(40)
     expected = scorer.score(candidates)["gain"]
-
     results = {}
 
     def work(i):
         results[i] = scorer.score(candidates)["gain"]
 
     threads = [threading.Thread(target=work, args=(i,)) for i in range(3)]
-    start = time.perf_counter()
     for t in threads:
         t.start()
-    ticks = 0
-    while any(t.is_alive() for t in threads):
-        ticks += 1  # runs only while no scoring thread holds the GIL
-        time.sleep(0.001)
+    scorer.set_map(fixture_octree)  # waits for the scoring in progress instead of racing it
     for t in threads:
         t.join()
-    elapsed = time.perf_counter() - start
     assert all(results[i].tobytes() == expected.tobytes() for i in range(3))
-    # At least a tick every 10 ms on average: the scoring threads did not hold the GIL.
-    assert ticks >= elapsed / 0.01, (ticks, elapsed)
+    assert scorer.score(candidates)["gain"].tobytes() == expected.tobytes()
