@@ -38,25 +38,32 @@ SceneHandle sceneOf(const py::handle& scene) {
 /// The keywords of simulate() and describe_config(): those of `vantage simulate`.
 struct SimulateKeywords {
   py::object config;
+  py::dict keys;  ///< the other keywords: configuration keys, dotted (`**{"ig.model": "paper"}`)
   std::optional<std::string> gain, planner;
   std::optional<long long> seed;
   std::optional<int> threads, max_scans;
 };
 
+/// A mapping of configuration keys, through the same parser and key table as a file (JSON is YAML).
+void applyMapping(const py::handle& mapping, const char* origin, MissionConfig& c) {
+  const auto text = py::module_::import("json").attr("dumps")(mapping).cast<std::string>();
+  applyMissionConfig(io::ConfigTree::fromString(text, origin), c);
+}
+
 // As `vantage simulate`: the defaults, then the configuration (a YAML file, or a mapping of its keys,
-// nested or dotted), then the explicit keywords, each checked as the command line checks its flag.
+// nested or dotted), then configuration keys given as keywords, then the flags' keywords, each checked
+// as the command line checks its flag.
 MissionConfig resolve(const SimulateKeywords& k) {
   MissionConfig c;
   if (!k.config.is_none()) {
     if (py::isinstance<py::dict>(k.config)) {
-      // JSON is YAML: the mapping goes through the same parser and key table as a file.
-      const auto text = py::module_::import("json").attr("dumps")(k.config).cast<std::string>();
-      applyMissionConfig(io::ConfigTree::fromString(text, "config"), c);
+      applyMapping(k.config, "config", c);
     } else {
       const auto path = py::module_::import("os").attr("fspath")(k.config).cast<std::string>();
       applyMissionConfig(io::ConfigTree::fromFile(path), c);
     }
   }
+  if (!k.keys.empty()) applyMapping(k.keys, "keywords", c);
   if (k.gain) c.mission.ig.gain = kernels::parseGainKind(*k.gain);
   if (k.planner) c.mission.planner = parsePlannerKind(*k.planner);
   if (k.seed) {
@@ -227,16 +234,17 @@ the region of interest and the robot's start pose. Immutable; safe to share betw
   const char* keywords_doc = R"doc(
 The keywords are ``vantage simulate``'s flags: ``gain`` (oa, rse, uv, rsv), ``planner`` (nbv, random,
 circle), ``seed``, ``threads``, ``max_scans``, and ``config``: a YAML file (as ``--config``) or a
-mapping of its keys, nested or dotted (``{"ig.model": "paper", "lidar": {"revolutions": 10}}``). The
-configuration is applied over the defaults, then the keywords over it. Raises ValueError for an
-unknown key or an invalid value and OSError for a file that cannot be read.
+mapping of its keys, nested or dotted (``{"ig.model": "paper", "lidar": {"revolutions": 10}}``). Any
+other keyword is a configuration key too: ``**{"ig.model": "paper"}``. The configuration is applied
+over the defaults, then the other keywords over it, then the flags. Raises ValueError for an unknown
+key or an invalid value and OSError for a file that cannot be read.
 )doc";
   m.def(
       "simulate",
       [](const py::handle& scene, const py::object& config, std::optional<std::string> gain,
          std::optional<std::string> planner, std::optional<long long> seed, std::optional<int> threads,
-         std::optional<int> max_scans, const py::object& on_scan) {
-        return simulate(scene, {config, std::move(gain), std::move(planner), seed, threads, max_scans},
+         std::optional<int> max_scans, const py::object& on_scan, const py::kwargs& keys) {
+        return simulate(scene, {config, keys, std::move(gain), std::move(planner), seed, threads, max_scans},
                         on_scan);
       },
       py::arg("scene"), py::kw_only(), py::arg("config") = py::none(), py::arg("gain") = py::none(),
@@ -255,9 +263,10 @@ released.
   m.def(
       "describe_config",
       [](const py::object& config, std::optional<std::string> gain, std::optional<std::string> planner,
-         std::optional<long long> seed, std::optional<int> threads, std::optional<int> max_scans) {
+         std::optional<long long> seed, std::optional<int> threads, std::optional<int> max_scans,
+         const py::kwargs& keys) {
         return describeMissionConfig(
-            resolve({config, std::move(gain), std::move(planner), seed, threads, max_scans}));
+            resolve({config, keys, std::move(gain), std::move(planner), seed, threads, max_scans}));
       },
       py::kw_only(), py::arg("config") = py::none(), py::arg("gain") = py::none(),
       py::arg("planner") = py::none(), py::arg("seed") = py::none(), py::arg("threads") = py::none(),

@@ -90,6 +90,10 @@ def test_configuration_is_the_programs(cli, tmp_path):
                                    gain="rse") == expected
     assert vantage.describe_config(config={"mission.seed": 9}, seed=4, gain="rse",
                                    max_scans=40) == vantage.describe_config(gain="rse", seed=4)
+    # Other keywords are configuration keys, applied after `config` and before the flags.
+    assert vantage.describe_config(config=config, seed=4, **{"ig.gain": "rse"}) == expected
+    assert vantage.describe_config(seed=4, gain="rse", **{"ig.gain": "uv", "ig.model": "paper",
+                                                          "lidar.revolutions": 10}) == expected
     assert vantage.describe_config() == cli.run("simulate", "--print-config").stdout
 
 
@@ -117,6 +121,8 @@ def test_errors_are_the_programs(cli, keywords, flags):
 def test_bad_configuration_keys_raise():
     with pytest.raises(ValueError, match="no_such_key"):
         vantage.describe_config(config={"ig.no_such_key": 1})
+    with pytest.raises(ValueError, match="^keywords: unknown configuration key 'max_scan'$"):
+        vantage.describe_config(max_scan=3)  # a misspelt flag is an unknown key, not ignored
     with pytest.raises(ValueError, match="mission.max_scans"):
         vantage.describe_config(config={"mission": {"max_scans": "many"}})
     with pytest.raises(TypeError):

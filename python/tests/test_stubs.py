@@ -25,6 +25,8 @@ def stub_params(fn: ast.FunctionDef):
            for p, d in zip(positional, defaults)]
     for p, d in zip(a.kwonlyargs, a.kw_defaults):
         out.append((p.arg, "k", ast.literal_eval(d) if d is not None else inspect.Parameter.empty))
+    if a.kwarg:
+        out.append((a.kwarg.arg, "**", inspect.Parameter.empty))
     return [p for p in out if p[0] != "self"]
 
 
@@ -49,6 +51,9 @@ def module_params(obj):
     for part in parts:
         if part == "*":
             kind = "k"
+            continue
+        if part.startswith("**"):
+            out.append((re.match(r"\*\*(\w+)", part).group(1), "**", inspect.Parameter.empty))
             continue
         name = re.match(r"\w+", part).group(0)
         default = inspect.Parameter.empty

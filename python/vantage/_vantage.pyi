@@ -117,6 +117,7 @@ def simulate(
     threads: Optional[int] = None,
     max_scans: Optional[int] = None,
     on_scan: Optional[ScanCallback] = None,
+    **kwargs: Any,
 ) -> Dict[str, Any]: ...
 def describe_config(
     *,
@@ -126,5 +127,6 @@ def describe_config(
     seed: Optional[int] = None,
     threads: Optional[int] = None,
     max_scans: Optional[int] = None,
+    **kwargs: Any,
 ) -> str: ...
 def read_point_cloud(path: PathLike) -> npt.NDArray[np.float32]: ...
