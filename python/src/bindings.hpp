@@ -43,15 +43,14 @@ using BoxTuple = std::array<double, 6>;
   return a ? py::object(toTuple(*a)) : py::object(py::none());
 }
 
-/// A C-contiguous float64 or float32 array of shape (N, columns), converted from anything numpy can
-/// convert; raises ValueError naming `what` and the columns otherwise.
+/// An array argument as the engine reads it: C-contiguous, of T, converted by numpy from anything it
+/// can convert (a list of lists, another dtype, a strided view).
 template <class T>
-[[nodiscard]] py::array_t<T, py::array::c_style | py::array::forcecast> rows(const py::handle& array,
-                                                                             py::ssize_t columns,
-                                                                             const char* what,
-                                                                             const char* names) {
-  auto a = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(array);
-  if (!a) throw py::value_error(std::string(what) + " must be a numeric array");
+using Rows = py::array_t<T, py::array::c_style | py::array::forcecast>;
+
+/// Checks that `a` has shape (N, columns); raises ValueError naming `what` and the columns otherwise.
+template <class T>
+const Rows<T>& checkRows(const Rows<T>& a, py::ssize_t columns, const char* what, const char* names) {
   if (a.ndim() != 2 || a.shape(1) != columns) {
     std::string shape = "(";
     for (py::ssize_t i = 0; i < a.ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a.shape(i));

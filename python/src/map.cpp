@@ -16,8 +16,8 @@ namespace vantage::python {
 namespace {
 
 /// (N, 3) array -> float points (the engine's own layout: three packed floats per point).
-PointCloud toCloud(const py::handle& array, const char* what) {
-  const auto a = rows<float>(array, 3, what, "x, y, z");
+PointCloud toCloud(const Rows<float>& array, const char* what) {
+  const auto& a = checkRows(array, 3, what, "x, y, z");
   PointCloud cloud(static_cast<std::size_t>(a.shape(0)));
   const float* p = a.data();
   for (std::size_t i = 0; i < cloud.size(); ++i) cloud[i] = Eigen::Map<const Eigen::Vector3f>(p + 3 * i);
@@ -33,12 +33,12 @@ py::array_t<float> toArray(PointCloud cloud) {
                             owned->empty() ? nullptr : owned->front().data(), free_when_done);
 }
 
-Sweep toSweep(const py::handle& points, const std::array<double, 3>& origin,
-              const py::handle& void_directions) {
+Sweep toSweep(const Rows<float>& points, const std::array<double, 3>& origin,
+              const std::optional<Rows<float>>& void_directions) {
   Sweep sweep;
   sweep.origin = Eigen::Vector3d(origin[0], origin[1], origin[2]);
   sweep.points = toCloud(points, "points");
-  if (!void_directions.is_none()) sweep.void_directions = toCloud(void_directions, "void_directions");
+  if (void_directions) sweep.void_directions = toCloud(*void_directions, "void_directions");
   return sweep;
 }
 
@@ -57,8 +57,8 @@ auto reading(const MapHandle& h, F&& f) {
 }
 
 template <class T, class F>
-py::array_t<T> perPoint(const MapHandle& h, const py::handle& points, F&& f) {
-  const auto p = rows<double>(points, 3, "points", "x, y, z");
+py::array_t<T> perPoint(const MapHandle& h, const Rows<double>& points, F&& f) {
+  const auto& p = checkRows(points, 3, "points", "x, y, z");
   py::array_t<T> out(p.shape(0));
   const double* in = p.data();
   T* o = out.mutable_data();
@@ -102,7 +102,7 @@ release the GIL, and calls that modify the map wait for readers to finish.
           "ValueError when it is not an octree file.")
       .def_static(
           "from_cloud",
-          [](const py::handle& points, const std::array<double, 3>& origin, double resolution,
+          [](const Rows<float>& points, const std::array<double, 3>& origin, double resolution,
              double max_range, int threads) {
             // What `vantage map --cloud ... --origin ... --resolution ... --max-range ... --threads ...`
             // does.
@@ -110,7 +110,7 @@ release the GIL, and calls that modify the map wait for readers to finish.
             InsertOptions options;
             options.max_range = max_range;
             options.threads = threads;
-            insert(*h, toSweep(points, origin, py::none()), options);
+            insert(*h, toSweep(points, origin, std::nullopt), options);
             return h;
           },
           py::arg("points"), py::kw_only(), py::arg("origin") = std::array<double, 3>{0.0, 0.0, 0.0},
@@ -124,9 +124,9 @@ occupied (OctoMap's insertPointCloud, bit for bit). ``max_range`` < 0: unlimited
 )doc")
       .def(
           "insert_sweep",
-          [](MapHandle& h, const py::handle& points, const std::array<double, 3>& origin,
-             const py::handle& void_directions, double max_range, bool clear_void_rays, double void_ray_range,
-             int threads) {
+          [](MapHandle& h, const Rows<float>& points, const std::array<double, 3>& origin,
+             const std::optional<Rows<float>>& void_directions, double max_range, bool clear_void_rays,
+             double void_ray_range, int threads) {
             InsertOptions options;
             options.max_range = max_range;
             options.clear_void_rays = clear_void_rays;
@@ -197,7 +197,7 @@ Raises ValueError for non-finite input.
           "Leaves whose occupancy is above the threshold.")
       .def(
           "probability",
-          [](const MapHandle& h, const py::handle& points) {
+          [](const MapHandle& h, const Rows<double>& points) {
             return perPoint<double>(h, points, [](const OccupancyMap& map, const Eigen::Vector3d& p) {
               return map.probability(p);
             });
@@ -206,7 +206,7 @@ Raises ValueError for non-finite input.
           "Occupancy probability of the voxel containing each point of an (N, 3) array; 0.5 where unknown.")
       .def(
           "is_known",
-          [](const MapHandle& h, const py::handle& points) {
+          [](const MapHandle& h, const Rows<double>& points) {
             return perPoint<bool>(
                 h, points, [](const OccupancyMap& map, const Eigen::Vector3d& p) { return map.isKnown(p); });
           },

@@ -40,8 +40,8 @@ py::dict optionsDict(const ScoreOptions& o) {
   return d;
 }
 
-py::dict score(const ScorerHandle& h, const py::handle& candidates, const py::object& progress) {
-  const auto a = rows<double>(candidates, 4, "candidates", "x, y, z, yaw");
+py::dict score(const ScorerHandle& h, const Rows<double>& candidates, const py::object& progress) {
+  const auto& a = checkRows(candidates, 4, "candidates", "x, y, z, yaw");
   const auto n = static_cast<std::size_t>(a.shape(0));
   std::vector<CandidateView> views(n);
   const double* c = a.data();

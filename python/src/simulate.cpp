@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 
 #include "bindings.hpp"
 #include "vantage/engine/mission_config.hpp"
@@ -25,12 +26,12 @@ namespace vantage::python {
 namespace {
 
 using SceneHandle = std::shared_ptr<Scene>;
+/// A Scene, or what `vantage simulate --scene` takes: a built-in scene's name or a scene file.
+using SceneArgument = std::variant<SceneHandle, std::filesystem::path>;
 
-SceneHandle sceneOf(const py::handle& scene) {
-  if (py::isinstance<Scene>(scene)) return scene.cast<SceneHandle>();
-  if (!py::isinstance<py::str>(scene) && !py::hasattr(scene, "__fspath__"))
-    throw py::type_error("scene must be a vantage.Scene, a built-in scene name or a scene file");
-  const auto name = py::module_::import("os").attr("fspath")(scene).cast<std::string>();
+SceneHandle sceneOf(const SceneArgument& scene) {
+  if (const auto* handle = std::get_if<SceneHandle>(&scene)) return *handle;
+  const std::string name = std::get<std::filesystem::path>(scene).string();
   py::gil_scoped_release nogil;
   return std::make_shared<Scene>(loadScene(name));
 }
@@ -154,7 +155,7 @@ py::dict scanDict(const ScanRecord& s, const MissionStep& step) {
   return d;
 }
 
-py::object simulate(const py::handle& scene_arg, const SimulateKeywords& k, const py::object& on_scan) {
+py::dict simulate(const SceneArgument& scene_arg, const SimulateKeywords& k, const py::object& on_scan) {
   const MissionConfig c = resolve(k);
   const SceneHandle scene = sceneOf(scene_arg);
   std::exception_ptr failure;  // raised by the callback (or Ctrl-C): re-raised once the mission stopped
@@ -183,7 +184,7 @@ py::object simulate(const py::handle& scene_arg, const SimulateKeywords& k, cons
     metrics = missionMetricsJson(sim.result());
   }
   if (failure) std::rethrow_exception(failure);
-  return py::module_::import("json").attr("loads")(metrics);
+  return py::module_::import("json").attr("loads")(metrics).cast<py::dict>();
 }
 
 }  // namespace
@@ -241,7 +242,7 @@ key or an invalid value and OSError for a file that cannot be read.
 )doc";
   m.def(
       "simulate",
-      [](const py::handle& scene, const py::object& config, std::optional<std::string> gain,
+      [](const SceneArgument& scene, const py::object& config, std::optional<std::string> gain,
          std::optional<std::string> planner, std::optional<long long> seed, std::optional<int> threads,
          std::optional<int> max_scans, const py::object& on_scan, const py::kwargs& keys) {
         return simulate(scene, {config, keys, std::move(gain), std::move(planner), seed, threads, max_scans},

@@ -213,8 +213,8 @@ def test_bad_candidates_and_misuse_raise(fixture_octree):
         scorer.score(np.zeros(4))
     with pytest.raises(ValueError, match=r"got shape \(2, 3\)$"):
         scorer.score(np.zeros((2, 3)))
-    with pytest.raises(ValueError, match="^candidates must be a numeric array$"):
-        scorer.score([["a", "b", "c", "d"]])
+    with pytest.raises(TypeError):
+        scorer.score([["a", "b", "c", "d"]])  # not numbers
     bad = np.zeros((3, 4))
     bad[1, 3] = np.nan
     with pytest.raises(ValueError, match="^candidate 1 has a non-finite origin or yaw$"):
