@@ -48,15 +48,14 @@ py::dict score(const ScorerHandle& h, const Rows<double>& candidates, const py::
   for (std::size_t i = 0; i < n; ++i)
     views[i] = {Eigen::Vector3d(c[4 * i], c[4 * i + 1], c[4 * i + 2]), c[4 * i + 3]};
 
-  // The progress callback runs on this thread between chunks of candidates: it takes the GIL back for
-  // the Python call and for Ctrl-C (an exception it raises ends the scoring there).
-  ProgressFn report;
-  if (!progress.is_none())
-    report = [&progress](std::size_t done, std::size_t total) {
-      py::gil_scoped_acquire gil;
-      progress(done, total);
-      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-    };
+  // Runs on this thread between chunks of candidates (as `vantage score`'s progress bar does: the
+  // scores are the same, and measured no slower): it takes the GIL back for Ctrl-C and the caller's
+  // callback; an exception either raises ends the scoring there.
+  const ProgressFn report = [&progress](std::size_t done, std::size_t total) {
+    py::gil_scoped_acquire gil;
+    if (!progress.is_none()) progress(done, total);
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  };
   std::vector<CandidateScore> scores;
   {
     py::gil_scoped_release nogil;
@@ -140,9 +139,9 @@ Raises ValueError for an invalid setting, with ``vantage score``'s message.
 Scores candidates: an (N, 4) array of x, y, z (sensor origin, metres) and yaw (radians). Returns a
 dict of numpy arrays of length N, in input order: ``gain`` (G_c, Eq. 2), ``gain_per_ray`` and
 ``rays`` (|R_c|). ``progress(done, total)``, when given, is called every few candidates (holding the
-GIL; an exception it raises, or Ctrl-C, ends the scoring; it must not call ``set_map`` on this
-scorer, which waits for the scoring to end). Without it, Ctrl-C is seen when the scoring returns.
-Raises RuntimeError before ``set_map`` and ValueError for a non-finite candidate.
+GIL; an exception it raises ends the scoring; it must not call ``set_map`` on this scorer, which
+waits for the scoring to end). Ctrl-C ends the scoring within a few candidates. Raises RuntimeError
+before ``set_map`` and ValueError for a non-finite candidate.
 )doc")
       .def_property_readonly(
           "options", [](const ScorerHandle& h) { return optionsDict(h.scorer.options()); },

@@ -2,7 +2,9 @@
 array contract; the GIL released while it scores."""
 
 import csv
+import os
 import re
+import signal
 import threading
 import time
 
@@ -240,6 +242,20 @@ def test_progress_is_reported_and_may_stop_the_scoring(fixture_octree):
 
     with pytest.raises(KeyError, match="stop here"):
         scorer.score(candidates, progress=stop)
+
+
+@pytest.mark.unit
+def test_ctrl_c_ends_the_scoring(fixture_octree):
+    scorer = vantage.Scorer()
+    scorer.set_map(fixture_octree)
+    candidates = random_candidates(400)  # some 10 s of work on two cores
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        scorer.score(candidates)
+    assert time.perf_counter() - start < 3.0
+    timer.join()
 
 
 @pytest.mark.unit
