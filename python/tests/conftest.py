@@ -23,13 +23,13 @@ def pytest_collection_modifyitems(config, items):
             raise pytest.UsageError(f"{item.nodeid}: needs exactly one of the markers {CATEGORIES}, has {found}")
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def source_dir() -> pathlib.Path:
     env = os.environ.get("VANTAGE_SOURCE_DIR")
     return pathlib.Path(env) if env else pathlib.Path(__file__).resolve().parents[2]
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def fixture_map(source_dir) -> pathlib.Path:
     """The real octree of tests/data (OctoMap's geb079 building scan, .bt)."""
     return source_dir / "tests" / "data" / "octree_bt" / "geb079.bt"
@@ -59,7 +59,7 @@ class Program:
         return lines[0][len(prefix):]
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def cli() -> Program:
     path = os.environ.get("VANTAGE_CLI")
     if not path:
