@@ -86,8 +86,8 @@ void bindScorer(py::module_& m) {
   const ScoreSettings defaults;
   py::class_<ScorerHandle>(m, "Scorer", R"doc(
 Information gain (paper Eqs. 2-7) of scan candidates over an occupancy map, as ``vantage score``
-computes it: the keywords are its flags without the dashes, with the same defaults and the same
-error messages, and the results are equal to its output bit for bit.
+computes it: the keywords are its flags (``--max-range`` is ``max_range``), with the same defaults and
+the same error messages, and the results are equal to its output bit for bit.
 
 ``set_map`` builds the scorer's own copy of what it needs (the map may change afterwards); ``score``
 may run in several Python threads at once and releases the GIL while it works.

@@ -13,8 +13,8 @@
 
 namespace vantage {
 
-/// `vantage score`'s settings by flag (the Python Scorer's keywords drop the dashes). An unset
-/// optional keeps ScoreOptions' default.
+/// `vantage score`'s settings by flag; the Python Scorer's keywords are the same (`--max-range` is
+/// `max_range`). An unset optional keeps ScoreOptions' default.
 struct ScoreSettings {
   std::string gain = kernels::gainKindName(ScoreOptions{}.gain);     ///< --gain: oa, rse, uv or rsv
   std::string model = kernels::gainModelName(ScoreOptions{}.model);  ///< --model: paper or transparent
