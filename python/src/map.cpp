@@ -113,7 +113,7 @@ release the GIL, and calls that modify the map wait for readers to finish.
             insert(*h, toSweep(points, origin, std::nullopt), options);
             return h;
           },
-          py::arg("points"), py::kw_only(), py::arg("origin") = std::array<double, 3>{0.0, 0.0, 0.0},
+          py::arg("points"), py::arg("origin") = std::array<double, 3>{0.0, 0.0, 0.0}, py::kw_only(),
           py::arg("resolution") = 0.05, py::arg("max_range") = insert_defaults.max_range,
           py::arg("threads") = insert_defaults.threads,
           R"doc(

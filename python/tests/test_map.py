@@ -22,7 +22,7 @@ def test_from_cloud_equals_the_program_byte_for_byte(cli, source_dir, tmp_path):
             "--out", tmp_path / "cli.ot")
     points = vantage.read_point_cloud(str(cloud))
     assert points.dtype == np.float32 and points.ndim == 2 and points.shape[1] == 3 and len(points) > 60000
-    octree = vantage.OccupancyMap.from_cloud(points, origin=(0, 0, 1.5), resolution=0.1, max_range=30)
+    octree = vantage.OccupancyMap.from_cloud(points, (0, 0, 1.5), resolution=0.1, max_range=30)
     octree.save(str(tmp_path / "python.ot"))
     assert (tmp_path / "python.ot").read_bytes() == (tmp_path / "cli.ot").read_bytes()
 

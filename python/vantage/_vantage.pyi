@@ -22,8 +22,8 @@ class OccupancyMap:
     @staticmethod
     def from_cloud(
         points: ArrayLike,
-        *,
         origin: Sequence[float] = (0.0, 0.0, 0.0),
+        *,
         resolution: float = 0.05,
         max_range: float = -1.0,
         threads: int = 0,
