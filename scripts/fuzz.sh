@@ -12,7 +12,8 @@ SECONDS_EACH="${1:-60}"
 shift || true
 BUILD_DIR="$VANTAGE_ROOT/build/fuzz"
 CMAKE_ARGS=(-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g"
-            -DVANTAGE_BUILD_FUZZERS=ON -DVANTAGE_BUILD_TESTS=OFF -DVANTAGE_BUILD_BENCH=OFF -DVANTAGE_BUILD_CLI=OFF)
+            -DVANTAGE_BUILD_FUZZERS=ON -DVANTAGE_BUILD_TESTS=OFF -DVANTAGE_BUILD_BENCH=OFF -DVANTAGE_BUILD_CLI=OFF
+            -DVANTAGE_BUILD_PYTHON=OFF)
 TARGETS=(fuzz_octree_bt fuzz_octree_ot fuzz_pcd fuzz_ply fuzz_xyz fuzz_bz2 fuzz_candidates_csv
          fuzz_scene_file fuzz_config_tree)
 if [ $# -gt 0 ]; then TARGETS=("$@"); fi

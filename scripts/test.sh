@@ -23,7 +23,7 @@ case "$SANITIZE" in
   address,undefined | undefined,address | address | undefined)
     BUILD_DIR="${VANTAGE_BUILD_DIR:-$VANTAGE_ROOT/build/asan}"
     CMAKE_ARGS=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
-                "-DVANTAGE_SANITIZE=$SANITIZE" -DVANTAGE_BUILD_BENCH=OFF)
+                "-DVANTAGE_SANITIZE=$SANITIZE" -DVANTAGE_BUILD_BENCH=OFF -DVANTAGE_BUILD_PYTHON=OFF)
     TARGETS=(vantage_tests)
     # The embedding check builds a consumer against the installed, uninstrumented package: not for
     # a sanitizer tree. Determinism runs under TSan instead.
@@ -34,7 +34,7 @@ case "$SANITIZE" in
   thread)
     BUILD_DIR="${VANTAGE_BUILD_DIR:-$VANTAGE_ROOT/build/tsan}"
     CMAKE_ARGS=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
-                -DVANTAGE_SANITIZE=thread -DVANTAGE_BUILD_BENCH=OFF)
+                -DVANTAGE_SANITIZE=thread -DVANTAGE_BUILD_BENCH=OFF -DVANTAGE_BUILD_PYTHON=OFF)
     TARGETS=(vantage_tests)
     DEFAULT_CTEST=(-L determinism -LE slow)
     export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1 history_size=7 second_deadlock_stack=1 suppressions=$VANTAGE_ROOT/tests/tsan.supp}"
