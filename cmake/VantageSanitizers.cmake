@@ -4,8 +4,9 @@
 #
 #   VANTAGE_SANITIZE=address,undefined   AddressSanitizer + UndefinedBehaviorSanitizer
 #   VANTAGE_SANITIZE=thread              ThreadSanitizer
-#   VANTAGE_BUILD_FUZZERS=ON             the libFuzzer targets of tests/fuzz (clang only), which
-#                                        also instrument the libraries for coverage, ASan and UBSan
+#   VANTAGE_BUILD_FUZZERS=ON             the libFuzzer targets of tests/fuzz (clang only); implies
+#                                        address,undefined when VANTAGE_SANITIZE is empty, and may
+#                                        share the tree with the test suite
 
 set(VANTAGE_SANITIZE "" CACHE STRING "Comma-separated sanitizers for the whole tree (address,undefined or thread)")
 option(VANTAGE_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (requires clang)" OFF)
@@ -18,8 +19,8 @@ if(VANTAGE_BUILD_FUZZERS)
   if(_vantage_sanitize STREQUAL "")
     set(_vantage_sanitize "address,undefined")
   endif()
-  # Coverage instrumentation for the libraries; only the fuzz executables link libFuzzer's main.
-  add_compile_options(-fsanitize=fuzzer-no-link)
+  # Coverage instrumentation goes on the loaders only (tests/fuzz/CMakeLists.txt), so the same tree
+  # can also build the test suite without slowing the engine's code down with it.
 endif()
 
 if(NOT _vantage_sanitize STREQUAL "")

@@ -1,6 +1,7 @@
 # Shared by scripts/mission.sh, scripts/test.sh, scripts/bench.sh and scripts/fuzz.sh: installs the
 # Debian packages Vantage builds against (only those missing), then configures and builds a tree:
-# by default the Release tree in build/release; a caller may set BUILD_DIR and CMAKE_ARGS first.
+# by default the Release tree in build/release; a caller may set BUILD_DIR and CMAKE_ARGS first
+# (use_asan_tree sets them for the ASan + UBSan tree).
 # Sourced, not run.
 set -euo pipefail
 
@@ -38,11 +39,29 @@ install_packages() {
   $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
 }
 
+use_asan_tree() {
+  # The ASan + UBSan tree, build/asan, which scripts/test.sh --sanitize address,undefined (the test
+  # suite) and scripts/fuzz.sh (the libFuzzer targets) share, so CI compiles the instrumented
+  # libraries once. clang, as libFuzzer needs, which also compiles an instrumented tree in about a
+  # third of GCC's time; -O1 with line tables for the reports. Every target gets ASan and UBSan; only
+  # the loaders and the fuzz targets get libFuzzer's coverage instrumentation.
+  BUILD_DIR="${VANTAGE_BUILD_DIR:-$VANTAGE_ROOT/build/asan}"
+  CMAKE_ARGS=(-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
+              "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DVANTAGE_SANITIZE=address,undefined
+              -DVANTAGE_BUILD_FUZZERS=ON -DVANTAGE_BUILD_BENCH=OFF -DVANTAGE_BUILD_PYTHON=OFF)
+  if [ -f "$BUILD_DIR/CMakeCache.txt" ] && ! grep -q '^VANTAGE_BUILD_FUZZERS:BOOL=ON$' "$BUILD_DIR/CMakeCache.txt"; then
+    echo "$BUILD_DIR was configured before it was the shared clang tree (GCC, no fuzzers): remove it" >&2
+    exit 2
+  fi
+  export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1}"
+  export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+}
+
 configure_and_build() {
   # Extra arguments are build targets; none builds everything.
   if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
     local launcher=()
-    # ccache: CI and each tree (release, asan, fuzz) rebuild the same sources; paths are taken relative
+    # ccache: CI and each tree (release, asan) rebuild the same sources; paths are taken relative
     # to the checkout so that a fresh clone elsewhere hits the same entries.
     if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
     say "configuring $BUILD_DIR (${CMAKE_ARGS[*]})"

@@ -1,19 +1,18 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (tests/fuzz, clang with ASan + UBSan) in build/fuzz and runs each for
-# SECONDS (default 60), two at a time (VANTAGE_JOBS), e.g. `scripts/fuzz.sh 30` as CI does.
-# Each target grows its corpus in build/fuzz/corpus/<target>, starting from the committed seeds in
-# tests/fuzz/corpus/<target> and the regression inputs in tests/data/fuzz/<target>; an input that
+# Builds the libFuzzer targets (tests/fuzz, clang with ASan + UBSan) in build/asan, the tree the
+# sanitizer test run shares (scripts/common.sh, use_asan_tree), and runs each for SECONDS (default
+# 60), two at a time (VANTAGE_JOBS), e.g. `scripts/fuzz.sh 30` as CI does.
+# Each target grows its corpus in build/asan/fuzz/corpus/<target>, starting from the committed seeds
+# in tests/fuzz/corpus/<target> and the regression inputs in tests/data/fuzz/<target>; an input that
 # crashes, leaks, trips UBSan, runs out of memory (2 GB) or time (10 s) is saved in
-# build/fuzz/findings/<target>/ and makes the script fail. Extra arguments name the targets to run.
-# Each run appends "date target seconds executions corpus_files corpus_bytes status" to
-# build/fuzz/runs.tsv (the totals in docs/RELIABILITY.md).
+# build/asan/fuzz/findings/<target>/ and makes the script fail. Extra arguments name the targets to
+# run. Each run appends "date target seconds executions corpus_files corpus_bytes status" to
+# build/asan/fuzz/runs.tsv (the totals in docs/RELIABILITY.md).
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 SECONDS_EACH="${1:-60}"
 shift || true
-BUILD_DIR="$VANTAGE_ROOT/build/fuzz"
-CMAKE_ARGS=(-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g"
-            -DVANTAGE_BUILD_FUZZERS=ON -DVANTAGE_BUILD_TESTS=OFF -DVANTAGE_BUILD_BENCH=OFF -DVANTAGE_BUILD_CLI=OFF
-            -DVANTAGE_BUILD_PYTHON=OFF)
+use_asan_tree
+FUZZ_DIR="$BUILD_DIR/fuzz"
 TARGETS=(fuzz_octree_bt fuzz_octree_ot fuzz_pcd fuzz_ply fuzz_xyz fuzz_bz2 fuzz_candidates_csv
          fuzz_scene_file fuzz_config_tree)
 if [ $# -gt 0 ]; then TARGETS=("$@"); fi
@@ -23,7 +22,7 @@ configure_and_build fuzzers
 
 run_one() {
   local t="$1" bin="$BUILD_DIR/tests/fuzz/$1"
-  local corpus="$BUILD_DIR/corpus/$t" findings="$BUILD_DIR/findings/$t" log="$BUILD_DIR/logs/$t.log"
+  local corpus="$FUZZ_DIR/corpus/$t" findings="$FUZZ_DIR/findings/$t" log="$FUZZ_DIR/logs/$t.log"
   mkdir -p "$corpus" "$findings" "$(dirname "$log")"
   local seeds=("$VANTAGE_ROOT/tests/fuzz/corpus/$t")
   [ -d "$VANTAGE_ROOT/tests/data/fuzz/$t" ] && seeds+=("$VANTAGE_ROOT/tests/data/fuzz/$t")
@@ -36,7 +35,7 @@ run_one() {
   files=$(find "$corpus" -type f | wc -l)
   bytes=$(du -sb "$corpus" | cut -f1)
   printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$(date -u +%FT%TZ)" "$t" "$SECONDS_EACH" "${execs:-0}" "$files" "$bytes" \
-      "$status" >>"$BUILD_DIR/runs.tsv"
+      "$status" >>"$FUZZ_DIR/runs.tsv"
   if [ "$status" -ne 0 ]; then
     say "$t: FINDING (status $status), input in $findings, log $log"
     grep -m 3 -E "ERROR|runtime error|terminate called|SUMMARY" "$log" || true
@@ -45,7 +44,7 @@ run_one() {
   say "$t: ${execs:-0} executions in ${SECONDS_EACH} s, corpus $files files ($bytes bytes), clean"
 }
 export -f run_one say
-export BUILD_DIR VANTAGE_ROOT SECONDS_EACH
+export BUILD_DIR FUZZ_DIR VANTAGE_ROOT SECONDS_EACH
 
 say "fuzzing ${#TARGETS[@]} targets for ${SECONDS_EACH} s each, $JOBS at a time"
 if printf '%s\n' "${TARGETS[@]}" | xargs -P "$JOBS" -I{} bash -c 'run_one "$@"' _ {}; then

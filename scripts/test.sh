@@ -3,7 +3,8 @@
 # e.g. `scripts/test.sh -L slow` for the slow tests.
 #
 #   scripts/test.sh                                Release in build/release, every label but `slow`
-#   scripts/test.sh --sanitize address,undefined   ASan + UBSan in build/asan: the unit, property and
+#   scripts/test.sh --sanitize address,undefined   ASan + UBSan in build/asan (clang, the tree the
+#                                                  fuzzers share): the unit, property and
 #                                                  integration labels
 #   scripts/test.sh --sanitize thread              TSan in build/tsan: the determinism label (every
 #                                                  test that runs work on several threads and compares)
@@ -18,18 +19,16 @@ if [ "${1:-}" = "--sanitize" ]; then
 fi
 DEFAULT_CTEST=(-LE slow)
 TARGETS=()
+EXTRA_PACKAGES=()
 case "$SANITIZE" in
   "") ;;
-  address,undefined | undefined,address | address | undefined)
-    BUILD_DIR="${VANTAGE_BUILD_DIR:-$VANTAGE_ROOT/build/asan}"
-    CMAKE_ARGS=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
-                "-DVANTAGE_SANITIZE=$SANITIZE" -DVANTAGE_BUILD_BENCH=OFF -DVANTAGE_BUILD_PYTHON=OFF)
+  address,undefined | undefined,address)
+    use_asan_tree
     TARGETS=(vantage_tests)
+    EXTRA_PACKAGES=(clang)
     # The embedding check builds a consumer against the installed, uninstrumented package: not for
     # a sanitizer tree. Determinism runs under TSan instead.
     DEFAULT_CTEST=(-L "unit|property|integration" -LE slow -E consumer_project)
-    export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1}"
-    export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
     ;;
   thread)
     BUILD_DIR="${VANTAGE_BUILD_DIR:-$VANTAGE_ROOT/build/tsan}"
@@ -44,7 +43,7 @@ case "$SANITIZE" in
     exit 2
     ;;
 esac
-install_packages
+install_packages "${EXTRA_PACKAGES[@]}"
 configure_and_build "${TARGETS[@]}"
 if [ $# -eq 0 ]; then set -- "${DEFAULT_CTEST[@]}"; fi
 say "running the tests (ctest $*)${SANITIZE:+ under $SANITIZE}"

@@ -1,7 +1,14 @@
 # libFuzzer targets, one per loader (docs/RELIABILITY.md). Configured only with
-# -DVANTAGE_BUILD_FUZZERS=ON and clang (cmake/VantageSanitizers.cmake), in a tree of their own
-# (scripts/fuzz.sh uses build/fuzz). Each seed corpus is corpus/<target>/; inputs that once broke a
-# loader are kept in tests/data/fuzz/<target>/ and replayed by the Catch2 suite.
+# -DVANTAGE_BUILD_FUZZERS=ON and clang (cmake/VantageSanitizers.cmake), in the ASan + UBSan tree that
+# the sanitizer test run also uses (build/asan; scripts/fuzz.sh). Each seed corpus is
+# corpus/<target>/; inputs that once broke a loader are kept in tests/data/fuzz/<target>/ and
+# replayed by the Catch2 suite.
+
+# Coverage instrumentation for the library the targets fuzz (the loaders) and for the targets' own
+# sources; only the targets link libFuzzer's main. The rest of the tree stays without it, so the tree
+# that builds both the fuzzers and the test suite (build/asan, scripts/test.sh --sanitize
+# address,undefined) runs the engine's tests at the speed of a plain ASan build.
+target_compile_options(vantage_io PRIVATE -fsanitize=fuzzer-no-link)
 
 function(vantage_add_fuzzer name source)
   cmake_parse_arguments(ARG "" "" "DEFINITIONS;LIBRARIES;SOURCES" ${ARGN})
@@ -9,6 +16,7 @@ function(vantage_add_fuzzer name source)
   target_link_libraries(${name} PRIVATE vantage::io ${ARG_LIBRARIES})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE ${ARG_DEFINITIONS})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   vantage_set_warnings(${name})
   set_property(GLOBAL APPEND PROPERTY VANTAGE_FUZZERS ${name})
