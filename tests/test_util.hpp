@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -33,6 +34,25 @@ inline std::string readFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
+
+/// A path in double quotes, for a shell command line.
+inline std::string quoted(const std::filesystem::path& p) {
+  return "\"" + p.string() + "\"";
+}
+
+/// How many times `what` occurs in s, counting only those that start before `end`.
+inline std::size_t count(const std::string& s, const std::string& what, std::size_t end = std::string::npos) {
+  std::size_t n = 0;
+  for (std::size_t p = s.find(what); p != std::string::npos && p < end; p = s.find(what, p + 1)) ++n;
+  return n;
+}
+
+/// The number of newline-terminated lines in s.
+inline std::size_t lineCount(const std::string& s) {
+  return count(s, "\n");
+}
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 struct CommandResult {
   int status = -1;

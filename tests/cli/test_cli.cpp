@@ -12,13 +12,8 @@
 #include "test_util.hpp"
 #include "vantage/version.hpp"
 
+using vantage::test::lineCount;
 using vantage::test::runCli;
-
-namespace {
-std::size_t lines(const std::string& s) {
-  return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
-}
-}  // namespace
 
 TEST_CASE("vantage --version and --help", "[integration]") {
   auto r = runCli("--version", "version");
@@ -35,7 +30,7 @@ TEST_CASE("vantage usage errors are one line with status 2", "[integration]") {
     const auto r = runCli(args, "usage-error");
     INFO("args: " << args << " stderr: " << r.err);
     CHECK(r.status == 2);
-    CHECK(lines(r.err) == 1);
+    CHECK(lineCount(r.err) == 1);
     CHECK_THAT(r.err, Catch::StartsWith("vantage: error: "));
   }
   CHECK_THAT(runCli("frobnicate", "unknown").err, Catch::Contains("frobnicate"));

@@ -15,16 +15,13 @@
 
 #ifdef VANTAGE_CLI_PATH
 
+using vantage::test::quoted;
 using vantage::test::runCli;
 using vantage::test::writeFile;
 
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string quoted(const fs::path& p) {
-  return "\"" + p.string() + "\"";
-}
 
 std::string floats(std::initializer_list<float> v) {
   std::string s(v.size() * sizeof(float), '\0');

@@ -18,6 +18,8 @@
 #include "test_util.hpp"
 
 namespace fs = std::filesystem;
+using vantage::test::count;
+using vantage::test::quoted;
 
 namespace {
 
@@ -110,20 +112,10 @@ std::vector<std::vector<std::string>> tableRows(const std::string& md, std::size
   return out;
 }
 
-std::size_t count(const std::string& s, const std::string& what) {
-  std::size_t n = 0;
-  for (auto p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
-  return n;
-}
-
 double mean(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += x;
   return s / static_cast<double>(v.size());
-}
-
-std::string quoted(const fs::path& p) {
-  return "\"" + p.string() + "\"";
 }
 
 }  // namespace

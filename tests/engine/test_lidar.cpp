@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "test_util.hpp"
 #include "vantage/engine/lidar.hpp"
 #include "vantage/engine/scene.hpp"
 #include "vantage/kernels/error.hpp"
@@ -11,10 +12,9 @@
 using vantage::LidarOptions;
 using vantage::LidarSimulator;
 using vantage::Scene;
+using vantage::test::kDeg;
 
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 /// Flat ground at z = 0 and a small object buried under it (only the ROI needs it).
 Scene planeScene() {

@@ -10,6 +10,7 @@
 #include "vantage/engine/mission_result.hpp"
 
 using namespace vantage;
+using vantage::test::count;
 
 namespace {
 MissionResult sample() {
@@ -94,12 +95,6 @@ std::vector<std::pair<double, double>> scanMarkers(const std::string& svg, std::
   for (auto it = std::sregex_iterator(head.begin(), head.end(), re); it != std::sregex_iterator(); ++it)
     out.emplace_back(std::stod((*it)[1]), std::stod((*it)[2]));
   return out;
-}
-
-std::size_t count(const std::string& s, const std::string& what, std::size_t end = std::string::npos) {
-  std::size_t n = 0;
-  for (std::size_t p = s.find(what); p != std::string::npos && p < end; p = s.find(what, p + 1)) ++n;
-  return n;
 }
 }  // namespace
 

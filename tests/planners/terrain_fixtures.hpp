@@ -7,6 +7,7 @@
 #include <limits>
 #include <random>
 
+#include "test_util.hpp"
 #include "vantage/kernels/geometry.hpp"
 #include "vantage/planners/elevation_map.hpp"
 #include "vantage/planners/traversability.hpp"
@@ -61,6 +62,5 @@ inline planners::ElevationMap buildMap(const PointCloud& cloud, double cx = 0.0,
 }
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 }  // namespace vantage::test

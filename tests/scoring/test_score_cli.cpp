@@ -7,13 +7,10 @@
 #include "test_util.hpp"
 #include "vantage/engine/occupancy_map.hpp"
 
+using vantage::test::lineCount;
 using vantage::test::runCli;
 
 namespace {
-
-std::size_t lines(const std::string& s) {
-  return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
-}
 
 std::string mapPath() {
   return "\"" + (vantage::test::dataDir() / "octree_bt" / "geb079.bt").string() + "\"";
@@ -37,7 +34,7 @@ TEST_CASE("vantage score writes one round-trip CSV row per candidate", "[integra
   INFO(r.err);
   REQUIRE(r.status == 0);
   CHECK(r.err.empty());
-  CHECK(lines(r.out) == 7);
+  CHECK(lineCount(r.out) == 7);
   CHECK_THAT(r.out,
              Catch::StartsWith("index,x,y,z,yaw,gain,gain_per_ray,rays\n0,0,0,0.69999999999999996,0,"));
   CHECK_THAT(r.out, Catch::Contains(",1080\n"));  // 6° step: 18 × 60 rays
@@ -94,7 +91,7 @@ TEST_CASE("vantage score output is identical for 1, 2 and 4 threads and run to r
       if (first.empty()) first = r.out;
       CHECK(r.out == first);
     }
-    CHECK(lines(first) == 7);
+    CHECK(lineCount(first) == 7);
     CHECK_THAT(first, Catch::Contains(",9900\n"));  // 2° step: 55 × 180 rays
     if (gain == "oa")
       CHECK(first.find(",0,0,9900\n") == std::string::npos);  // OA sees something from every candidate
@@ -141,7 +138,7 @@ TEST_CASE("vantage score rejects bad input with one line and status 2", "[integr
     const auto r = runCli(args, "score-error");
     INFO("args: " << args << "\nstderr: " << r.err);
     CHECK(r.status == 2);
-    CHECK(lines(r.err) == 1);
+    CHECK(lineCount(r.err) == 1);
     CHECK_THAT(r.err, Catch::StartsWith("vantage: error: "));
     CHECK_THAT(r.err, Catch::Contains(needle, Catch::CaseSensitive::No));
     CHECK(r.out.empty());
