@@ -25,6 +25,7 @@ option(VANTAGE_BUILD_BENCH "Build the Google Benchmark executables" ${_vantage_t
 option(VANTAGE_BUILD_CLI "Build the vantage command-line program" ${_vantage_top})
 option(VANTAGE_BUILD_PYTHON "Build the Python package vantage (pybind11)" ${_vantage_top})
 option(VANTAGE_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
+option(VANTAGE_UNITY_BUILD "Compile the test suite, the program and the Python module in a few large units" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(VantageTargets)
@@ -78,6 +79,19 @@ endif()
 
 if(VANTAGE_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
+endif()
+
+# Unity build of the front ends only: the test files, the program's commands and the binding files
+# each parse the same heavy headers (Catch2, CLI11, pybind11, Eigen, nlohmann/json) and compile the
+# same inline code again, so a cold build of them takes about half the time in batches of 8. CI
+# turns it on (.ci/run); day-to-day work leaves it off, where one edit would recompile a whole batch.
+# The libraries stay one unit per file: they are the code under test, compiled as embedders do.
+if(VANTAGE_UNITY_BUILD)
+  foreach(_target vantage_tests vantage_cli vantage_python)
+    if(TARGET ${_target})
+      set_target_properties(${_target} PROPERTIES UNITY_BUILD ON)
+    endif()
+  endforeach()
 endif()
 
 # ---- install / export -------------------------------------------------------------------------

@@ -64,8 +64,11 @@ configure_and_build() {
     # ccache: CI and each tree (release, asan) rebuild the same sources; paths are taken relative
     # to the checkout so that a fresh clone elsewhere hits the same entries.
     if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
-    say "configuring $BUILD_DIR (${CMAKE_ARGS[*]})"
-    cmake -S "$VANTAGE_ROOT" -B "$BUILD_DIR" -G Ninja "${launcher[@]}" "${CMAKE_ARGS[@]}"
+    # VANTAGE_CMAKE_ARGS: further options for every new tree, e.g. -DVANTAGE_UNITY_BUILD=ON (CI).
+    local extra=()
+    read -r -a extra <<<"${VANTAGE_CMAKE_ARGS:-}"
+    say "configuring $BUILD_DIR (${CMAKE_ARGS[*]} ${extra[*]})"
+    cmake -S "$VANTAGE_ROOT" -B "$BUILD_DIR" -G Ninja "${launcher[@]}" "${CMAKE_ARGS[@]}" "${extra[@]}"
   else
     say "reusing the build in $BUILD_DIR"
   fi
