@@ -39,6 +39,9 @@ ig:
   unresolved:
     factor: 1  # after each scan, unknown voxels its pose reached and left unknown weigh this x (SPEC §2b); 1: off
     min_visibility: 0.5  # a voxel counts as reached from this visibility up
+  surface_frontier:
+    weight: 1  # unknown voxels next to a seen surface and to seen free space weigh this x (SPEC §2b); 1: off
+    min_height: 0.15  # the surface's voxels lie this far above the known floor, m
   angular_step_deg: 1  # candidate ray grid step, degrees (SPEC §2: 1.0)
   max_range: 2e+01  # candidate ray length, m (SPEC §2: 20)
   roll_scan_fov: false  # candidate rays only where the rolling sweep samples (lidar beams and roll); false: the whole band
@@ -84,6 +87,7 @@ goals:
   spacing: 2  # goals along a ring, m apart (at least)
   max: 48  # most goals per decision
   advantage: 1.5  # walk to a goal only when its utility is this x the best candidate's
+  keep_advantage: 1.5  # keep the last transit's goal while its utility is this x the best candidate's (<= advantage)
   transit_share: 1  # a transit steps to the best candidate making this share of the largest progress; 1: the nearest
   min_progress: 1  # a transit brings the robot this much closer to its goal, m
   around: true  # progress to a goal counts the walk round the ROI; false: the straight-line distance

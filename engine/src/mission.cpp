@@ -160,6 +160,8 @@ struct Mission::Impl {
     if (!(o.stance_radius >= 0.0)) throw InputError("elevation.stance_radius must be >= 0");
     if (o.goals.enabled && (!(o.goals.near_offset >= 0.0) || !(o.goals.spacing > 0.0) || o.goals.max < 1))
       throw InputError("goals: near_offset must be >= 0, spacing > 0 and max >= 1");
+    if (o.goals.enabled && !(o.goals.keep_advantage > 0.0 && o.goals.keep_advantage <= o.goals.advantage))
+      throw InputError("goals.keep_advantage must lie in (0, goals.advantage]");
     if (o.goals.enabled && !(o.goals.transit_share >= 0.0 && o.goals.transit_share <= 1.0))
       throw InputError("goals: transit_share must lie in [0, 1]");
     if (o.body_check && (!(o.body_floor_gap >= 0.0) || !(o.body_height > o.body_floor_gap)))
@@ -170,6 +172,10 @@ struct Mission::Impl {
       throw InputError("ig.unresolved.factor must lie in (0, 1]");
     if (!(o.unresolved.min_visibility > 0.0 && o.unresolved.min_visibility <= 1.0))
       throw InputError("ig.unresolved.min_visibility must lie in (0, 1]");
+    if (!(o.surface_frontier.weight >= 1.0) || !std::isfinite(o.surface_frontier.weight))
+      throw InputError("ig.surface_frontier.weight must be a finite number >= 1");
+    if (!(o.surface_frontier.min_height >= 0.0) || !std::isfinite(o.surface_frontier.min_height))
+      throw InputError("ig.surface_frontier.min_height must be a finite number >= 0");
     if (o.max_scans < 1) throw InputError("mission.max_scans must be at least 1");
     if (!(o.sensor_height > 0.0)) throw InputError("mission.sensor_height must be positive");
     if (o.planner == PlannerKind::kCircle && o.circle_scans < 1)
@@ -189,6 +195,8 @@ struct Mission::Impl {
   }
 
   MissionStep addScan(const Sweep& sweep, const Pose2& pose);
+  void integrate(const Sweep& sweep, const Pose2& pose, ScanRecord& rec);
+  void updateTerrain(const Sweep& sweep, const Pose2& pose);
   PointCloud objectVoxels(double ground_z) const;
   std::size_t chooseBaseline(const planners::ScanCandidates& c);
 
@@ -252,12 +260,10 @@ std::size_t Mission::Impl::chooseBaseline(const planners::ScanCandidates& c) {
   return best;
 }
 
-MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
+void Mission::Impl::integrate(const Sweep& sweep, const Pose2& pose, ScanRecord& rec) {
   if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw) ||
       !sweep.origin.allFinite())
     throw InputError("scan pose and sweep origin must be finite");
-  MissionStep step;
-  ScanRecord& rec = step.record;
   rec.index = ++scans;
   rec.pose = pose;
   rec.coverage = std::numeric_limits<double>::quiet_NaN();
@@ -280,16 +286,11 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   cloud.insert(cloud.end(), last.begin(), last.end());
   rec.processed = last.size();
   visited.push_back(pose);
+}
 
-  if (scans >= options.max_scans || (options.planner == PlannerKind::kCircle &&
-                                     scans >= std::min(options.max_scans, options.circle_scans))) {
-    step.outcome = MissionStep::Outcome::kScanBudget;
-    return step;
-  }
-
+void Mission::Impl::updateTerrain(const Sweep& sweep, const Pose2& pose) {
   // Terrain (SPEC §1 steps 4–5). The LiDAR cannot see the ground under the robot's own body, which it
   // is standing on: that disc is known ground at the feet's height.
-  const auto t_plan = std::chrono::steady_clock::now();
   const double ground_z = sweep.origin.z() - options.sensor_height;
   elevation.insert(sweep.points);
   elevation.addGroundDisc(pose.x, pose.y, ground_z, options.stance_radius);
@@ -302,6 +303,22 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   } else {
     traversability.emplace(elevation, trav_options);
   }
+}
+
+MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
+  MissionStep step;
+  ScanRecord& rec = step.record;
+  integrate(sweep, pose, rec);
+
+  if (scans >= options.max_scans || (options.planner == PlannerKind::kCircle &&
+                                     scans >= std::min(options.max_scans, options.circle_scans))) {
+    step.outcome = MissionStep::Outcome::kScanBudget;
+    return step;
+  }
+
+  const auto t_plan = std::chrono::steady_clock::now();
+  const double ground_z = sweep.origin.z() - options.sensor_height;
+  updateTerrain(sweep, pose);
 
   // Candidates (step 6). The robot stands where it stands, but its map may call that pose invalid
   // once a closer look shows a nearby step inside the filter windows; it then plans from the nearest
@@ -351,7 +368,24 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
           options.ig.unknown_high, options.unresolved.min_visibility, terrain ? &*terrain : nullptr);
       for (const auto& v : missed) unresolved.scale(v, options.unresolved.factor);
     }
-    scorer.setMap(map, &unresolved);
+    if (options.surface_frontier.weight > 1.0) {
+      // The surface frontier of this map (SPEC §2b), on top of what earlier scans left unresolved.
+      std::optional<kernels::TerrainHeightfield> floor;
+      double above = options.surface_frontier.min_height;
+      if (terrain) {
+        above += options.ground_margin;  // the occluding terrain lies ground_margin below the floor
+      } else {
+        floor = terrainFromElevation(elevation, roi, 0.0);
+      }
+      const kernels::TerrainHeightfield* ground = terrain ? &*terrain : &*floor;
+      kernels::InformationWeights weights = unresolved;
+      for (const auto& v : kernels::surfaceFrontierVoxels(map.tree(), roi, options.ig.unknown_low,
+                                                          options.ig.unknown_high, ground, above))
+        weights.scale(v, options.surface_frontier.weight);
+      scorer.setMap(map, &weights);
+    } else {
+      scorer.setMap(map, &unresolved);
+    }
     if (terrain) scorer.setTerrain(std::move(*terrain));
     std::vector<CandidateView> views;
     views.reserve(poses.size());
@@ -387,15 +421,20 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
       return decision.utilities[a] > decision.utilities[b];
     });
-    if (options.goals.commit && committed_goal) {  // the last transit's goal first, when still offered
+    std::optional<std::size_t> kept;  // the last transit's goal, first when still offered
+    if (options.goals.commit && committed_goal) {
       const auto it = std::find_if(order.begin(), order.end(), [&](std::size_t k) {
         return poses[k].x == committed_goal->x() && poses[k].y == committed_goal->y();
       });
-      if (it != order.end()) std::rotate(order.begin(), it, it + 1);
+      if (it != order.end()) {
+        kept = *it;
+        std::rotate(order.begin(), it, it + 1);
+      }
     }
     chosen = chosen_goal = best_local;
     for (const std::size_t k : order) {
-      if (!(decision.utilities[k] > options.goals.advantage * decision.utilities[best_local])) continue;
+      const double advantage = kept == k ? options.goals.keep_advantage : options.goals.advantage;
+      if (!(decision.utilities[k] > advantage * decision.utilities[best_local])) continue;
       const Pose2& g = poses[k];
       const Eigen::Vector2d goal_xy(g.x, g.y);
       const auto distance = [&](const Pose2& p) {
@@ -483,6 +522,38 @@ MissionStep Mission::addScan(const Sweep& sweep, const Pose2& pose) {
     out = impl_->addScan(sweep, pose);
   });
   return out;
+}
+
+void Mission::replayScan(const Sweep& sweep, const Pose2& pose) {
+  impl_->arena.execute([&] {
+    enableFlushDenormals();
+    ScanRecord rec;
+    impl_->integrate(sweep, pose, rec);
+    impl_->updateTerrain(sweep, pose);
+  });
+}
+
+MissionState Mission::state() const {
+  MissionState s;
+  s.first_best_utility = impl_->selector.firstBestUtility();
+  s.low_decisions = impl_->low_decisions;
+  s.committed_goal = impl_->committed_goal;
+  s.circle_next = impl_->circle_next;
+  s.unresolved = impl_->unresolved.entries();
+  return s;
+}
+
+void Mission::restoreState(const MissionState& state) {
+  if (state.low_decisions < 0 || state.circle_next < 0)
+    throw InputError("mission state: negative decision or waypoint count");
+  for (const auto& [v, w] : state.unresolved)
+    if (!(w > 0.0) || !std::isfinite(w)) throw InputError("mission state: an information weight is not positive");
+  impl_->selector.restoreFirstBestUtility(state.first_best_utility);
+  impl_->low_decisions = state.low_decisions;
+  impl_->committed_goal = state.committed_goal;
+  impl_->circle_next = state.circle_next;
+  impl_->unresolved.clear();
+  for (const auto& [v, w] : state.unresolved) impl_->unresolved.scale(v, w);
 }
 
 const OccupancyMap& Mission::map() const noexcept {

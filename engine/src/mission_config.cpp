@@ -110,6 +110,10 @@ Table makeTable(MissionConfig& c) {
          "after each scan, unknown voxels its pose reached and left unknown weigh this x (SPEC §2b); 1: off");
   t.real("ig.unresolved.min_visibility", m.unresolved.min_visibility,
          "a voxel counts as reached from this visibility up");
+  t.real("ig.surface_frontier.weight", m.surface_frontier.weight,
+         "unknown voxels next to a seen surface and to seen free space weigh this x (SPEC §2b); 1: off");
+  t.real("ig.surface_frontier.min_height", m.surface_frontier.min_height,
+         "the surface's voxels lie this far above the known floor, m");
   t.real("ig.angular_step_deg", m.ig.rays.angular_step_deg,
          "candidate ray grid step, degrees (SPEC §2: 1.0)");
   t.real("ig.max_range", m.ig.rays.max_range, "candidate ray length, m (SPEC §2: 20)");
@@ -164,6 +168,8 @@ Table makeTable(MissionConfig& c) {
   t.integer("goals.max", m.goals.max, "most goals per decision", 1);
   t.real("goals.advantage", m.goals.advantage,
          "walk to a goal only when its utility is this x the best candidate's");
+  t.real("goals.keep_advantage", m.goals.keep_advantage,
+         "keep the last transit's goal while its utility is this x the best candidate's (<= advantage)");
   t.real("goals.transit_share", m.goals.transit_share,
          "a transit steps to the best candidate making this share of the largest progress; 1: the nearest");
   t.real("goals.min_progress", m.goals.min_progress,

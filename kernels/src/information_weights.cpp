@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vantage/kernels/error.hpp"
+
 namespace vantage::kernels {
 namespace {
 
@@ -133,6 +135,93 @@ std::vector<VoxelIndex> unresolvedVoxels(const octomap::OcTree& tree, const RayP
   std::sort(all.begin(), all.end());
   all.erase(std::unique(all.begin(), all.end()), all.end());
   return all;
+}
+
+std::vector<VoxelIndex> surfaceFrontierVoxels(const octomap::OcTree& tree, const Aabb& roi, double unknown_low,
+                                              double unknown_high, const TerrainHeightfield* terrain,
+                                              double min_height) {
+  std::vector<VoxelIndex> out;
+  if (!roi.valid()) return out;
+  const double res = tree.getResolution();
+  const VoxelIndex lo = voxelOf(roi.min, res), hi = voxelOf(roi.max, res);
+  const std::int64_t nx = hi[0] - lo[0] + 1, ny = hi[1] - lo[1] + 1, nz = hi[2] - lo[2] + 1;
+  if (nx <= 0 || ny <= 0 || nz <= 0) return out;
+  if (nx * ny * nz > (std::int64_t{1} << 31))
+    throw InputError("surface frontier: the ROI holds more than 2^31 voxels of the map's resolution");
+  // One byte per ROI voxel: 0 unknown (never observed or in the band), 1 free, 2 occupied, 3 occupied
+  // and high enough above the terrain to be part of an object.
+  enum : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2, kObject = 3 };
+  std::vector<std::uint8_t> cell(static_cast<std::size_t>(nx * ny * nz), kUnknown);
+  const auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) -> std::uint8_t& {
+    return cell[static_cast<std::size_t>((k * ny + j) * nx + i)];
+  };
+  octomap::OcTreeKey kmin, kmax;
+  {
+    VoxelIndex a = lo, b = hi;
+    for (int i = 0; i < 3; ++i) {
+      a[i] = std::clamp<std::int64_t>(a[i], -kOffset, kOffset - 1);
+      b[i] = std::clamp<std::int64_t>(b[i], -kOffset, kOffset - 1);
+    }
+    toKey(a, kmin);
+    toKey(b, kmax);
+  }
+  // Keys, not coordinates: the voxel range exactly as voxelOf() cuts it.
+  for (auto it = tree.begin_leafs_bbx(kmin, kmax), end = tree.end_leafs_bbx(); it != end; ++it) {
+    const double p = it->getOccupancy();
+    std::uint8_t state = kUnknown;
+    if (p < unknown_low) state = kFree;
+    else if (p > unknown_high) state = kOccupied;
+    if (state == kUnknown) continue;
+    // The leaf's voxels: a leaf at depth d is a cube of 2^(16 - d) voxels, aligned on its key.
+    const std::int64_t side = std::int64_t{1} << (tree.getTreeDepth() - it.getDepth());
+    const octomap::OcTreeKey key = it.getIndexKey();
+    VoxelIndex v0;
+    for (int a = 0; a < 3; ++a) v0[a] = static_cast<std::int64_t>(key[a]) - kOffset;
+    std::int64_t b0[3], b1[3];
+    bool empty = false;
+    for (int a = 0; a < 3; ++a) {
+      b0[a] = std::max(v0[a], lo[a]) - lo[a];
+      b1[a] = std::min(v0[a] + side, hi[a] + 1) - lo[a];
+      empty = empty || b0[a] >= b1[a];
+    }
+    if (empty) continue;
+    for (std::int64_t k = b0[2]; k < b1[2]; ++k)
+      for (std::int64_t j = b0[1]; j < b1[1]; ++j)
+        for (std::int64_t i = b0[0]; i < b1[0]; ++i) {
+          std::uint8_t s = state;
+          if (s == kOccupied) {
+            s = kObject;
+            if (terrain && !terrain->empty()) {
+              const double x = (static_cast<double>(i + lo[0]) + 0.5) * res;
+              const double y = (static_cast<double>(j + lo[1]) + 0.5) * res;
+              const double z = (static_cast<double>(k + lo[2]) + 0.5) * res;
+              const auto ti = static_cast<std::int64_t>(std::floor((x - terrain->x0()) / terrain->cell()));
+              const auto tj = static_cast<std::int64_t>(std::floor((y - terrain->y0()) / terrain->cell()));
+              if (ti >= 0 && tj >= 0 && ti < terrain->nx() && tj < terrain->ny() &&
+                  z < terrain->height(static_cast<int>(ti), static_cast<int>(tj)) + min_height)
+                s = kOccupied;
+            }
+          }
+          at(i, j, k) = s;
+        }
+  }
+  // An unknown voxel with an object voxel and a free voxel among its 26 neighbours.
+  for (std::int64_t k = 0; k < nz; ++k)
+    for (std::int64_t j = 0; j < ny; ++j)
+      for (std::int64_t i = 0; i < nx; ++i) {
+        if (at(i, j, k) != kUnknown) continue;
+        bool free = false, object = false;
+        for (std::int64_t c = std::max<std::int64_t>(k - 1, 0); c <= std::min(k + 1, nz - 1); ++c)
+          for (std::int64_t b = std::max<std::int64_t>(j - 1, 0); b <= std::min(j + 1, ny - 1); ++b)
+            for (std::int64_t a = std::max<std::int64_t>(i - 1, 0); a <= std::min(i + 1, nx - 1); ++a) {
+              const std::uint8_t s = at(a, b, c);
+              free = free || s == kFree;
+              object = object || s == kObject;
+            }
+        if (free && object) out.push_back({i + lo[0], j + lo[1], k + lo[2]});
+      }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 }  // namespace vantage::kernels

@@ -137,6 +137,14 @@ TEST_CASE("a mission is identical for 1 and 2 threads and for two missions in on
   const auto du1 = describe(runCar(u1));
   CHECK(du1 == describe(runCar(u2)));
   CHECK(du1 != describe(a));
+
+  // The surface frontier (ig.surface_frontier): weights recomputed at every decision, the same for
+  // any thread count.
+  MissionConfig f1 = smallConfig(3, 1), f2 = smallConfig(3, 2);
+  f1.mission.surface_frontier.weight = f2.mission.surface_frontier.weight = 8.0;
+  const auto df1 = describe(runCar(f1));
+  CHECK(df1 == describe(runCar(f2)));
+  CHECK(df1 != describe(a));
 }
 
 TEST_CASE("mission configuration: the printed defaults read back, keys override, unknown keys fail",
@@ -177,6 +185,14 @@ TEST_CASE("mission configuration: the printed defaults read back, keys override,
   vantage::applyMissionConfig(
       vantage::io::ConfigTree::fromString("ig:\n  unresolved:\n    factor: 0.25\n", "u.yaml"), u);
   CHECK(u.mission.unresolved.factor == 0.25);
+  vantage::applyMissionConfig(vantage::io::ConfigTree::fromString(
+                                  "ig:\n  surface_frontier:\n    weight: 8\n    min_height: 0.3\n"
+                                  "goals:\n  keep_advantage: 1.1\n",
+                                  "f.yaml"),
+                              u);
+  CHECK(u.mission.surface_frontier.weight == 8.0);
+  CHECK(u.mission.surface_frontier.min_height == 0.3);
+  CHECK(u.mission.goals.keep_advantage == 1.1);
 }
 
 TEST_CASE("docs/config.yaml is the printed default configuration", "[unit]") {
@@ -215,6 +231,12 @@ TEST_CASE("Mission rejects bad options and input", "[unit]") {
   CHECK_THROWS_AS(vantage::Mission(o, roi), vantage::InputError);
   CHECK_THROWS_AS(vantage::Mission(vantage::MissionOptions{}, vantage::Aabb{{1, 1, 1}, {-1, -1, -1}}),
                   vantage::InputError);
+  vantage::MissionOptions k;
+  k.goals.keep_advantage = k.goals.advantage * 1.5;  // a hysteresis above the entry threshold
+  CHECK_THROWS_AS(vantage::Mission(k, roi), vantage::InputError);
+  vantage::MissionOptions f;
+  f.surface_frontier.weight = 0.5;
+  CHECK_THROWS_AS(vantage::Mission(f, roi), vantage::InputError);
   vantage::Mission m(vantage::MissionOptions{}, roi);
   vantage::Sweep sweep;
   sweep.origin = {0, 0, 0.7};

@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,7 @@
 #include "vantage/engine/scorer.hpp"
 #include "vantage/engine/sweep_processing.hpp"
 #include "vantage/kernels/geometry.hpp"
+#include "vantage/kernels/voxel_walk.hpp"
 #include "vantage/planners/costs.hpp"
 #include "vantage/planners/elevation_map.hpp"
 #include "vantage/planners/terrain_planner.hpp"
@@ -84,6 +87,15 @@ struct MissionOptions {
     double factor = 1.0;          ///< `ig.unresolved.factor`, in (0, 1]
     double min_visibility = 0.5;  ///< `ig.unresolved.min_visibility`, in (0, 1]
   } unresolved;
+  /// `ig.surface_frontier.*` (SPEC §2b, "surface frontier"): the unknown voxels where a seen surface
+  /// continues into the unseen (kernels::surfaceFrontierVoxels: next to an occupied voxel at least
+  /// `min_height` above the known floor and to observed free space) weigh `weight` × their information
+  /// at every decision. The object's unseen surface lies there; the unknown behind a seen surface and
+  /// the open unknown away from it keep weight 1. weight 1 turns it off.
+  struct SurfaceFrontier {
+    double weight = 1.0;      ///< `ig.surface_frontier.weight`, >= 1
+    double min_height = 0.15;  ///< `ig.surface_frontier.min_height`, m above the floor, >= 0
+  } surface_frontier;
   planners::ElevationMapOptions elevation;         ///< `elevation.*` (SPEC §1 step 4)
   planners::TraversabilityOptions traversability;  ///< `traversability.*` (SPEC §1 step 5)
   /// `traversability.body_check`: inside the ROI, a cell is unsafe where the occupancy map holds an occupied
@@ -110,6 +122,11 @@ struct MissionOptions {
     /// `goals.advantage`: a goal is walked to only when its utility exceeds this times the best RRT
     /// candidate's: a transit scan is a scan spent on the way.
     double advantage = 1.5;
+    /// `goals.keep_advantage`: the goal of the last transit (with `commit`) is kept while its utility
+    /// exceeds this times the best RRT candidate's: a hysteresis below `advantage`, so a transit is not
+    /// dropped half-way round the object when a scan on the way lowers the goal's utility a little
+    /// (for instance by turning the robot so that the goal lies behind it). `advantage`: none.
+    double keep_advantage = 1.5;
     /// `goals.min_progress`, m: a transit must bring the robot at least this much closer to its goal.
     double min_progress = 1.0;
     /// `goals.transit_share`: the step of a transit is the RRT candidate of highest utility among those
@@ -165,6 +182,18 @@ struct MissionStep {
 };
 [[nodiscard]] std::string outcomeName(MissionStep::Outcome outcome);
 
+/// What a Mission remembers beyond its scans: everything Mission::replayScan does not rebuild from
+/// the sweeps (SPEC §5: the random streams derive from the seed and the scan number, so they need no
+/// state). Mission::state() takes it; Mission::restoreState() sets it after the replay.
+struct MissionState {
+  std::optional<double> first_best_utility;      ///< the termination rule's reference (Eq. 10)
+  int low_decisions = 0;                         ///< consecutive decisions that met the rule
+  std::optional<Eigen::Vector2d> committed_goal;  ///< the last transit's goal (goals.commit)
+  int circle_next = 0;                           ///< circle baseline: waypoints taken
+  /// ig.unresolved's information weights, in Morton order.
+  std::vector<std::pair<kernels::VoxelIndex, double>> unresolved;
+};
+
 /// The loop, one scan at a time.
 /// \note Threading guarantees: none for the object (one mission per thread); internally parallel
 /// inside its own ThreadArena, with outputs identical for any thread count (SPEC §5).
@@ -180,6 +209,15 @@ class Mission {
   /// Integrates the raw sweep taken standing at `pose` (map frame) and plans the next view.
   /// Throws vantage::InputError for a non-finite pose or sweep origin.
   [[nodiscard]] MissionStep addScan(const Sweep& sweep, const Pose2& pose);
+
+  /// Integrates a sweep as addScan() does (map, cloud, elevation map and traversability) without
+  /// planning: a mission resumed from a checkpoint replays its scans so, then restoreState(). After
+  /// replaying the sweeps of scans 1..n at their poses and restoring the state() taken after scan n's
+  /// decision, the next addScan() gives what it gives in the mission that was never interrupted.
+  void replayScan(const Sweep& sweep, const Pose2& pose);
+  [[nodiscard]] MissionState state() const;
+  /// Throws vantage::InputError for a state this mission cannot hold (negative counters).
+  void restoreState(const MissionState& state);
 
   [[nodiscard]] const OccupancyMap& map() const noexcept;
   /// Accumulated processed cloud (what went into the map), map frame.

@@ -56,4 +56,16 @@ class InformationWeights {
                                                        double unknown_high, double min_visibility,
                                                        const TerrainHeightfield* terrain = nullptr);
 
+/// The surface frontier (SPEC §2b, "surface frontier"): every voxel of `roi` in the unknown band
+/// [unknown_low, unknown_high] (or never observed) that touches (by a face, an edge or a corner) both
+/// an occupied voxel (P_o > unknown_high) whose centre lies at least `min_height` above `terrain` and
+/// an observed free voxel (P_o < unknown_low). Those are where a seen surface continues into the
+/// unseen, as opposed to the unknown behind a seen surface (the surface lies between it and the free
+/// space) or the open unknown away from every surface. Without `terrain` (or outside it) every occupied voxel counts; voxels
+/// outside the ROI count as unknown. Sorted and unique; one byte of working memory per voxel of the ROI.
+[[nodiscard]] std::vector<VoxelIndex> surfaceFrontierVoxels(const octomap::OcTree& tree, const Aabb& roi,
+                                                            double unknown_low, double unknown_high,
+                                                            const TerrainHeightfield* terrain = nullptr,
+                                                            double min_height = 0.0);
+
 }  // namespace vantage::kernels

@@ -48,6 +48,9 @@ class NbvSelector {
 
   /// U_best of the first decision, once there was one with a candidate.
   [[nodiscard]] std::optional<double> firstBestUtility() const noexcept { return first_best_; }
+  /// Sets what firstBestUtility() returns: a mission resumed from a checkpoint continues with the
+  /// reference its first decision set.
+  void restoreFirstBestUtility(std::optional<double> u) noexcept { first_best_ = u; }
   [[nodiscard]] const CostOptions& costOptions() const noexcept { return costs_; }
 
  private:
