@@ -6,6 +6,9 @@
 #include "commands.hpp"
 #include "mission_run.hpp"
 #include "vantage/engine/mission_config.hpp"
+#include "vantage/io/atomic_file.hpp"
+#include "vantage/io/config_tree.hpp"
+#include "vantage/kernels/error.hpp"
 #include "vantage/kernels/gain.hpp"
 
 namespace vantage::cli {
@@ -21,6 +24,7 @@ struct SimulateArgs {
   std::string planner;
   std::string config;
   std::string out;
+  std::string resume;
   long long seed = -1;
   int threads = -1;
   int max_scans = -1;
@@ -38,6 +42,47 @@ MissionConfig resolveConfig(const SimulateArgs& a) {
   if (a.threads >= 0) c.mission.threads = a.threads;
   if (a.max_scans > 0) c.mission.max_scans = a.max_scans;
   return c;
+}
+
+// Runs the mission with SIGINT ending it after the scan in progress (outputs written, status 130; a
+// second SIGINT is the default: immediate) and a checkpoint after every scan.
+int runSimulation(const Scene& scene, const std::string& source, const MissionConfig& c, const std::string& out,
+                  bool verbose, const SimulationCheckpoint* resume) {
+  g_interrupted = 0;
+  const auto previous = std::signal(SIGINT, [](int) {
+    g_interrupted = 1;
+    std::signal(SIGINT, SIG_DFL);
+  });
+  const MissionResult r = runCheckpointed(scene, source, c, out, verbose, &g_interrupted, resume);
+  std::signal(SIGINT, previous == SIG_ERR ? SIG_DFL : previous);
+  std::cout << "done: coverage " << fmt("%.2f", 100.0 * r.coverage) << " %, " << r.scans.size() << " scans, "
+            << fmt("%.2f", r.distance_m) << " m walked, t_all " << formatMinutesSeconds(r.t_all_s) << ", t_nbv "
+            << fmt("%.3f", r.t_nbv_s) << " s (" << r.rays_per_candidate << " rays/candidate), ended by "
+            << r.terminated_by << "\nreport: " << (fs::path(out) / "report.html").string() << std::endl;
+  return r.terminated_by == "interrupted" ? 130 : 0;
+}
+
+// `--resume DIR`: the scene and configuration come from DIR's checkpoint; only --threads (which no
+// output depends on) and --quiet may be given with it.
+int resumeMission(const SimulateArgs& a) {
+  const std::string file = (fs::path(a.resume) / kCheckpointFile).string();
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec))
+    throw FileError(a.resume + ": no " + kCheckpointFile + " to resume from (written after every scan of "
+                    "'vantage simulate')");
+  const SimulationCheckpoint cp = parseCheckpoint(io::readFile(file), file);
+  MissionConfig c;
+  applyMissionConfig(io::ConfigTree::fromString(cp.configuration, file), c);
+  if (a.threads >= 0) c.mission.threads = a.threads;
+  if (a.print_config) {
+    std::cout << describeMissionConfig(c);
+    return 0;
+  }
+  const Scene scene = loadScene(cp.scene);
+  std::cout << "vantage simulate: resuming " << a.resume << " after scan " << cp.scans.size() << " (scene "
+            << scene.name() << ", gain " << kernels::gainKindName(c.mission.ig.gain) << ", planner "
+            << plannerKindName(c.mission.planner) << ", seed " << c.mission.seed << ")" << std::endl;
+  return runSimulation(scene, cp.scene, c, a.resume, !a.quiet, &cp);
 }
 
 }  // namespace
@@ -58,10 +103,17 @@ Command addSimulateCommand(CLI::App& root) {
   app->add_option("--max-scans", a->max_scans, "Scan budget (default 40)")->check(CLI::Range(1, 100000));
   app->add_option("--config", a->config, "YAML file overriding configuration keys (see --print-config)");
   app->add_option("--out", a->out, "Output directory (default results/<scene>-<gain>-<planner>)");
+  auto* resume = app->add_option(
+      "--resume", a->resume,
+      "Continue the interrupted mission whose output directory this is (its checkpoint.json); the outputs "
+      "are those of the mission never interrupted, apart from measured times");
   app->add_flag("--print-config", a->print_config,
                 "Print the documented configuration with its values and exit");
   app->add_flag("--quiet", a->quiet, "Only the summary, no line per scan");
+  for (const char* other : {"--scene", "--gain", "--planner", "--seed", "--max-scans", "--config", "--out"})
+    resume->excludes(app->get_option(other));
   return {app, [a] {
+            if (!a->resume.empty()) return resumeMission(*a);
             const MissionConfig c = resolveConfig(*a);
             if (a->print_config) {
               std::cout << describeMissionConfig(c);
@@ -76,21 +128,9 @@ Command addSimulateCommand(CLI::App& root) {
                       << kernels::gainKindName(c.mission.ig.gain) << ", planner "
                       << plannerKindName(c.mission.planner) << ", seed " << c.mission.seed << ", "
                       << c.mission.planning.candidates << " candidates, output " << out << std::endl;
-            // SIGINT ends the mission after the scan in progress, with its outputs written (status
-            // 130); a second SIGINT is the default: immediate.
-            g_interrupted = 0;
-            const auto previous = std::signal(SIGINT, [](int) {
-              g_interrupted = 1;
-              std::signal(SIGINT, SIG_DFL);
-            });
-            const MissionResult r = runOne(scene, c, out, !a->quiet, &g_interrupted);
-            std::signal(SIGINT, previous == SIG_ERR ? SIG_DFL : previous);
-            std::cout << "done: coverage " << fmt("%.2f", 100.0 * r.coverage) << " %, " << r.scans.size()
-                      << " scans, " << fmt("%.2f", r.distance_m) << " m walked, t_all "
-                      << formatMinutesSeconds(r.t_all_s) << ", t_nbv " << fmt("%.3f", r.t_nbv_s) << " s ("
-                      << r.rays_per_candidate << " rays/candidate), ended by " << r.terminated_by
-                      << "\nreport: " << (fs::path(out) / "report.html").string() << std::endl;
-            return r.terminated_by == "interrupted" ? 130 : 0;
+            std::error_code ec;
+            const std::string source = fs::is_regular_file(a->scene, ec) ? fs::absolute(a->scene).string() : a->scene;
+            return runSimulation(scene, source, c, out, !a->quiet, nullptr);
           }};
 }
 

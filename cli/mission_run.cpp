@@ -10,6 +10,7 @@
 #include "vantage/engine/simulation.hpp"
 #include "vantage/io/atomic_file.hpp"
 #include "vantage/io/point_cloud_io.hpp"
+#include "vantage/kernels/error.hpp"
 
 namespace vantage::cli {
 namespace {
@@ -43,21 +44,53 @@ std::string fmt(const char* format, double value) {
   return buf;
 }
 
-MissionResult runOne(const Scene& scene, const MissionConfig& c, const std::string& dir, bool verbose,
-                     const volatile std::sig_atomic_t* interrupted) {
+namespace {
+
+MissionResult runAndWrite(const Scene& scene, const MissionConfig& c, const std::string& dir, bool verbose,
+                          const volatile std::sig_atomic_t* interrupted, const std::string* scene_source,
+                          const SimulationCheckpoint* resume) {
   SimulatedMission sim(scene, c.mission, c.lidar);
   const std::size_t rays = sim.mission().raysPerCandidate();
-  const MissionResult& r = sim.run([&](const ScanRecord& s, const MissionStep& step) {
-    if (verbose) printScan(s, step, rays);
-    if (interrupted && *interrupted) sim.requestStop();
-  });
-  writeMissionReport(r, dir);
   const fs::path d(dir);
+  CheckpointCallback on_checkpoint;
+  std::string configuration;
+  if (scene_source) {
+    std::error_code ec;
+    fs::create_directories(d, ec);
+    if (ec) throw FileError("cannot create the output directory " + dir + ": " + ec.message());
+    configuration = describeMissionConfig(c);
+    on_checkpoint = [&](const SimulationCheckpoint& cp) {
+      SimulationCheckpoint named = cp;
+      named.scene = *scene_source;
+      named.configuration = configuration;
+      io::writeFileAtomically((d / kCheckpointFile).string(), checkpointJson(named));
+    };
+  }
+  const MissionResult& r = sim.run(
+      [&](const ScanRecord& s, const MissionStep& step) {
+        if (verbose) printScan(s, step, rays);
+        if (interrupted && *interrupted) sim.requestStop();
+      },
+      on_checkpoint, resume);
+  writeMissionReport(r, dir);
   sim.mission().map().save((d / "map.ot").string());
   sim.mission().map().save((d / "map.bt").string());
   io::writePly((d / "cloud.ply").string(), sim.mission().cloud());
   io::writeFileAtomically((d / "config.yaml").string(), describeMissionConfig(c));
   return r;
+}
+
+}  // namespace
+
+MissionResult runOne(const Scene& scene, const MissionConfig& c, const std::string& dir, bool verbose,
+                     const volatile std::sig_atomic_t* interrupted) {
+  return runAndWrite(scene, c, dir, verbose, interrupted, nullptr, nullptr);
+}
+
+MissionResult runCheckpointed(const Scene& scene, const std::string& scene_source, const MissionConfig& config,
+                              const std::string& dir, bool verbose, const volatile std::sig_atomic_t* interrupted,
+                              const SimulationCheckpoint* resume) {
+  return runAndWrite(scene, config, dir, verbose, interrupted, &scene_source, resume);
 }
 
 }  // namespace vantage::cli

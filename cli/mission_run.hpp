@@ -9,6 +9,7 @@
 #include "vantage/engine/mission_config.hpp"
 #include "vantage/engine/mission_result.hpp"
 #include "vantage/engine/scene.hpp"
+#include "vantage/engine/simulation.hpp"
 
 namespace vantage::cli {
 
@@ -25,5 +26,15 @@ extern const CLI::Validator kNonNegative;
 /// Returns the result.
 MissionResult runOne(const Scene& scene, const MissionConfig& config, const std::string& dir, bool verbose,
                      const volatile std::sig_atomic_t* interrupted = nullptr);
+
+/// Where `vantage simulate` keeps a mission's checkpoint: dir/checkpoint.json.
+inline constexpr const char* kCheckpointFile = "checkpoint.json";
+
+/// runOne() for `vantage simulate`: also writes dir/checkpoint.json (atomically) after every scan the
+/// mission continues from, naming the scene by `scene_source` (a built-in name or an absolute file
+/// path), and continues from `resume` when given (SimulatedMission::run).
+MissionResult runCheckpointed(const Scene& scene, const std::string& scene_source, const MissionConfig& config,
+                              const std::string& dir, bool verbose, const volatile std::sig_atomic_t* interrupted,
+                              const SimulationCheckpoint* resume);
 
 }  // namespace vantage::cli

@@ -70,7 +70,8 @@ target_sources(vantage_engine PRIVATE
   src/terrain_occlusion.cpp
   src/mission_config.cpp
   src/mission_report.cpp
-  src/simulation.cpp)
+  src/simulation.cpp
+  src/simulation_checkpoint.cpp)
 target_link_libraries(vantage_engine PRIVATE nlohmann_json::nlohmann_json)
 
 set_source_files_properties(src/build_info.cpp PROPERTIES COMPILE_DEFINITIONS

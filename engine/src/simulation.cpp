@@ -56,6 +56,11 @@ SimulatedMission::SimulatedMission(const Scene& scene, const MissionOptions& opt
 SimulatedMission::~SimulatedMission() = default;
 
 const MissionResult& SimulatedMission::run(const ScanCallback& on_scan) {
+  return run(on_scan, {}, nullptr);
+}
+
+const MissionResult& SimulatedMission::run(const ScanCallback& on_scan, const CheckpointCallback& on_checkpoint,
+                                           const SimulationCheckpoint* resume) {
   Impl& s = *impl_;
   const MissionOptions& o = s.mission.options();
   MissionResult& r = s.result;
@@ -74,7 +79,33 @@ const MissionResult& SimulatedMission::run(const ScanCallback& on_scan) {
   r.path.push_back(pose);
   double compute = 0.0, nbv_sum = 0.0, planning_sum = 0.0;
   int decisions = 0;
-  for (int scan = 0;; ++scan) {
+  int first_scan = 0;
+  if (resume) {
+    // The scans the checkpoint took, replayed: their sweeps are functions of pose, seed and number.
+    const auto& c = *resume;
+    if (c.scans.empty() || static_cast<int>(c.scans.size()) >= o.max_scans)
+      throw InputError("checkpoint: " + std::to_string(c.scans.size()) + " scans for a budget of " +
+                       std::to_string(o.max_scans));
+    for (std::size_t k = 0; k < c.scans.size(); ++k) {
+      if (!c.scans[k].decided || c.scans[k].index != static_cast<int>(k) + 1)
+        throw InputError("checkpoint: scan " + std::to_string(k + 1) + " is not a decided scan of this mission");
+      const Sweep sweep = s.lidar.simulate(c.scans[k].pose, o.seed, static_cast<std::uint64_t>(k));
+      s.mission.replayScan(sweep, c.scans[k].pose);
+      s.coverage.addPoints(s.mission.lastProcessed());
+    }
+    s.mission.restoreState(c.mission);
+    r.scans = c.scans;
+    r.path = c.path;
+    r.distance_m = c.distance_m;
+    r.last_candidates = c.last_candidates;
+    compute = c.compute_s;
+    nbv_sum = c.nbv_sum_s;
+    planning_sum = c.planning_sum_s;
+    decisions = c.decisions;
+    pose = c.next;
+    first_scan = static_cast<int>(c.scans.size());
+  }
+  for (int scan = first_scan;; ++scan) {
     const Sweep sweep = s.lidar.simulate(pose, o.seed, static_cast<std::uint64_t>(scan));
     const auto t0 = std::chrono::steady_clock::now();
     MissionStep step = s.mission.addScan(sweep, pose);
@@ -92,6 +123,21 @@ const MissionResult& SimulatedMission::run(const ScanCallback& on_scan) {
     if (step.done()) {
       r.terminated_by = outcomeName(step.outcome);
       break;
+    }
+    if (on_checkpoint) {
+      SimulationCheckpoint c;
+      c.scans = r.scans;
+      c.path = r.path;
+      for (std::size_t k = 1; k < step.path.size(); ++k) c.path.push_back(step.path[k]);
+      c.distance_m = r.distance_m + step.record.path_length;
+      c.next = step.goal;
+      c.compute_s = compute;
+      c.nbv_sum_s = nbv_sum;
+      c.planning_sum_s = planning_sum;
+      c.decisions = decisions;
+      c.last_candidates = r.last_candidates;
+      c.mission = s.mission.state();
+      on_checkpoint(c);
     }
     if (s.stop.load()) {
       r.terminated_by = "interrupted";

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdint>
 #include <cstdio>
 #include <system_error>
 
@@ -48,6 +49,20 @@ void writeFileAtomically(const std::string& path, const std::string& text) {
   AtomicFile f(path);
   f.stream() << text;
   f.commit();
+}
+
+std::string readFile(const std::string& path, std::size_t max_bytes) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw FileError("cannot open '" + path + "'");
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw FileError("cannot read '" + path + "'");
+  if (static_cast<std::uint64_t>(size) > max_bytes)
+    throw InputError("'" + path + "' is " + std::to_string(size) + " bytes, more than the " +
+                     std::to_string(max_bytes) + " it may hold");
+  std::string text(static_cast<std::size_t>(size), '\0');
+  in.seekg(0);
+  if (size > 0 && !in.read(text.data(), size)) throw FileError("cannot read '" + path + "'");
+  return text;
 }
 
 }  // namespace vantage::io

@@ -4,10 +4,13 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <limits>
 #include <regex>
 
 #include "test_util.hpp"
 #include "vantage/engine/mission_result.hpp"
+#include "vantage/engine/simulation.hpp"
+#include "vantage/kernels/error.hpp"
 
 using namespace vantage;
 
@@ -177,4 +180,62 @@ TEST_CASE(
   REQUIRE(markers.size() == r.scans.size());
   for (const auto& [cx, cy] : markers)
     for (const Box& b : boxes) CHECK_FALSE((cx > b.x0 && cx < b.x1 && cy > b.y0 && cy < b.y1));
+}
+
+TEST_CASE("simulation checkpoint: JSON reads back bit for bit; anything else is an InputError", "[unit]") {
+  vantage::SimulationCheckpoint c;
+  c.scene = "/data/my scene.yaml";
+  c.configuration = "mission:\n  seed: 7\n";
+  vantage::ScanRecord s;
+  s.index = 1;
+  s.pose = {0.1, -2.0 / 3.0, 3.141592653589793};
+  s.coverage = 0.30066740965630323;
+  s.returns = 597034;
+  s.processed = 319131;
+  s.decided = true;
+  s.candidates = 150;
+  s.u_best = 487.92591228869293;
+  s.gain = 1e-300;
+  s.next = {-1.8051928002854147, 4.8115554982224378, -2.9345250017014122};
+  s.path_length = 5.7791712208205812;
+  s.t_nbv_s = 0.339;
+  s.transit = true;
+  s.far_goal = {0.10862067650104379, -6.8999999761581421, 0.0};
+  c.scans = {s, s};
+  c.scans[1].index = 2;
+  c.scans[1].coverage = std::numeric_limits<double>::quiet_NaN();  // not evaluated
+  c.path = {{-5, 0, 0}, {-1.8051928002854147, 4.8115554982224378, 2.9}};
+  c.distance_m = 5.7791712208205812;
+  c.next = c.path.back();
+  c.decisions = 2;
+  c.last_candidates = {{{1, 2, 3}, 4.5, 6.25}};
+  c.mission.first_best_utility = 487.92591228869293;
+  c.mission.low_decisions = 1;
+  c.mission.committed_goal = Eigen::Vector2d(0.1, -6.9);
+  c.mission.circle_next = 3;
+  c.mission.unresolved = {{{-32768, 5, 32767}, 0.25}, {{1, 2, 3}, 0.0625}};
+  const std::string text = vantage::checkpointJson(c);
+  const auto back = vantage::parseCheckpoint(text, "cp.json");
+  CHECK(vantage::checkpointJson(back) == text);
+  CHECK(back.scene == c.scene);
+  REQUIRE(back.scans.size() == 2);
+  CHECK(back.scans[0].u_best == s.u_best);
+  CHECK(back.scans[0].gain == 1e-300);
+  CHECK(back.scans[0].pose.y == -2.0 / 3.0);
+  CHECK(std::isnan(back.scans[1].coverage));
+  CHECK(back.mission.committed_goal->y() == -6.9);
+  CHECK(back.mission.unresolved == c.mission.unresolved);
+  CHECK_FALSE(vantage::parseCheckpoint(vantage::checkpointJson(vantage::SimulationCheckpoint{.path = {{0, 0, 0}}}),
+                                       "empty.json")
+                  .mission.first_best_utility);
+
+  for (const std::string bad : {std::string(""), text.substr(0, text.size() / 2), std::string("[1, 2]"),
+                                std::string("{\"format\": \"vantage-simulation-checkpoint\", \"version\": 2}"),
+                                std::string("{\"format\": \"vantage-simulation-checkpoint\", \"version\": 1}")}) {
+    INFO(bad.substr(0, 80));
+    CHECK_THROWS_AS(vantage::parseCheckpoint(bad, "bad.json"), vantage::InputError);
+  }
+  std::string negative = text;
+  negative.replace(negative.find("\"low_decisions\":1"), 17, "\"low_decisions\":-1");
+  CHECK_THROWS_WITH(vantage::parseCheckpoint(negative, "neg.json"), Catch::Contains("neg.json"));
 }

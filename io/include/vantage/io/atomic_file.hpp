@@ -4,6 +4,7 @@
 // uncommitted — an exception, a kill — is a temporary with its own name, never a truncated target.
 #pragma once
 
+#include <cstddef>
 #include <fstream>
 #include <string>
 
@@ -36,5 +37,9 @@ class AtomicFile {
 
 /// Writes text to path through an AtomicFile. Throws vantage::FileError on failure.
 void writeFileAtomically(const std::string& path, const std::string& text);
+
+/// The whole of a file. Throws vantage::FileError when it cannot be read, and vantage::InputError when
+/// it is larger than `max_bytes`.
+[[nodiscard]] std::string readFile(const std::string& path, std::size_t max_bytes = std::size_t{1} << 30);
 
 }  // namespace vantage::io
