@@ -19,6 +19,7 @@ add_executable(vantage_tests
 
 # --- information-gain scoring ---
 target_sources(vantage_tests PRIVATE
+  scoring/test_ray_differential.cpp
   scoring/test_scoring.cpp
   scoring/test_score_cli.cpp)
 

@@ -853,6 +853,29 @@ std::vector<CandidateScore> Scorer::score(const std::vector<CandidateView>& cand
   return out;
 }
 
+std::vector<double> Scorer::rayGains(const CandidateView& candidate) const {
+  if (!impl_->has_map) throw std::logic_error("Scorer::rayGains() called before setMap()");
+  if (!candidate.origin.allFinite() || !std::isfinite(candidate.yaw))
+    throw InputError("the candidate has a non-finite origin or yaw");
+  const std::size_t rays = impl_->pattern.size();
+  std::vector<double> out(rays, 0.0);
+  if (!impl_->roi || rays == 0) return out;
+  ThreadArena arena(impl_->options.threads);
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, rays, 64),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          FlushDenormalsScope ftz;
+          for (std::size_t r = range.begin(); r != range.end(); ++r) {
+            std::size_t voxels = 0;
+            impl_->rayBlock(candidate, r, r + 1, out[r], voxels);
+          }
+        },
+        tbb::simple_partitioner());
+  });
+  return out;
+}
+
 Scorer::SceneStats Scorer::sceneStats() const noexcept {
   return impl_->stats;
 }

@@ -108,6 +108,11 @@ class Scorer {
   [[nodiscard]] std::vector<CandidateScore> score(const std::vector<CandidateView>& candidates,
                                                   const ProgressFn& progress = {}) const;
 
+  /// The gain of each ray of one candidate, in pattern order (for differential tests and diagnostics:
+  /// score() sums these per block of rays, so its G_c equals their sum up to rounding). Same errors
+  /// as score().
+  [[nodiscard]] std::vector<double> rayGains(const CandidateView& candidate) const;
+
   /// Statistics of the current scene (for benchmarks and diagnostics).
   struct SceneStats {
     std::size_t leaves = 0;      ///< octree leaves inside the ROI

@@ -1,0 +1,212 @@
+// Per-ray differential test of the production kernel against the per-voxel reference walk (SPEC §2,
+// §2b) on real maps: random sub-boxes as ROIs, origins inside and outside them, so that rays enter an
+// ROI through its faces, edges and corners. With the visibility cutoff off, every ray agrees to 1e-6
+// (relative above 1); SPEC §2 asks for 1e-9, and two causes of the difference are known, each pinned by
+// a test below that expects it (Catch's [!shouldfail]: it reports when a fix makes it pass):
+//  - a ray through a voxel edge or corner exactly (an origin on the lattice, a direction whose steps
+//    tie): the reference DDA visits one of the voxels that touch the ray only there, the box walk counts
+//    a voxel of the gap's probability instead (0.13 nats on one ray of geb079);
+//  - the last voxels of a ray that leaves the ROI through a face that is not on the lattice: about
+//    1e-7 nats, deep in the ray where the visibility is small.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "test_util.hpp"
+#include "vantage/engine/map_builder.hpp"
+#include "vantage/engine/occupancy_map.hpp"
+#include "vantage/engine/scorer.hpp"
+#include "vantage/io/point_cloud_io.hpp"
+#include "vantage/kernels/reference_walk.hpp"
+
+using vantage::Aabb;
+using vantage::CandidateView;
+using vantage::OccupancyMap;
+using vantage::ScoreOptions;
+namespace kernels = vantage::kernels;
+
+namespace {
+
+kernels::GainParams paramsOf(const ScoreOptions& o) {
+  kernels::GainParams p;
+  p.kind = o.gain;
+  p.min_visibility = o.min_visibility;
+  p.unknown_low = o.unknown_low;
+  p.unknown_high = o.unknown_high;
+  p.model = o.model;
+  p.weight_near = o.weight_near;
+  p.weight_far = o.weight_far;
+  p.weight_dense = o.weight_dense;
+  return p;
+}
+
+// A value on the voxel lattice (a face) or a random offset from it.
+double latticeOr(std::mt19937& rng, double v, double res) {
+  if (std::uniform_int_distribution<int>(0, 2)(rng) == 0) return std::round(v / res) * res;
+  return v;
+}
+
+struct Mismatch {
+  std::size_t ray = 0;
+  double production = 0.0, reference = 0.0;
+};
+
+struct Differential {
+  std::vector<std::string> failures;  ///< each ray that differs by more than `tolerance` (relative above 1)
+  std::size_t rays = 0;               ///< rays compared
+  std::size_t live = 0;               ///< of which with a reference gain > 0
+};
+
+// Compares every ray of `trials` random (ROI, candidate) pairs inside `bounds`.
+Differential differential(const OccupancyMap& map, const Aabb& bounds, std::uint32_t seed, int trials,
+                          kernels::GainModel model, kernels::GainKind kind, double tolerance = 1e-6) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double res = map.resolution();
+  Differential out;
+  std::vector<std::string>& failures = out.failures;
+  for (int t = 0; t < trials; ++t) {
+    // A random sub-box of the map's bounds as the ROI, corners on the lattice or not.
+    Aabb roi;
+    for (int a = 0; a < 3; ++a) {
+      const double lo = bounds.min[a], span = bounds.max[a] - bounds.min[a];
+      double x0 = lo + span * u(rng) * 0.6, x1 = x0 + span * (0.15 + 0.4 * u(rng));
+      roi.min[a] = latticeOr(rng, x0, res);
+      roi.max[a] = latticeOr(rng, std::min(x1, bounds.max[a]), res);
+      if (roi.max[a] <= roi.min[a]) roi.max[a] = roi.min[a] + 4 * res;
+    }
+    // The origin: inside the ROI, or outside it by up to 1.5 m (rays then enter through its faces,
+    // edges and corners, which lie on the lattice at times). Origins on the lattice are the known
+    // tie case below, left out here.
+    Eigen::Vector3d o;
+    const bool inside = u(rng) < 0.4;
+    for (int a = 0; a < 3; ++a)
+      o[a] = inside ? roi.min[a] + (roi.max[a] - roi.min[a]) * u(rng)
+                    : roi.min[a] - 1.5 + (roi.max[a] - roi.min[a] + 3.0) * u(rng);
+    const double yaw = 2.0 * M_PI * u(rng);
+    ScoreOptions opt;
+    opt.gain = kind;
+    opt.model = model;
+    opt.min_visibility = 0.0;  // exactness is defined without the cutoff
+    opt.unknown_low = model == kernels::GainModel::Transparent ? 0.45 : 0.2;
+    opt.unknown_high = model == kernels::GainModel::Transparent ? 0.55 : 0.8;
+    opt.weight_far = model == kernels::GainModel::Transparent ? 10.0 : 0.0;
+    opt.rays.angular_step_deg = 2.0;  // 9 720 rays
+    opt.rays.max_range = 12.0;
+    opt.roi = roi;
+    opt.threads = 2;
+    vantage::Scorer scorer(opt);
+    scorer.setMap(map);
+    const CandidateView c{o, yaw};
+    const std::vector<double> gains = scorer.rayGains(c);
+    const kernels::GainParams p = paramsOf(opt);
+    const double cy = std::cos(yaw), sy = std::sin(yaw);
+    for (std::size_t r = 0; r < gains.size(); ++r) {
+      const Eigen::Vector3d d = kernels::worldDirection(scorer.pattern(), r, cy, sy);
+      const double ref = kernels::referenceRayGain(map.tree(), o, d, opt.rays.max_range, roi, p).gain;
+      ++out.rays;
+      if (ref > 0.0) ++out.live;
+      if (!(std::abs(gains[r] - ref) <= tolerance * std::max(1.0, std::abs(ref)))) {
+        std::ostringstream s;
+        s.precision(17);
+        s << "trial " << t << " ray " << r << ": origin (" << o.x() << ", " << o.y() << ", " << o.z()
+          << ") yaw " << yaw << " direction (" << d.x() << ", " << d.y() << ", " << d.z() << ") roi [" << roi.min.x() << ", "
+          << roi.min.y() << ", " << roi.min.z() << "]-[" << roi.max.x() << ", " << roi.max.y() << ", "
+          << roi.max.z() << "]: production " << gains[r] << ", reference " << ref;
+        failures.push_back(s.str());
+      }
+    }
+  }
+  return out;
+}
+
+void requireNone(const Differential& d, const std::string& what) {
+  INFO(what << ": " << d.failures.size() << " of " << d.rays << " rays differ (" << d.live << " with a gain)");
+  for (std::size_t k = 0; k < std::min<std::size_t>(d.failures.size(), 5); ++k) UNSCOPED_INFO(d.failures[k]);
+  CHECK(d.failures.empty());
+  CHECK(d.live > 1000);  // thousands of rays gain something: the comparison is not vacuous
+}
+
+}  // namespace
+
+TEST_CASE("every ray equals the reference walk on geb079.bt: random ROIs, origins inside and outside",
+          "[property]") {
+  const OccupancyMap map = OccupancyMap::load((vantage::test::dataDir() / "octree_bt" / "geb079.bt").string());
+  const Aabb bounds = *map.knownBounds();
+  requireNone(differential(map, bounds, 1, 12, kernels::GainModel::Transparent, kernels::GainKind::OcclusionAware),
+              "geb079, transparent, OA");
+  requireNone(differential(map, bounds, 2, 8, kernels::GainModel::Paper, kernels::GainKind::OcclusionAware),
+              "geb079, paper, OA");
+  requireNone(differential(map, bounds, 3, 4, kernels::GainModel::Paper, kernels::GainKind::RearSideEntropy),
+              "geb079, paper, RSE");
+}
+
+TEST_CASE("every ray equals the reference walk on the map of OctoMap's real scan", "[property]") {
+  vantage::Sweep sweep;
+  sweep.points =
+      vantage::io::readPointCloud((vantage::test::dataDir() / "lidar_octomap_scan" / "scan.dat.bz2").string());
+  OccupancyMap map(0.1);
+  vantage::InsertOptions o;
+  o.threads = 2;
+  vantage::insertSweep(map, sweep, o);
+  const Aabb bounds{{-4.0, -8.0, -1.5}, {10.0, 6.0, 3.0}};
+  requireNone(differential(map, bounds, 4, 12, kernels::GainModel::Transparent, kernels::GainKind::OcclusionAware),
+              "scan.dat, transparent, OA");
+  requireNone(differential(map, bounds, 5, 8, kernels::GainModel::Paper, kernels::GainKind::OcclusionAware),
+              "scan.dat, paper, OA");
+}
+
+namespace {
+
+// One ray of the production kernel and of the reference walk, cutoff off.
+std::pair<double, double> oneRay(const OccupancyMap& map, const Aabb& roi, const Eigen::Vector3d& o, double yaw,
+                                 std::size_t ray, kernels::GainModel model) {
+  ScoreOptions opt;
+  opt.model = model;
+  opt.min_visibility = 0.0;
+  opt.unknown_low = model == kernels::GainModel::Transparent ? 0.45 : 0.2;
+  opt.unknown_high = model == kernels::GainModel::Transparent ? 0.55 : 0.8;
+  opt.weight_far = model == kernels::GainModel::Transparent ? 10.0 : 0.0;
+  opt.rays.angular_step_deg = 2.0;
+  opt.rays.max_range = 12.0;
+  opt.roi = roi;
+  vantage::Scorer scorer(opt);
+  scorer.setMap(map);
+  const double production = scorer.rayGains({o, yaw}).at(ray);
+  const Eigen::Vector3d d = kernels::worldDirection(scorer.pattern(), ray, std::cos(yaw), std::sin(yaw));
+  const double reference = kernels::referenceRayGain(map.tree(), o, d, opt.rays.max_range, roi, paramsOf(opt)).gain;
+  return {production, reference};
+}
+
+}  // namespace
+
+TEST_CASE("known difference: a ray through voxel edges exactly", "[property][!shouldfail]") {
+  const OccupancyMap map = OccupancyMap::load((vantage::test::dataDir() / "octree_bt" / "geb079.bt").string());
+  // Origin on the 0.08 m lattice in x and z, direction (0.75, 0.433, -0.5): x and z faces tie every 0.32 m.
+  const auto [production, reference] =
+      oneRay(map, {{14.853158145823453, -0.95999999999999996, 0.68424132303214491},
+                   {30.960000000000001, 6.6657159274620517, 1.5532469154608992}},
+             {29.920000000000002, -0.11672434240770091, 0.88}, 3.9269908169872414, 2242, kernels::GainModel::Paper);
+  INFO("production " << production << ", reference " << reference);
+  CHECK(std::abs(production - reference) <= 1e-9);
+}
+
+TEST_CASE("known difference: the last voxels of a ray leaving the ROI through an off-lattice face",
+          "[property][!shouldfail]") {
+  const OccupancyMap map = OccupancyMap::load((vantage::test::dataDir() / "octree_bt" / "geb079.bt").string());
+  const auto [production, reference] =
+      oneRay(map, {{5.4951534489649081, -3.3131859237619574, 0.92125168143999847},
+                   {13.954511982372399, 2.8459429108190912, 2.1543127393137307}},
+             {6.7519161918190029, 1.9361227631382132, 1.5495282020178263}, 1.3651471685905847, 2321,
+             kernels::GainModel::Paper);
+  INFO("production " << production << ", reference " << reference);
+  CHECK(std::abs(production - reference) > 0.0);  // it is there, and small
+  CHECK(std::abs(production - reference) <= 1e-6);
+  CHECK(std::abs(production - reference) <= 1e-9);
+}
