@@ -336,6 +336,7 @@ struct Scorer::Impl {
   void query(QueryContext& ctx) const;
   void runQuery1(QueryContext& ctx, bool limited, RTCScene sc) const;
   void querySolid(QueryContext& ctx) const;
+  unsigned locate(QueryContext& ctx, const VoxelIndex& v) const;
   void query8(QueryContext& ctx, const int* valid) const;
 };
 
@@ -487,6 +488,25 @@ void Scorer::Impl::query(QueryContext& ctx) const {
     runQuery1(ctx, limited, scene);
     if (lane.best != kNoBox) return;
   }
+}
+
+// The box of the scene that holds voxel v (kNoBox: none; sparse: observed free space). A query
+// from the voxel's centre along +x, a quarter voxel long.
+unsigned Scorer::Impl::locate(QueryContext& ctx, const VoxelIndex& v) const {
+  QueryLane& q = ctx.lanes[0];
+  for (int a = 0; a < 3; ++a) {
+    q.ray.o[a] = (static_cast<double>(v[a]) + 0.5) * res;
+    q.ray.d[a] = a == 0 ? 1.0 : 0.0;
+    q.ray.inv[a] = a == 0 ? 1.0 : kInf;
+  }
+  q.t_cur = 0.0;
+  q.t_end = 0.25 * res;
+  query(ctx);
+  if (q.best == kNoBox) return kNoBox;
+  const Box& b = boxes[q.best];
+  for (int a = 0; a < 3; ++a)
+    if (v[a] < b.lo[a] || v[a] >= b.hi[a]) return kNoBox;
+  return q.best;
 }
 
 // First solid box (see build()) from t_cur on, over the full range.
@@ -712,9 +732,39 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
         const VoxelIndex bl = clampToBox(voxelAt(ray, std::min(tx, t_end + delta) - delta, inv_res), box);
         const std::int64_t gap =
             have_prev ? kernels::voxelsBetween(prev, bf) - 2 : kernels::voxelsBetween(L.first, bf) - 1;
-        if (gap > 0) {  // sparse: free space; else only where the boxes do not partition space (numerics)
+        if (gap > 0) {
+          // Voxels between two boxes of the walk. Sparse: observed free space. Either model: where the
+          // ray passes a voxel edge or corner exactly, the voxels the DDA visits there, which touch
+          // the ray only at that edge: each gets its own box's values (a paper-model gap is never
+          // anything else; a sparse one of one or two voxels may be).
           ray_voxels += gap;
-          if (!acc.add(p_gap, h_gap, gap, log_q_gap, have_prev ? t_cur : L.t_start)) {
+          bool more = true;
+          if (!sparse || gap <= 2) {
+            const Eigen::Vector3d ro(ray.o[0], ray.o[1], ray.o[2]), rd(ray.d[0], ray.d[1], ray.d[2]);
+            VoxelIndex c = have_prev ? prev : L.first;
+            double t_c = have_prev ? t_cur : L.t_start;
+            for (std::int64_t g = 0; g < gap && more; ++g) {
+              if (have_prev || g > 0) {
+                const int a = kernels::nextAxis(ro, rd, res, c, bf, t_c);
+                if (a < 0) break;
+                c[a] += rd[a] > 0.0 ? 1 : -1;
+              }
+              // Sparse: a voxel the ray crosses over a positive length and no box holds is free; only
+              // one it touches at a point (entered and left at the same t) may be another box's.
+              bool touch = !sparse;
+              if (sparse && (have_prev || g > 0)) {
+                double t_out = kInf;
+                if (c != bf) (void)kernels::nextAxis(ro, rd, res, c, bf, t_out);
+                touch = !(t_out > t_c);
+              }
+              const unsigned v = touch ? locate(ctx, c) : kNoBox;
+              more = v == kNoBox ? acc.add(p_gap, h_gap, 1, log_q_gap, t_c)
+                                 : acc.add(step_p[v], ent[v], 1, log_q[v], t_c);
+            }
+          } else {
+            more = acc.add(p_gap, h_gap, gap, log_q_gap, have_prev ? t_cur : L.t_start);
+          }
+          if (!more) {
             reached_end = true;
             break;
           }

@@ -1,13 +1,8 @@
 // Per-ray differential test of the production kernel against the per-voxel reference walk (SPEC §2,
-// §2b) on real maps: random sub-boxes as ROIs, origins inside and outside them, so that rays enter an
-// ROI through its faces, edges and corners. With the visibility cutoff off, every ray agrees to 1e-6
-// (relative above 1); SPEC §2 asks for 1e-9, and two causes of the difference are known, each pinned by
-// a test below that expects it (Catch's [!shouldfail]: it reports when a fix makes it pass):
-//  - a ray through a voxel edge or corner exactly (an origin on the lattice, a direction whose steps
-//    tie): the reference DDA visits one of the voxels that touch the ray only there, the box walk counts
-//    a voxel of the gap's probability instead (0.13 nats on one ray of geb079);
-//  - the last voxels of a ray that leaves the ROI through a face that is not on the lattice: about
-//    1e-7 nats, deep in the ray where the visibility is small.
+// §2b) on real maps: random sub-boxes as ROIs, origins inside and outside them and on voxel faces, so
+// that rays enter an ROI through its faces, edges and corners and pass voxel edges exactly. With the
+// visibility cutoff off, every ray agrees to 1e-9 (relative above 1). The rays it once found apart
+// are kept below as regression tests.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -65,7 +60,7 @@ struct Differential {
 
 // Compares every ray of `trials` random (ROI, candidate) pairs inside `bounds`.
 Differential differential(const OccupancyMap& map, const Aabb& bounds, std::uint32_t seed, int trials,
-                          kernels::GainModel model, kernels::GainKind kind, double tolerance = 1e-6) {
+                          kernels::GainModel model, kernels::GainKind kind, double tolerance = 1e-9) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const double res = map.resolution();
@@ -82,14 +77,16 @@ Differential differential(const OccupancyMap& map, const Aabb& bounds, std::uint
       if (roi.max[a] <= roi.min[a]) roi.max[a] = roi.min[a] + 4 * res;
     }
     // The origin: inside the ROI, or outside it by up to 1.5 m (rays then enter through its faces,
-    // edges and corners, which lie on the lattice at times). Origins on the lattice are the known
-    // tie case below, left out here.
+    // edges and corners), its coordinates on voxel faces at times, and the heading a multiple of 45°
+    // at times, so that some rays run through voxel edges exactly.
     Eigen::Vector3d o;
     const bool inside = u(rng) < 0.4;
     for (int a = 0; a < 3; ++a)
-      o[a] = inside ? roi.min[a] + (roi.max[a] - roi.min[a]) * u(rng)
-                    : roi.min[a] - 1.5 + (roi.max[a] - roi.min[a] + 3.0) * u(rng);
-    const double yaw = 2.0 * M_PI * u(rng);
+      o[a] = latticeOr(rng,
+                       inside ? roi.min[a] + (roi.max[a] - roi.min[a]) * u(rng)
+                              : roi.min[a] - 1.5 + (roi.max[a] - roi.min[a] + 3.0) * u(rng),
+                       res);
+    const double yaw = latticeOr(rng, 2.0 * M_PI * u(rng), M_PI / 4.0);
     ScoreOptions opt;
     opt.gain = kind;
     opt.model = model;
@@ -186,7 +183,9 @@ std::pair<double, double> oneRay(const OccupancyMap& map, const Aabb& roi, const
 
 }  // namespace
 
-TEST_CASE("known difference: a ray through voxel edges exactly", "[property][!shouldfail]") {
+// A ray through voxel edges exactly: the reference DDA visits a voxel that touches the ray only at an
+// edge, and the box walk once counted a voxel of the gap's probability there instead (0.13 nats).
+TEST_CASE("regression: a ray through voxel edges exactly", "[property]") {
   const OccupancyMap map = OccupancyMap::load((vantage::test::dataDir() / "octree_bt" / "geb079.bt").string());
   // Origin on the 0.08 m lattice in x and z, direction (0.75, 0.433, -0.5): x and z faces tie every 0.32 m.
   const auto [production, reference] =
@@ -197,8 +196,8 @@ TEST_CASE("known difference: a ray through voxel edges exactly", "[property][!sh
   CHECK(std::abs(production - reference) <= 1e-9);
 }
 
-TEST_CASE("known difference: the last voxels of a ray leaving the ROI through an off-lattice face",
-          "[property][!shouldfail]") {
+// The last voxels of a ray leaving the ROI through a face off the lattice (once 1.8e-7 nats apart).
+TEST_CASE("regression: the last voxels of a ray leaving the ROI through an off-lattice face", "[property]") {
   const OccupancyMap map = OccupancyMap::load((vantage::test::dataDir() / "octree_bt" / "geb079.bt").string());
   const auto [production, reference] =
       oneRay(map, {{5.4951534489649081, -3.3131859237619574, 0.92125168143999847},
@@ -206,7 +205,20 @@ TEST_CASE("known difference: the last voxels of a ray leaving the ROI through an
              {6.7519161918190029, 1.9361227631382132, 1.5495282020178263}, 1.3651471685905847, 2321,
              kernels::GainModel::Paper);
   INFO("production " << production << ", reference " << reference);
-  CHECK(std::abs(production - reference) > 0.0);  // it is there, and small
-  CHECK(std::abs(production - reference) <= 1e-6);
+  CHECK(std::abs(production - reference) <= 1e-9);
+}
+
+// A ray in a voxel face: heading 315°, so cos and sin leave 4e-16 of what is zero, from an origin on
+// the face. The kernels once crossed the face at t values each rounded its own way (2e-4 nats apart
+// under the transparent model); such components are now zero for every kernel (worldDirection).
+TEST_CASE("regression: a ray in a voxel face", "[property]") {
+  const OccupancyMap map = OccupancyMap::load((vantage::test::dataDir() / "octree_bt" / "geb079.bt").string());
+  const auto [production, reference] =
+      oneRay(map, {{-3.52, -2.9579701014764064, 0.64000000000000001}, {9.5999999999999996, 0.56000000000000005,
+                                                                         1.3343128206019907}},
+             {3.2000000000000002, 0.080000000000000002, 0.80091287252907761}, 5.497787143782138, 3397,
+             kernels::GainModel::Transparent);
+  INFO("production " << production << ", reference " << reference);
+  CHECK(reference > 0.0);
   CHECK(std::abs(production - reference) <= 1e-9);
 }

@@ -23,11 +23,20 @@ using VoxelIndex = std::array<std::int64_t, 3>;
 /// δ of SPEC §2 as a fraction of the resolution.
 inline constexpr double kFaceNudge = 1e-6;
 
-/// World direction of pattern ray r for a candidate heading (cos yaw, sin yaw): a rotation about z.
+/// Direction components below this are zero: what rounding leaves of cos(90°) (6e-17) would otherwise
+/// make a ray that lies in a voxel face cross it after a few metres, at a t each kernel rounds its own
+/// way. A 1e-12 tilt moves a 20 m ray by 2e-11 m.
+inline constexpr double kZeroComponent = 1e-12;
+
+/// World direction of pattern ray r for a candidate heading (cos yaw, sin yaw): a rotation about z,
+/// with components below kZeroComponent set to zero. Every kernel takes its rays from here.
 [[nodiscard]] inline Eigen::Vector3d worldDirection(const RayPattern& pattern, std::size_t r, double cos_yaw,
                                                     double sin_yaw) noexcept {
   const double x = pattern.dx()[r], y = pattern.dy()[r];
-  return {cos_yaw * x - sin_yaw * y, sin_yaw * x + cos_yaw * y, pattern.dz()[r]};
+  Eigen::Vector3d d(cos_yaw * x - sin_yaw * y, sin_yaw * x + cos_yaw * y, pattern.dz()[r]);
+  for (int a = 0; a < 3; ++a)
+    if (std::abs(d[a]) < kZeroComponent) d[a] = 0.0;
+  return d;
 }
 
 /// Clips the segment o + t·d, t ∈ [0, max_range], to the closed box (slab method). Returns false
@@ -76,6 +85,31 @@ inline void segmentEndVoxels(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
   return 1 + std::llabs(b[0] - a[0]) + std::llabs(b[1] - a[1]) + std::llabs(b[2] - a[2]);
 }
 
+/// The t at which o + t·d leaves voxel c through its face on axis a (d[a] != 0): the one formula
+/// every walk uses, so that rays through a voxel edge or corner exactly break their ties alike.
+[[nodiscard]] inline double faceCrossing(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res,
+                                         const VoxelIndex& c, int a) noexcept {
+  return (static_cast<double>(c[a] + (d[a] > 0.0 ? 1 : 0)) * res - o[a]) / d[a];
+}
+
+/// The DDA step from voxel c towards voxel `to` (which must differ from c): the axis, among those on
+/// which c and `to` differ, whose face the ray crosses first (ties: the lowest axis), with the t of
+/// the crossing. walkVoxelsFrom() takes its steps by this rule.
+[[nodiscard]] inline int nextAxis(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res,
+                                  const VoxelIndex& c, const VoxelIndex& to, double& t) noexcept {
+  int best = -1;
+  t = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a)
+    if (c[a] != to[a] && d[a] != 0.0) {
+      const double ta = faceCrossing(o, d, res, c, a);
+      if (best < 0 || ta < t) {
+        best = a;
+        t = ta;
+      }
+    }
+  return best;
+}
+
 /// Amanatides–Woo walk from `first` to `last` along o + t·d: calls visit(VoxelIndex, t_entry) for each
 /// voxel in order until it returns false, t_entry the t at which the ray crosses into the voxel (`t0`
 /// for the first one). Terminates on the step count, so rounding in the t values can never make it
@@ -84,36 +118,17 @@ template <class Visit>
 std::int64_t walkVoxelsFrom(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res, double t0,
                             const VoxelIndex& first, const VoxelIndex& last, Visit&& visit) {
   VoxelIndex c = first;
-  std::int64_t step[3];
-  double t_max[3], t_delta[3];
-  std::int64_t remaining[3];
-  for (int a = 0; a < 3; ++a) {
-    step[a] = d[a] > 0.0 ? 1 : -1;
-    remaining[a] = std::llabs(last[a] - first[a]);
-    if (d[a] == 0.0) {
-      t_max[a] = t_delta[a] = std::numeric_limits<double>::infinity();
-    } else {
-      const double boundary = static_cast<double>(c[a] + (d[a] > 0.0 ? 1 : 0)) * res;
-      t_max[a] = (boundary - o[a]) / d[a];
-      t_delta[a] = res / std::abs(d[a]);
-    }
-  }
   std::int64_t visited = 1;
   if (!visit(c, t0)) return visited;
-  const std::int64_t steps = remaining[0] + remaining[1] + remaining[2];
+  const std::int64_t steps = std::llabs(last[0] - first[0]) + std::llabs(last[1] - first[1]) +
+                             std::llabs(last[2] - first[2]);
   for (std::int64_t s = 0; s < steps; ++s) {
-    int a = -1;
-    double best = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < 3; ++i)
-      if (remaining[i] > 0 && (a < 0 || t_max[i] < best)) {
-        a = i;
-        best = t_max[i];
-      }
-    c[a] += step[a];
-    t_max[a] += t_delta[a];
-    --remaining[a];
+    double t = 0.0;
+    const int a = nextAxis(o, d, res, c, last, t);
+    if (a < 0) break;  // unreachable: last differs from c only along axes the ray moves on
+    c[a] += d[a] > 0.0 ? 1 : -1;
     ++visited;
-    if (!visit(c, best)) break;
+    if (!visit(c, t)) break;
   }
   return visited;
 }
