@@ -297,6 +297,7 @@ struct Scorer::Impl {
   // Transparent model: the main scene holds only the boxes that are not observed free space, and a ray
   // jumps over free space with one closest-box query (see rayBlock()).
   bool sparse = false;
+  bool free_dropped = false;  // the transparent model's free boxes were not built (OA, UV)
   std::vector<unsigned> scene_ids;  // sparse: primitive -> box of the main scene
   const unsigned* main_ids = nullptr;
   RTCDevice device = nullptr;
@@ -357,8 +358,17 @@ void Scorer::Impl::build(const OccupancyMap& map, const kernels::InformationWeig
     const VoxelIndex rlo = kernels::voxelOf(roi->min, res), rhi = kernels::voxelOf(roi->max, res);
     const int depth = static_cast<int>(tree.getTreeDepth());
     const std::int64_t half_range = std::int64_t{1} << (depth - 1);
+    // Under the transparent model a ray passes observed free space as if it were not there, and the
+    // scene holds only the other boxes; for OA and UV no query needs the free ones either (the rear-
+    // side gains do: a free voxel ends an unknown run, see solid_ids), so they are not built at all:
+    // on a house map 2.0 M of 2.1 M emitted boxes, and most of the build's time.
+    const bool drop_free = params.model == kernels::GainModel::Transparent &&
+                           (params.kind == kernels::GainKind::OcclusionAware ||
+                            params.kind == kernels::GainKind::UnobservedVoxel);
+    free_dropped = drop_free;
     // Emits box [lo, lo + size)³ clipped to the ROI's voxel range (rays never leave it).
     auto emit = [&](const std::array<std::int64_t, 3>& lo, std::int64_t size, double p, double w) {
+      if (drop_free && p < params.unknown_low) return;  // (a free box, no weight can matter there)
       Box b;
       for (int a = 0; a < 3; ++a) {
         const std::int64_t l = std::max(lo[a], rlo[a]), h = std::min(lo[a] + size, rhi[a] + 1);
@@ -868,7 +878,9 @@ void Scorer::setOptions(const ScoreOptions& options) {
   impl_->options = options;
   // The scene was clipped to the old ROI and its solid subset (and, for the transparent model, its
   // main scene) chosen with the old band and model.
-  if (!same_roi || !same_band) {
+  const bool rear_side = options.gain == kernels::GainKind::RearSideEntropy ||
+                         options.gain == kernels::GainKind::RearSideVoxel;
+  if (!same_roi || !same_band || (impl_->free_dropped && rear_side)) {
     impl_->has_map = false;
     return;
   }

@@ -225,11 +225,11 @@ TEST_CASE("simulation checkpoint: JSON reads back bit for bit; anything else is 
   CHECK(std::isnan(back.scans[1].coverage));
   CHECK(back.mission.committed_goal->y() == -6.9);
   CHECK(back.mission.unresolved == c.mission.unresolved);
-  CHECK_FALSE(vantage::parseCheckpoint(vantage::checkpointJson(vantage::SimulationCheckpoint{.path = {{0, 0, 0}}}),
-                                       "empty.json")
-                  .mission.first_best_utility);
+  vantage::SimulationCheckpoint empty;
+  empty.path = {{0, 0, 0}};
+  CHECK_FALSE(vantage::parseCheckpoint(vantage::checkpointJson(empty), "empty.json").mission.first_best_utility);
 
-  for (const std::string bad : {std::string(""), text.substr(0, text.size() / 2), std::string("[1, 2]"),
+  for (const std::string& bad : {std::string(""), text.substr(0, text.size() / 2), std::string("[1, 2]"),
                                 std::string("{\"format\": \"vantage-simulation-checkpoint\", \"version\": 2}"),
                                 std::string("{\"format\": \"vantage-simulation-checkpoint\", \"version\": 1}")}) {
     INFO(bad.substr(0, 80));

@@ -520,6 +520,17 @@ TEST_CASE("setOptions keeps the scene only when it can: gain kind changes rescor
   Scorer fresh(o);
   fresh.setMap(map);
   CHECK(s.score(cands)[0].gain == fresh.score(cands)[0].gain);
+  // Transparent OA builds no free boxes; the rear-side kinds need them (a free voxel ends a run).
+  o.gain = GainKind::OcclusionAware;
+  s.setOptions(o);
+  s.setMap(map);
+  o.gain = GainKind::RearSideEntropy;
+  s.setOptions(o);
+  CHECK_THROWS_AS(s.score(cands), std::logic_error);
+  s.setMap(map);
+  Scorer fresh_rse(o);
+  fresh_rse.setMap(map);
+  CHECK(s.score(cands)[1].gain == fresh_rse.score(cands)[1].gain);
   o.unknown_low = 0.3;
   s.setOptions(o);
   CHECK_THROWS_AS(s.score(cands), std::logic_error);

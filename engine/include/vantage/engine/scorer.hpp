@@ -96,8 +96,10 @@ class Scorer {
   /// The terrain known to the robot (SPEC §2b, "The ground occludes"): every ray ends where it first
   /// passes below it. An empty field (the default) ends no ray. Kept until replaced.
   void setTerrain(kernels::TerrainHeightfield terrain);
-  /// Changes the options; the scene is kept when the ROI and the unknown band are unchanged (e.g. a
-  /// new gain kind or cutoff); otherwise setMap() must be called again before score().
+  /// Changes the options; the scene is kept when the ROI, the unknown band and the model are unchanged
+  /// (e.g. a new gain kind or cutoff); otherwise setMap() must be called again before score(). Under
+  /// the transparent model a scene built for OA or UV holds no free space, so a change to RSE or RSV
+  /// needs setMap() too.
   void setOptions(const ScoreOptions& options);
   [[nodiscard]] const ScoreOptions& options() const noexcept;
   /// The candidate ray pattern (unrotated) of the current options.
