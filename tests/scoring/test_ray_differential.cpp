@@ -28,7 +28,7 @@ namespace kernels = vantage::kernels;
 
 namespace {
 
-kernels::GainParams paramsOf(const ScoreOptions& o) {
+kernels::GainParams gainParamsOf(const ScoreOptions& o) {
   kernels::GainParams p;
   p.kind = o.gain;
   p.min_visibility = o.min_visibility;
@@ -102,7 +102,7 @@ Differential differential(const OccupancyMap& map, const Aabb& bounds, std::uint
     scorer.setMap(map);
     const CandidateView c{o, yaw};
     const std::vector<double> gains = scorer.rayGains(c);
-    const kernels::GainParams p = paramsOf(opt);
+    const kernels::GainParams p = gainParamsOf(opt);
     const double cy = std::cos(yaw), sy = std::sin(yaw);
     for (std::size_t r = 0; r < gains.size(); ++r) {
       const Eigen::Vector3d d = kernels::worldDirection(scorer.pattern(), r, cy, sy);
@@ -177,7 +177,8 @@ std::pair<double, double> oneRay(const OccupancyMap& map, const Aabb& roi, const
   scorer.setMap(map);
   const double production = scorer.rayGains({o, yaw}).at(ray);
   const Eigen::Vector3d d = kernels::worldDirection(scorer.pattern(), ray, std::cos(yaw), std::sin(yaw));
-  const double reference = kernels::referenceRayGain(map.tree(), o, d, opt.rays.max_range, roi, paramsOf(opt)).gain;
+  const double reference =
+      kernels::referenceRayGain(map.tree(), o, d, opt.rays.max_range, roi, gainParamsOf(opt)).gain;
   return {production, reference};
 }
 
