@@ -313,15 +313,7 @@ struct Scorer::Impl {
   }
 
   void configure(const ScoreOptions& o) {
-    kernels::GainParams p;
-    p.kind = o.gain;
-    p.min_visibility = o.min_visibility;
-    p.unknown_low = o.unknown_low;
-    p.unknown_high = o.unknown_high;
-    p.model = o.model;
-    p.weight_near = o.weight_near;
-    p.weight_far = o.weight_far;
-    p.weight_dense = o.weight_dense;
+    const kernels::GainParams p = gainParams(o);
     kernels::validate(p);
     if (o.roi && !o.roi->valid())
       throw InputError("region of interest must be a finite box with min <= max on every axis");
@@ -842,6 +834,19 @@ void Scorer::Impl::scoreRange(const CandidateView* cands, std::size_t n, Candida
     s.gain_per_ray = rays > 0 ? s.gain / static_cast<double>(rays) : 0.0;
     out[i] = s;
   }
+}
+
+kernels::GainParams gainParams(const ScoreOptions& o) noexcept {
+  kernels::GainParams p;
+  p.kind = o.gain;
+  p.min_visibility = o.min_visibility;
+  p.unknown_low = o.unknown_low;
+  p.unknown_high = o.unknown_high;
+  p.model = o.model;
+  p.weight_near = o.weight_near;
+  p.weight_far = o.weight_far;
+  p.weight_dense = o.weight_dense;
+  return p;
 }
 
 Scorer::Scorer(const ScoreOptions& options) : impl_(std::make_unique<Impl>(options)) {}

@@ -28,19 +28,6 @@ namespace kernels = vantage::kernels;
 
 namespace {
 
-kernels::GainParams gainParamsOf(const ScoreOptions& o) {
-  kernels::GainParams p;
-  p.kind = o.gain;
-  p.min_visibility = o.min_visibility;
-  p.unknown_low = o.unknown_low;
-  p.unknown_high = o.unknown_high;
-  p.model = o.model;
-  p.weight_near = o.weight_near;
-  p.weight_far = o.weight_far;
-  p.weight_dense = o.weight_dense;
-  return p;
-}
-
 // A value on the voxel lattice (a face) or a random offset from it.
 double latticeOr(std::mt19937& rng, double v, double res) {
   if (std::uniform_int_distribution<int>(0, 2)(rng) == 0) return std::round(v / res) * res;
@@ -102,7 +89,7 @@ Differential differential(const OccupancyMap& map, const Aabb& bounds, std::uint
     scorer.setMap(map);
     const CandidateView c{o, yaw};
     const std::vector<double> gains = scorer.rayGains(c);
-    const kernels::GainParams p = gainParamsOf(opt);
+    const kernels::GainParams p = vantage::gainParams(opt);
     const double cy = std::cos(yaw), sy = std::sin(yaw);
     for (std::size_t r = 0; r < gains.size(); ++r) {
       const Eigen::Vector3d d = kernels::worldDirection(scorer.pattern(), r, cy, sy);
@@ -178,7 +165,7 @@ std::pair<double, double> oneRay(const OccupancyMap& map, const Aabb& roi, const
   const double production = scorer.rayGains({o, yaw}).at(ray);
   const Eigen::Vector3d d = kernels::worldDirection(scorer.pattern(), ray, std::cos(yaw), std::sin(yaw));
   const double reference =
-      kernels::referenceRayGain(map.tree(), o, d, opt.rays.max_range, roi, gainParamsOf(opt)).gain;
+      kernels::referenceRayGain(map.tree(), o, d, opt.rays.max_range, roi, vantage::gainParams(opt)).gain;
   return {production, reference};
 }
 

@@ -38,14 +38,7 @@ kernels::GainParams paramsOf(GainKind kind, double cutoff) {
 }
 
 kernels::GainParams paramsOf(const ScoreOptions& o) {
-  kernels::GainParams p = paramsOf(o.gain, o.min_visibility);
-  p.unknown_low = o.unknown_low;
-  p.unknown_high = o.unknown_high;
-  p.model = o.model;
-  p.weight_near = o.weight_near;
-  p.weight_far = o.weight_far;
-  p.weight_dense = o.weight_dense;
-  return p;
+  return vantage::gainParams(o);
 }
 
 // Reference G_c for every candidate, with the same ROI rule as the Scorer.

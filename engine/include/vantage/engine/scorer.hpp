@@ -71,6 +71,10 @@ struct CandidateScore {
 /// Progress report: candidates done out of total. Called on the thread that called score().
 using ProgressFn = std::function<void(std::size_t done, std::size_t total)>;
 
+/// The kernel parameters these options stand for (gain kind, cutoff, band, model, frontier weight):
+/// what the Scorer scores with, and what a reference walk must be given to compare with it.
+[[nodiscard]] kernels::GainParams gainParams(const ScoreOptions& options) noexcept;
+
 /// Scores candidates with the production kernel: the map's leaves, merged into homogeneous boxes,
 /// are an Embree scene; each ray integrates every box and every unknown gap it crosses in closed
 /// form (SPEC §2, Exactness). Results equal the per-voxel reference walk of SPEC §2 within 1e-9
