@@ -24,6 +24,7 @@ map:
   max_range: -1  # insertion max range, m; < 0 unlimited (OctoMap default)
   clear_void_rays: true  # clear free space along rays with no return (SPEC §1 step 3)
   void_ray_range: 2e+01  # how far void rays clear, m
+  clear_through_roi: false  # returns beyond the ROI clear the ROI cells their rays cross (OctoMap's bounding-box limit ignores such rays)
   clear_robot_volume: true  # observe the robot's own volume (footprint cylinder up to the sensor) as free after each scan
   robot_volume_floor: 0.1  # the robot volume starts this far above its ground, m
 
@@ -34,6 +35,7 @@ ig:
     near: 1  # frontier weight: ray gain x (clamp(r_f, near, far) / far)^2, m (SPEC §2b)
     far: 1e+01  # frontier weight's far range, m; <= 0 disables it
     dense: 0  # the weight grows as r^2 up to this range and as r beyond, m; <= 0: r^2 up to far
+  endpoint_information: true  # the occupied endpoint of a ray adds its information (SPEC §2); false: only the unknown space before the surface counts
   ground_occludes: true  # candidate rays end below the known terrain (SPEC §2b)
   ground_margin: 0.1  # how far below the known floor a ray is cut, m
   unresolved:

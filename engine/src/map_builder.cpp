@@ -296,7 +296,7 @@ Walk walkRayKeys(const octomap::OcTree& tree, const point3d& origin, const point
 /// the last key is inside, and nothing when the walk left the box before its end (possible only where
 /// rounding carries the walk one cell past an end point on the box's face).
 void collectReturn(const octomap::OcTree& tree, const KeyBox* box, const point3d& origin, const point3d& p,
-                   double maxrange, Worker& w) {
+                   double maxrange, bool through_box, Worker& w) {
   const auto free = [&w](const OcTreeKey& k) { w.free_keys.insert(k); };
   if (!box) {
     if (maxrange < 0.0 || (p - origin).norm() <= maxrange) {
@@ -314,6 +314,14 @@ void collectReturn(const octomap::OcTree& tree, const KeyBox* box, const point3d
     w.run.clear();
     if (walkRayKeys(tree, origin, p, box, [&w](const OcTreeKey& k) { w.run.push_back(k); }) == Walk::kDone)
       for (const auto& k : w.run) w.free_keys.insert(k);
+  } else if (through_box && !tree.inBBX(p)) {
+    // A return beyond the box: the box cells its ray crosses are seen free, as along a void ray
+    // (the end cell is outside and not touched). Within maxrange, as OctoMap's maxrange rays.
+    point3d end = p;
+    if (maxrange >= 0.0 && (p - origin).norm() > maxrange)
+      end = origin + (p - origin).normalized() * static_cast<float>(maxrange);
+    if (!box->mayTouch(origin, end)) return;
+    walkRayKeys(tree, origin, end, box, [&w](const OcTreeKey& k) { w.free_keys.insert(k); });
   }
 }
 
@@ -458,7 +466,8 @@ void insertSweep(OccupancyMap& map, const Sweep& sweep, const InsertOptions& opt
           for (std::size_t i = r.begin(); i < r.end(); ++i) {
             if (i < n_returns) {
               const auto& q = sweep.points[i];
-              collectReturn(tree, bbx, origin, point3d(q.x(), q.y(), q.z()), options.max_range, w);
+              collectReturn(tree, bbx, origin, point3d(q.x(), q.y(), q.z()), options.max_range,
+                            options.clear_through_roi, w);
             } else {
               const auto& d = sweep.void_directions[i - n_returns];
               collectVoidRay(tree, bbx, origin, point3d(d.x(), d.y(), d.z()),

@@ -86,6 +86,9 @@ Table makeTable(MissionConfig& c) {
   t.boolean("map.clear_void_rays", m.insert.clear_void_rays,
             "clear free space along rays with no return (SPEC §1 step 3)");
   t.real("map.void_ray_range", m.insert.void_ray_range, "how far void rays clear, m");
+  t.boolean("map.clear_through_roi", m.insert.clear_through_roi,
+            "returns beyond the ROI clear the ROI cells their rays cross (OctoMap's bounding-box limit "
+            "ignores such rays)");
   t.boolean("map.clear_robot_volume", m.clear_robot_volume,
             "observe the robot's own volume (footprint cylinder up to the sensor) as free after each scan");
   t.real("map.robot_volume_floor", m.robot_volume_floor,
@@ -104,6 +107,9 @@ Table makeTable(MissionConfig& c) {
   t.real("ig.frontier_weight.far", m.ig.weight_far, "frontier weight's far range, m; <= 0 disables it");
   t.real("ig.frontier_weight.dense", m.ig.weight_dense,
          "the weight grows as r^2 up to this range and as r beyond, m; <= 0: r^2 up to far");
+  t.boolean("ig.endpoint_information", m.ig.endpoint_information,
+            "the occupied endpoint of a ray adds its information (SPEC §2); false: only the unknown space "
+            "before the surface counts");
   t.boolean("ig.ground_occludes", m.ground_occludes, "candidate rays end below the known terrain (SPEC §2b)");
   t.real("ig.ground_margin", m.ground_margin, "how far below the known floor a ray is cut, m");
   t.real("ig.unresolved.factor", m.unresolved.factor,

@@ -846,6 +846,7 @@ kernels::GainParams gainParams(const ScoreOptions& o) noexcept {
   p.weight_near = o.weight_near;
   p.weight_far = o.weight_far;
   p.weight_dense = o.weight_dense;
+  p.endpoint_information = o.endpoint_information;
   return p;
 }
 

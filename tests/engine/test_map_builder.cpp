@@ -73,6 +73,14 @@ Counts leafCounts(const OccupancyMap& m) {
   return c;
 }
 
+/// The volume of the free leaves, m^3: grows with every cell freed whatever pruning does to the count.
+double freeVolume(const OccupancyMap& m) {
+  double v = 0.0;
+  for (auto it = m.tree().begin_leafs(); it != m.tree().end_leafs(); ++it)
+    if (!m.tree().isNodeOccupied(*it)) v += it.getSize() * it.getSize() * it.getSize();
+  return v;
+}
+
 void insertBoth(OccupancyMap& fast, OccupancyMap& ref, const Sweep& s, InsertOptions o) {
   vantage::insertSweep(fast, s, o);
   ref.tree().insertPointCloud(toOctomap(s.points), toPoint(s.origin), o.max_range, o.lazy_eval, false);
@@ -81,11 +89,21 @@ void insertBoth(OccupancyMap& fast, OccupancyMap& ref, const Sweep& s, InsertOpt
 /// Reference insertion with void rays: OctoMap's own sets (occupied wins), each void ray a free-only
 /// ray of `range` metres (its keys inside the map's ROI when one is set), applied key by key with
 /// updateNode.
-void bruteInsertWithVoidRays(OccupancyMap& brute, const Sweep& s, float range) {
+/// OctoMap's update plus, per void direction, computeRayKeys up to `range` filtered by the box; with
+/// `through_roi`, also the box keys of every return that lies outside the box.
+void bruteInsertWithVoidRays(OccupancyMap& brute, const Sweep& s, float range, bool through_roi = false) {
   octomap::OcTree& t = brute.tree();
   octomap::KeySet free_cells, occupied_cells;
   t.computeUpdate(toOctomap(s.points), toPoint(s.origin), free_cells, occupied_cells, -1.0);
   octomap::KeyRay ray;
+  if (through_roi && t.bbxSet())
+    for (const auto& q : s.points) {
+      const octomap::point3d p(q.x(), q.y(), q.z());
+      if (t.inBBX(p)) continue;
+      REQUIRE(t.computeRayKeys(toPoint(s.origin), p, ray));
+      for (const auto& k : ray)
+        if (t.inBBX(k)) free_cells.insert(k);
+    }
   for (const auto& d : s.void_directions) {
     const octomap::point3d end = toPoint(s.origin) + octomap::point3d(d.x(), d.y(), d.z()) * range;
     REQUIRE(t.computeRayKeys(toPoint(s.origin), end, ray));
@@ -251,6 +269,17 @@ TEST_CASE("rays that start outside the ROI, graze its faces or end on them: the 
       vantage::insertSweep(fast, s, o);
       bruteInsertWithVoidRays(brute, s, 6.0f);
       requireSameTree(fast, brute);
+      // Returns beyond the box clearing the box cells of their rays (map.clear_through_roi).
+      OccupancyMap through(res), through_brute(res);
+      if (roi) {
+        through.setRoi(box);
+        through_brute.setRoi(box);
+      }
+      o.clear_through_roi = true;
+      vantage::insertSweep(through, s, o);
+      bruteInsertWithVoidRays(through_brute, s, 6.0f, true);
+      requireSameTree(through, through_brute);
+      if (roi) CHECK(freeVolume(through) > freeVolume(fast));
     }
   }
 }

@@ -101,6 +101,7 @@ struct ModelCase {
   const char* name;
   GainModel model;
   bool weight, terrain, unresolved;
+  bool no_endpoint = false;  // ig.endpoint_information false
 };
 
 // Compares the Scorer with the reference walk for every gain, both cutoffs and every model
@@ -113,7 +114,9 @@ void compareWithReference(const OccupancyMap& map, const std::vector<CandidateVi
                              {"transparent+weight+terrain", GainModel::Transparent, true, true, false},
                              {"paper+weight+terrain", GainModel::Paper, true, true, false},
                              {"transparent+weight+terrain+unresolved", GainModel::Transparent, true, true, true},
-                             {"paper+unresolved", GainModel::Paper, false, false, true}};
+                             {"paper+unresolved", GainModel::Paper, false, false, true},
+                             {"transparent+weight+terrain, no endpoint information", GainModel::Transparent, true,
+                              true, false, true}};
   const kernels::TerrainHeightfield terrain = roughTerrain(roi, 17);
   const kernels::InformationWeights weights = randomWeights(roi, map.resolution(), 23);
   for (const ModelCase& mc : cases) {
@@ -130,6 +133,7 @@ void compareWithReference(const OccupancyMap& map, const std::vector<CandidateVi
         o.weight_near = mc.weight ? 0.2 : 0.0;
         o.weight_far = mc.weight ? 0.9 : 0.0;
         o.weight_dense = mc.weight && cutoff > 0.0 ? 0.5 : 0.0;  // both weight rules
+        o.endpoint_information = !mc.no_endpoint;
         Scorer scorer(o);
         scorer.setMap(map, mc.unresolved ? &weights : nullptr);
         if (mc.terrain) scorer.setTerrain(terrain);
@@ -294,6 +298,44 @@ TEST_CASE("rear side entropy counts only the unknown run before an occupied endp
     b.add(0.5, 20);
     CHECK_FALSE(b.add(0.12, 1));  // a known free voxel breaks the run: nothing more can count
     CHECK(b.gain() == 0.0);
+  }
+}
+
+TEST_CASE("without endpoint information a ray adds only the unknown voxels before its surface", "[unit]") {
+  // Three unknown voxels then a surface hit once (P_o = 0.7): SPEC §2 adds V·H(0.7) for the surface,
+  // ig.endpoint_information false adds nothing for it, for OA and UV alike; RSE never counts it.
+  const double h5 = kernels::entropy(0.5), h7 = kernels::entropy(0.7);
+  for (const GainKind kind : {GainKind::OcclusionAware, GainKind::UnobservedVoxel, GainKind::RearSideEntropy}) {
+    INFO(kernels::gainKindName(kind));
+    for (const GainModel model : {GainModel::Paper, GainModel::Transparent}) {
+      kernels::GainParams with = paramsOf(kind, 0.0);
+      with.model = model;
+      with.unknown_low = 0.45;
+      with.unknown_high = 0.55;
+      kernels::GainParams without = with;
+      without.endpoint_information = false;
+      kernels::RayGainAccumulator a(with), b(without);
+      for (kernels::RayGainAccumulator* acc : {&a, &b}) {
+        CHECK(acc->add(0.4, kind == GainKind::UnobservedVoxel ? 0.0 : kernels::entropy(0.4), 2));  // seen free
+        CHECK(acc->add(0.5, kind == GainKind::UnobservedVoxel ? 1.0 : h5, 3));
+        CHECK_FALSE(acc->add(0.7, kind == GainKind::UnobservedVoxel ? 0.0 : h7, 1));
+        CHECK(acc->endedOnOccupied());
+      }
+      const double v0 = model == GainModel::Paper ? 0.6 * 0.6 : 1.0;  // visibility at the unknown run
+      const double i5 = kind == GainKind::UnobservedVoxel ? 1.0 : h5;
+      // The seen-free run adds its entropy only under the paper model's OA (UV: 0.4 is not unknown).
+      const double free_part =
+          model == GainModel::Paper && kind == GainKind::OcclusionAware ? kernels::entropy(0.4) * (1.0 + 0.6) : 0.0;
+      const double before = free_part + v0 * i5 * (1.0 + 0.5 + 0.25);
+      const double surface = kind == GainKind::OcclusionAware ? v0 * 0.125 * h7 : 0.0;
+      if (kind == GainKind::RearSideEntropy) {
+        CHECK(b.gain() == Approx(a.gain()).epsilon(1e-15));  // the rear-side run, endpoint excluded
+        CHECK(a.gain() == Approx(v0 * h5 * 1.75).epsilon(1e-12));
+      } else {
+        CHECK(a.gain() == Approx(before + surface).epsilon(1e-12));
+        CHECK(b.gain() == Approx(before).epsilon(1e-12));
+      }
+    }
   }
 }
 

@@ -14,6 +14,8 @@ struct InsertOptions {
   bool clear_void_rays =
       false;  ///< `map.clear_void_rays` (SPEC default false: void rays do not update the map)
   double void_ray_range = 10.0;  ///< `map.void_ray_range`, m: free space cleared along void rays when enabled
+  bool clear_through_roi =
+      false;  ///< `map.clear_through_roi`: returns beyond the ROI clear the ROI cells their rays cross
   bool lazy_eval = false;  ///< OctoMap's lazy_eval: skip inner-node updates (then call updateInnerOccupancy)
   int threads = 0;         ///< <= 0: all hardware threads; the resulting tree does not depend on it
 };
@@ -23,6 +25,9 @@ struct InsertOptions {
 /// discretize=false) for the returns, the ROI acting as OctoMap's bounding-box limit. With
 /// clear_void_rays, each void direction d also frees the cells OctoMap's computeRayKeys gives from the
 /// origin to origin + void_ray_range * d (only those inside the ROI when one is set); occupied wins.
+/// With clear_through_roi and an ROI, a return beyond the ROI (which OctoMap's bounding-box limit
+/// ignores whole) frees the keys of its ray inside the ROI, as a void ray does, within max_range;
+/// its end cell is outside and stays untouched.
 /// Precondition for bit-identity: no node of the tree passed in is collapsible, as holds for any tree
 /// built by non-lazy insertions (an empty map, or earlier calls of this or of OctoMap's).
 /// With change detection enabled on the tree, keys are applied through OcTree::updateNode one by one.

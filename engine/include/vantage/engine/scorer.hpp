@@ -42,6 +42,9 @@ struct ScoreOptions {
   /// 8.6 cm at 2.5 m, twice the coverage tolerance, so a farther surface is only partly covered by one
   /// sweep. 0: r² up to far.
   double weight_dense = 0.0;
+  /// `ig.endpoint_information`: the occupied endpoint of a ray adds its information (SPEC §2). false:
+  /// only the unknown space before the surface counts (kernels::GainParams::endpoint_information).
+  bool endpoint_information = true;
   kernels::RayPatternOptions rays;  ///< `ig.angular_step_deg` 1°, ±55°, `ig.max_range` 20 m (SPEC §2)
   double min_visibility = 1e-4;     ///< `ig.min_visibility` (SPEC §2 default; 0 disables the cutoff)
   /// `ig.unknown_low` / `ig.unknown_high`. 0.45–0.55: only never-observed voxels (0.5) are unknown; air

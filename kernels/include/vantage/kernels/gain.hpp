@@ -74,6 +74,11 @@ struct GainParams {
   /// stands for r·dense·Ω of covered surface, not r²·Ω: w = g(clamp(r_f, near, far)) / g(far) with
   /// g(r) = r² up to dense and dense·r beyond. dense <= 0 or >= far: the plain r² rule.
   double weight_dense = 0.0;
+  /// `ig.endpoint_information`: whether the occupied endpoint adds its information (SPEC §2: it does,
+  /// V·H(P_o), so a surface hit once, P_o = 0.7, pays 0.61 nats on every later ray). false: a ray adds
+  /// only the unknown voxels before the surface it ends on, so a seen surface pays nothing however
+  /// uncertain its occupancy still is (SPEC §2b, "other models").
+  bool endpoint_information = true;
 };
 
 /// Validates params; throws vantage::InputError for a negative or non-finite cutoff or an empty band.
@@ -96,6 +101,7 @@ class RayGainAccumulator {
       : whole_ray_(countsWholeRay(params.kind)),
         indicator_(params.kind == GainKind::UnobservedVoxel || params.kind == GainKind::RearSideVoxel),
         transparent_(params.model == GainModel::Transparent),
+        endpoint_(params.endpoint_information),
         cutoff_(params.min_visibility),
         low_(params.unknown_low),
         high_(params.unknown_high),
@@ -143,7 +149,7 @@ class RayGainAccumulator {
     if (p > occ_) {  // the ray's endpoint: the first voxel of this run, included in V_r
       if (visibility_ >= cutoff_) {
         const double i = visibility_ * h;
-        if (whole_ray_) gain_ += i;
+        if (whole_ray_ && endpoint_) gain_ += i;
         // Rear Side Entropy: the occupied endpoint itself does not count; the run before it does.
       }
       if (!whole_ray_) gain_ += pending_;
@@ -238,6 +244,7 @@ class RayGainAccumulator {
   bool whole_ray_;    // OA, UV: every voxel; RSE, RSV: the rear-side run only
   bool indicator_;    // UV, RSV: the information of a voxel is the unknown indicator, not its entropy
   bool transparent_;  // GainModel::Transparent: observed free space is transparent
+  bool endpoint_;     // the occupied endpoint adds its information (OA, UV)
   double cutoff_, low_, high_, occ_;
   double near_, far_;  // frontier weighting (far_ <= 0: off)
   double dense_;       // r² up to here, linear beyond (dense_ == far_: r² throughout)
