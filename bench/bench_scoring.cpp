@@ -7,6 +7,12 @@
 //   DenseGrid  — Amanatides–Woo over a dense uint16 grid of the ROI (probability-table indices);
 //   Production — vantage::Scorer (Embree over merged octree leaves, closed-form runs).
 // Plus the Embree scene build (Scorer::setMap) that runs after every map update.
+//
+// The Transparent_* benchmarks do the same for the default model (SPEC §2b, OA, frontier weight off:
+// it scales a ray's sum and changes no walk) on the built-in `hall` building mapped by 3 and by 10
+// simulated sweeps from a ring round it, void rays cleared (20 m): rays cross metres of observed free
+// space to the unknown frontier, the workload the free-space skipping exists for. The dense grid and
+// the reference walk apply the same rule through the shared accumulator.
 #include <benchmark/benchmark.h>
 #include <octomap/OcTree.h>
 #include <tbb/blocked_range.h>
@@ -17,6 +23,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <tuple>
 #include <random>
 #include <unordered_map>
 #include <vector>
@@ -33,6 +40,7 @@ constexpr std::size_t kCandidates = 150;
 constexpr std::size_t kSubsetStride =
     12;            // the reference times every 12th candidate (13 of 150) and reports rates
 int g_margin = 1;  // ROI margin in metres, set per benchmark from its `roi_margin` argument
+int g_scans = 0;   // 0: the paper model's workload (4 scans, OctoMap insertion); 3 or 10: the hall's ring
 
 // ---- workload ---------------------------------------------------------------------------------
 
@@ -94,12 +102,54 @@ Workload makeWorkload(int margin) {
   }
 }
 
+// The built-in `hall` (a two-storey building, 33 × 17 × 14 m) mapped as the default mission maps it:
+// simulated VLP-16 roll sweeps (1.15 M rays) from `scans` poses on an ellipse 4 m outside the object
+// (the first south of it, then anticlockwise), each processed (SPEC §1 step 2) and inserted with
+// insertSweep, void rays clearing 20 m (map.clear_void_rays); the ROI is the object's box plus the
+// margin. Candidates: 150 on the ellipse's ground, 0.8–1.15 of its half-axes, random headings.
+Workload makeHallWorkload(int margin, int scans) {
+  Workload out;
+  static const Scene hall = builtinScene("hall");
+  const Aabb object = hall.objectBounds();
+  out.roi = object.inflated(static_cast<double>(margin));
+  out.map.setRoi(out.roi);
+  const LidarSimulator lidar(hall, LidarOptions{}, 2);
+  const Eigen::Vector2d centre = 0.5 * (object.min + object.max).head<2>();
+  const double a = 0.5 * (object.max.x() - object.min.x()) + 4.0;
+  const double b = 0.5 * (object.max.y() - object.min.y()) + 4.0;
+  InsertOptions io;
+  io.clear_void_rays = true;
+  io.void_ray_range = 20.0;
+  io.threads = 2;
+  SweepProcessingOptions po;
+  po.threads = 2;
+  for (int k = 0; k < scans; ++k) {
+    const double t = -1.5707963267948966 + 6.283185307179586 * k / scans;
+    const Pose2 pose{centre.x() + a * std::cos(t), centre.y() + b * std::sin(t), t + 1.5707963267948966};
+    Sweep sweep = lidar.simulate(pose, 1, static_cast<std::uint64_t>(k));
+    sweep.points = processSweep(sweep.points, po);
+    insertSweep(out.map, sweep, io);
+  }
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  while (out.candidates.size() < kCandidates) {
+    const double t = 6.283185307179586 * u(rng), f = 0.8 + 0.35 * u(rng);
+    const double x = centre.x() + f * a * std::cos(t), y = centre.y() + f * b * std::sin(t);
+    out.candidates.push_back({Eigen::Vector3d(x, y, hall.groundHeight(x, y) + 0.7), 6.283185307179586 * u(rng)});
+  }
+  return out;
+}
+
 const Workload& workload() {
-  static std::map<int, Workload> cache;
-  auto it = cache.find(g_margin);
-  if (it == cache.end()) it = cache.emplace(g_margin, makeWorkload(g_margin)).first;
+  static std::map<std::pair<int, int>, Workload> cache;
+  const std::pair<int, int> key{g_margin, g_scans};
+  auto it = cache.find(key);
+  if (it == cache.end())
+    it = cache.emplace(key, g_scans == 0 ? makeWorkload(g_margin) : makeHallWorkload(g_margin, g_scans)).first;
   return it->second;
 }
+
+bool transparent() { return g_scans > 0; }
 
 std::vector<CandidateView> subset(const std::vector<CandidateView>& all) {
   std::vector<CandidateView> out;
@@ -108,10 +158,12 @@ std::vector<CandidateView> subset(const std::vector<CandidateView>& all) {
 }
 
 ScoreOptions optionsFor(GainKind kind) {
-  ScoreOptions o;  // the paper model (SPEC §2), which the reference and the dense grid here implement
-  o.model = GainModel::Paper;
-  o.unknown_low = 0.2;
-  o.unknown_high = 0.8;
+  ScoreOptions o;  // the paper model (SPEC §2), or the default model's rule without the weight
+  if (!transparent()) {
+    o.model = GainModel::Paper;
+    o.unknown_low = 0.2;
+    o.unknown_high = 0.8;
+  }
   o.weight_near = o.weight_far = 0.0;
   o.gain = kind;
   o.roi = workload().roi;
@@ -120,9 +172,7 @@ ScoreOptions optionsFor(GainKind kind) {
 }
 
 kernels::GainParams paramsFor(GainKind kind) {
-  kernels::GainParams p;
-  p.kind = kind;
-  return p;
+  return vantage::gainParams(optionsFor(kind));  // the Scorer's own mapping
 }
 
 // ---- baselines --------------------------------------------------------------------------------
@@ -233,9 +283,10 @@ class DenseGrid {
 };
 
 const DenseGrid& denseGrid() {
-  static std::map<int, DenseGrid> cache;
-  auto it = cache.find(g_margin);
-  if (it == cache.end()) it = cache.emplace(g_margin, DenseGrid(workload().map, workload().roi)).first;
+  static std::map<std::pair<int, int>, DenseGrid> cache;
+  const std::pair<int, int> key{g_margin, g_scans};
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, DenseGrid(workload().map, workload().roi)).first;
   return it->second;
 }
 
@@ -251,8 +302,8 @@ Totals runDense(GainKind kind, const std::vector<CandidateView>& cands) {
 // ---- checks -----------------------------------------------------------------------------------
 
 const std::vector<double>& referenceGains(GainKind kind) {
-  static std::map<std::pair<int, int>, std::vector<double>> cache;
-  auto& v = cache[{g_margin, static_cast<int>(kind)}];
+  static std::map<std::tuple<int, int, int>, std::vector<double>> cache;
+  auto& v = cache[{g_margin, g_scans, static_cast<int>(kind)}];
   if (v.empty()) v = runReference(kind, subset(workload().candidates)).gain;
   return v;
 }
@@ -272,7 +323,16 @@ void checkAgainstReference(const char* what, GainKind kind, const std::vector<do
 GainKind kindOf(const benchmark::State& state) {
   g_threads = static_cast<int>(state.range(1));
   g_margin = static_cast<int>(state.range(2));
+  g_scans = 0;
   return state.range(0) == 0 ? GainKind::OcclusionAware : GainKind::RearSideEntropy;
+}
+
+// Transparent_*: arguments (scans, threads, roi_margin); OA.
+GainKind transparentKind(const benchmark::State& state) {
+  g_scans = static_cast<int>(state.range(0));
+  g_threads = static_cast<int>(state.range(1));
+  g_margin = static_cast<int>(state.range(2));
+  return GainKind::OcclusionAware;
 }
 
 void setCounters(benchmark::State& state, std::size_t candidates, std::size_t voxels) {
@@ -289,8 +349,7 @@ void setCounters(benchmark::State& state, std::size_t candidates, std::size_t vo
 
 // ---- benchmarks -------------------------------------------------------------------------------
 
-void BM_Scoring_Reference(benchmark::State& state) {
-  const GainKind kind = kindOf(state);
+void timeReference(benchmark::State& state, GainKind kind) {
   (void)referenceGains(kind);  // the truth; the other kernels are checked against it
   const auto cands = subset(workload().candidates);
   std::size_t voxels = 0;
@@ -301,6 +360,8 @@ void BM_Scoring_Reference(benchmark::State& state) {
   }
   setCounters(state, cands.size(), voxels);
 }
+
+void BM_Scoring_Reference(benchmark::State& state) { timeReference(state, kindOf(state)); }
 BENCHMARK(BM_Scoring_Reference)
     ->ArgNames({"rse", "threads", "roi_margin"})
     ->ArgsProduct({{0, 1}, {1, 2}, {1, 6}})
@@ -308,8 +369,7 @@ BENCHMARK(BM_Scoring_Reference)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2);
 
-void BM_Scoring_DenseGrid(benchmark::State& state) {
-  const GainKind kind = kindOf(state);
+void timeDense(benchmark::State& state, GainKind kind) {
   checkAgainstReference("dense grid", kind, runDense(kind, subset(workload().candidates)).gain);
   std::size_t voxels = 0;
   for (auto _ : state) {
@@ -320,14 +380,15 @@ void BM_Scoring_DenseGrid(benchmark::State& state) {
   setCounters(state, kCandidates, voxels);
   state.counters["grid_MB"] = static_cast<double>(denseGrid().bytes()) / 1e6;
 }
+
+void BM_Scoring_DenseGrid(benchmark::State& state) { timeDense(state, kindOf(state)); }
 BENCHMARK(BM_Scoring_DenseGrid)
     ->ArgNames({"rse", "threads", "roi_margin"})
     ->ArgsProduct({{0, 1}, {1, 2}, {1, 6}})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
-void BM_Scoring_Production(benchmark::State& state) {
-  const GainKind kind = kindOf(state);
+void timeProduction(benchmark::State& state, GainKind kind) {
   Scorer scorer(optionsFor(kind));
   scorer.setMap(workload().map);
   const auto& w = workload();
@@ -347,15 +408,57 @@ void BM_Scoring_Production(benchmark::State& state) {
   state.counters["leaves"] = static_cast<double>(scorer.sceneStats().leaves);
   state.counters["boxes"] = static_cast<double>(scorer.sceneStats().boxes);
 }
+
+void BM_Scoring_Production(benchmark::State& state) { timeProduction(state, kindOf(state)); }
 BENCHMARK(BM_Scoring_Production)
     ->ArgNames({"rse", "threads", "roi_margin"})
     ->ArgsProduct({{0, 1}, {1, 2}, {1, 6}})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
+// The default model's rule on the ring-scanned building (see the file comment).
+void BM_Transparent_Reference(benchmark::State& state) { timeReference(state, transparentKind(state)); }
+BENCHMARK(BM_Transparent_Reference)
+    ->ArgNames({"scans", "threads", "roi_margin"})
+    ->ArgsProduct({{3, 10}, {2}, {1, 6}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
+
+void BM_Transparent_DenseGrid(benchmark::State& state) { timeDense(state, transparentKind(state)); }
+BENCHMARK(BM_Transparent_DenseGrid)
+    ->ArgNames({"scans", "threads", "roi_margin"})
+    ->ArgsProduct({{3, 10}, {1, 2}, {1, 6}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+void BM_Transparent_Production(benchmark::State& state) { timeProduction(state, transparentKind(state)); }
+BENCHMARK(BM_Transparent_Production)
+    ->ArgNames({"scans", "threads", "roi_margin"})
+    ->ArgsProduct({{3, 10}, {1, 2}, {1, 6}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+void BM_Transparent_SceneBuild(benchmark::State& state) {
+  g_scans = static_cast<int>(state.range(0));
+  g_threads = static_cast<int>(state.range(1));
+  g_margin = static_cast<int>(state.range(2));
+  Scorer scorer(optionsFor(GainKind::OcclusionAware));
+  scorer.setMap(workload().map);
+  for (auto _ : state) scorer.setMap(workload().map);
+  state.counters["leaves"] = static_cast<double>(scorer.sceneStats().leaves);
+  state.counters["boxes"] = static_cast<double>(scorer.sceneStats().boxes);
+}
+BENCHMARK(BM_Transparent_SceneBuild)
+    ->ArgNames({"scans", "threads", "roi_margin"})
+    ->ArgsProduct({{3, 10}, {2}, {1, 6}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
 void BM_Scoring_SceneBuild(benchmark::State& state) {
   g_threads = static_cast<int>(state.range(0));
   g_margin = static_cast<int>(state.range(1));
+  g_scans = 0;
   Scorer scorer(optionsFor(GainKind::OcclusionAware));
   scorer.setMap(workload().map);
   for (auto _ : state) scorer.setMap(workload().map);
