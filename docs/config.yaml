@@ -42,7 +42,7 @@ ig:
     factor: 1  # after each scan, unknown voxels its pose reached and left unknown weigh this x (SPEC §2b); 1: off
     min_visibility: 0.5  # a voxel counts as reached from this visibility up
   surface_frontier:
-    weight: 1  # unknown voxels next to a seen surface and to seen free space weigh this x (SPEC §2b); 1: off
+    weight: 1  # unknown voxels next to a seen surface and to seen free space weigh this x (SPEC §2b; below 1 they are also opaque); 1: off
     min_height: 0.15  # the surface's voxels lie this far above the known floor, m
   angular_step_deg: 1  # candidate ray grid step, degrees (SPEC §2: 1.0)
   max_range: 2e+01  # candidate ray length, m (SPEC §2: 20)

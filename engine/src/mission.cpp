@@ -172,8 +172,8 @@ struct Mission::Impl {
       throw InputError("ig.unresolved.factor must lie in (0, 1]");
     if (!(o.unresolved.min_visibility > 0.0 && o.unresolved.min_visibility <= 1.0))
       throw InputError("ig.unresolved.min_visibility must lie in (0, 1]");
-    if (!(o.surface_frontier.weight >= 1.0) || !std::isfinite(o.surface_frontier.weight))
-      throw InputError("ig.surface_frontier.weight must be a finite number >= 1");
+    if (!(o.surface_frontier.weight >= 0.0) || !std::isfinite(o.surface_frontier.weight))
+      throw InputError("ig.surface_frontier.weight must be a finite number >= 0");
     if (!(o.surface_frontier.min_height >= 0.0) || !std::isfinite(o.surface_frontier.min_height))
       throw InputError("ig.surface_frontier.min_height must be a finite number >= 0");
     if (o.max_scans < 1) throw InputError("mission.max_scans must be at least 1");
@@ -368,7 +368,7 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
           options.ig.unknown_high, options.unresolved.min_visibility, terrain ? &*terrain : nullptr);
       for (const auto& v : missed) unresolved.scale(v, options.unresolved.factor);
     }
-    if (options.surface_frontier.weight > 1.0) {
+    if (options.surface_frontier.weight != 1.0) {
       // The surface frontier of this map (SPEC §2b), on top of what earlier scans left unresolved.
       std::optional<kernels::TerrainHeightfield> floor;
       double above = options.surface_frontier.min_height;

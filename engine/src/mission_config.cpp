@@ -117,7 +117,8 @@ Table makeTable(MissionConfig& c) {
   t.real("ig.unresolved.min_visibility", m.unresolved.min_visibility,
          "a voxel counts as reached from this visibility up");
   t.real("ig.surface_frontier.weight", m.surface_frontier.weight,
-         "unknown voxels next to a seen surface and to seen free space weigh this x (SPEC §2b); 1: off");
+         "unknown voxels next to a seen surface and to seen free space weigh this x (SPEC §2b; below 1 "
+         "they are also opaque); 1: off");
   t.real("ig.surface_frontier.min_height", m.surface_frontier.min_height,
          "the surface's voxels lie this far above the known floor, m");
   t.real("ig.angular_step_deg", m.ig.rays.angular_step_deg,

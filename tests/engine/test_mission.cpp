@@ -145,6 +145,11 @@ TEST_CASE("a mission is identical for 1 and 2 threads and for two missions in on
   const auto df1 = describe(runCar(f1));
   CHECK(df1 == describe(runCar(f2)));
   CHECK(df1 != describe(a));
+  // Below 1 the rims are opaque too; 0 closes them.
+  f1.mission.surface_frontier.weight = f2.mission.surface_frontier.weight = 0.0;
+  const auto dz1 = describe(runCar(f1));
+  CHECK(dz1 == describe(runCar(f2)));
+  CHECK(dz1 != describe(a));
 }
 
 TEST_CASE("mission configuration: the printed defaults read back, keys override, unknown keys fail",
@@ -235,8 +240,10 @@ TEST_CASE("Mission rejects bad options and input", "[unit]") {
   k.goals.keep_advantage = k.goals.advantage * 1.5;  // a hysteresis above the entry threshold
   CHECK_THROWS_AS(vantage::Mission(k, roi), vantage::InputError);
   vantage::MissionOptions f;
-  f.surface_frontier.weight = 0.5;
+  f.surface_frontier.weight = -0.5;
   CHECK_THROWS_AS(vantage::Mission(f, roi), vantage::InputError);
+  f.surface_frontier.weight = 0.0;  // closes the rims: allowed
+  CHECK_NOTHROW(vantage::Mission(f, roi));
   vantage::Mission m(vantage::MissionOptions{}, roi);
   vantage::Sweep sweep;
   sweep.origin = {0, 0, 0.7};

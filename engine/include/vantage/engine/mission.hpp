@@ -91,9 +91,10 @@ struct MissionOptions {
   /// continues into the unseen (kernels::surfaceFrontierVoxels: next to an occupied voxel at least
   /// `min_height` above the known floor and to observed free space) weigh `weight` × their information
   /// at every decision. The object's unseen surface lies there; the unknown behind a seen surface and
-  /// the open unknown away from it keep weight 1. weight 1 turns it off.
+  /// the open unknown away from it keep weight 1. weight 1 turns it off. Below 1 such voxels are
+  /// also opaque (kernels::InformationWeights): 0 closes the rims and holes of every seen surface.
   struct SurfaceFrontier {
-    double weight = 1.0;      ///< `ig.surface_frontier.weight`, >= 1
+    double weight = 1.0;      ///< `ig.surface_frontier.weight`, >= 0
     double min_height = 0.15;  ///< `ig.surface_frontier.min_height`, m above the floor, >= 0
   } surface_frontier;
   planners::ElevationMapOptions elevation;         ///< `elevation.*` (SPEC §1 step 4)
