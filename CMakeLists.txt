@@ -56,6 +56,20 @@ set_target_properties(vantage PROPERTIES EXPORT_NAME vantage)
 
 if(VANTAGE_BUILD_CLI)
   find_package(CLI11 REQUIRED)
+  # OpenMPI (libopenmpi-dev) lets `mpirun -np N vantage score` spread the candidates over processes
+  # and machines (docs/SCALING.md). AUTO: use it when found; ON: require it; OFF: never.
+  set(VANTAGE_WITH_MPI AUTO CACHE STRING "Build the program with MPI: AUTO, ON or OFF")
+  set(VANTAGE_MPI_FOUND FALSE)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only; not the deprecated C++ bindings
+  if(NOT VANTAGE_WITH_MPI STREQUAL "OFF")
+    if(VANTAGE_WITH_MPI STREQUAL "ON")
+      find_package(MPI REQUIRED COMPONENTS CXX)
+    else()
+      find_package(MPI QUIET COMPONENTS CXX)
+    endif()
+    set(VANTAGE_MPI_FOUND ${MPI_CXX_FOUND})
+  endif()
+  find_program(VANTAGE_MPIEXEC NAMES mpirun mpiexec)
   add_subdirectory(cli)
 endif()
 

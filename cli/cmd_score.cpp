@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "commands.hpp"
+#include "ranks.hpp"
 #include "vantage/engine/score_settings.hpp"
 #include "vantage/io/atomic_file.hpp"
 #include "vantage/io/candidates_csv.hpp"
@@ -48,7 +49,8 @@ std::pair<double, double> parsePair(const std::string& text, const char* flag) {
 // Progress bar on stderr, shown only on a terminal and only once the run has taken over a second.
 class ProgressBar {
  public:
-  ProgressBar() : enabled_(isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()) {}
+  explicit ProgressBar(bool wanted = true)
+      : enabled_(wanted && isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()) {}
   void update(std::size_t done, std::size_t total) {
     if (!enabled_) return;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -135,11 +137,32 @@ Command addScoreCommand(CLI::App& root) {
         std::vector<CandidateView> views;
         views.reserve(rows.size());
         for (const auto& r : rows) views.push_back({Eigen::Vector3d(r.x, r.y, r.z), r.yaw});
-        std::vector<CandidateScore> scores;
+        // Under mpirun each rank scores one contiguous block and rank 0 gathers them in input
+        // order; a candidate's score does not depend on the others, so the output is the same bytes.
+        const Ranks& ranks = Ranks::world();
+        const auto [begin, end] = ranks.block(views.size());
+        std::vector<CandidateScore> mine;
         {
-          ProgressBar bar;
-          scores =
-              scorer.score(views, [&bar](std::size_t done, std::size_t total) { bar.update(done, total); });
+          ProgressBar bar(ranks.root());
+          mine = scorer.score({views.begin() + static_cast<std::ptrdiff_t>(begin),
+                               views.begin() + static_cast<std::ptrdiff_t>(end)},
+                              [&bar](std::size_t done, std::size_t total) { bar.update(done, total); });
+        }
+        std::vector<double> values;
+        std::vector<std::uint64_t> rays;
+        for (const auto& s : mine) {
+          values.push_back(s.gain);
+          values.push_back(s.gain_per_ray);
+          rays.push_back(s.rays);
+        }
+        values = ranks.gather(values, views.size(), 2);
+        rays = ranks.gather(rays, views.size(), 1);
+        if (!ranks.root()) return 0;
+        std::vector<CandidateScore> scores(views.size());
+        for (std::size_t i = 0; i < scores.size(); ++i) {
+          scores[i].gain = values[2 * i];
+          scores[i].gain_per_ray = values[2 * i + 1];
+          scores[i].rays = rays[i];
         }
 
         std::ostringstream csv;

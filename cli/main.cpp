@@ -5,12 +5,19 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "ranks.hpp"
 #include "vantage/vantage.hpp"
 
 namespace {
 
+// Under mpirun every rank reports its own failure (naming its rank) and ends the others, which
+// would otherwise wait for it in a gather.
 int fail(const std::string& message, int status) {
-  std::cerr << "vantage: error: " << message << '\n';
+  const auto& ranks = vantage::cli::Ranks::world();
+  std::cerr << "vantage: error: ";
+  if (ranks.size() > 1) std::cerr << "(rank " << ranks.rank() << " of " << ranks.size() << ") ";
+  std::cerr << message << '\n';
+  if (ranks.size() > 1) ranks.abort(status);
   return status;
 }
 
@@ -18,6 +25,7 @@ int fail(const std::string& message, int status) {
 
 int main(int argc, char** argv) {
   using namespace vantage::cli;
+  const Ranks ranks(&argc, &argv);  // MPI, when started by mpirun
   CLI::App app{"Vantage: information-gain Next-Best-View planning for active 3-D mapping", "vantage"};
   app.set_version_flag("--version", std::string("vantage ") + VANTAGE_VERSION_STRING);
   app.require_subcommand(1);
@@ -63,6 +71,15 @@ int main(int argc, char** argv) {
     if (argc <= 1) what = "a subcommand is required (see 'vantage --help')";
     return fail(what, kUsageError);
   }
+
+  // Only `score` shards its work over MPI ranks; any other command would run N times into the same
+  // files.
+  if (ranks.size() > 1)
+    for (const auto& c : commands)
+      if (c.app->parsed() && c.app->get_name() != "score")
+        return fail("'" + c.app->get_name() + "' runs as one process; only 'score' runs under mpirun with " +
+                        "more than one rank",
+                    kUsageError);
 
   try {
     for (const auto& c : commands)

@@ -18,6 +18,7 @@ VANTAGE_PACKAGES=(
   libassimp-dev libnanoflann-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libbz2-dev
   libstb-dev catch2 libbenchmark-dev ccache
   pybind11-dev python3-dev python3-numpy python3-pytest
+  libopenmpi-dev openmpi-bin
 )
 
 say() { printf '==> %s\n' "$*"; }
@@ -48,7 +49,8 @@ use_asan_tree() {
   BUILD_DIR="${VANTAGE_BUILD_DIR:-$VANTAGE_ROOT/build/asan}"
   CMAKE_ARGS=(-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
               "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DVANTAGE_SANITIZE=address,undefined
-              -DVANTAGE_BUILD_FUZZERS=ON -DVANTAGE_BUILD_BENCH=OFF -DVANTAGE_BUILD_PYTHON=OFF)
+              -DVANTAGE_BUILD_FUZZERS=ON -DVANTAGE_BUILD_BENCH=OFF -DVANTAGE_BUILD_PYTHON=OFF
+              -DVANTAGE_WITH_MPI=OFF)  # OpenMPI's own allocations would read as leaks
   if [ -f "$BUILD_DIR/CMakeCache.txt" ] && ! grep -q '^VANTAGE_BUILD_FUZZERS:BOOL=ON$' "$BUILD_DIR/CMakeCache.txt"; then
     echo "$BUILD_DIR was configured before it was the shared clang tree (GCC, no fuzzers): remove it" >&2
     exit 2

@@ -71,6 +71,10 @@ target_compile_definitions(vantage_tests PRIVATE
   VANTAGE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   VANTAGE_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output"
   $<$<TARGET_EXISTS:vantage_cli>:VANTAGE_CLI_PATH="$<TARGET_FILE:vantage_cli>">)
+if(VANTAGE_MPI_FOUND AND VANTAGE_MPIEXEC)
+  # The program was built with MPI: the tests also run it under mpirun.
+  target_compile_definitions(vantage_tests PRIVATE VANTAGE_CLI_MPI=1 VANTAGE_MPIEXEC="${VANTAGE_MPIEXEC}")
+endif()
 if(TARGET vantage_cli)
   add_dependencies(vantage_tests vantage_cli)
 endif()

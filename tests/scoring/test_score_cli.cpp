@@ -1,7 +1,12 @@
 // `vantage score`: output format, bitwise determinism across thread counts, one-line errors.
 #include <catch2/catch.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdlib>
+#include <filesystem>
 
 #include <octomap/OcTree.h>
 #include "test_util.hpp"
@@ -144,3 +149,50 @@ TEST_CASE("vantage score rejects bad input with one line and status 2", "[integr
     CHECK(r.out.empty());
   }
 }
+
+#if defined(VANTAGE_CLI_MPI) && defined(VANTAGE_MPIEXEC)
+// mpirun -np N vantage score: each rank one contiguous block of candidates, rank 0 writes them all.
+TEST_CASE("mpirun -np 2 and 3 vantage score write the bytes one process writes", "[integration]") {
+  std::string text = "x,y,z,yaw\n";
+  for (int i = 0; i < 23; ++i)  // 23: blocks of unequal size on 2 and 3 ranks
+    text += std::to_string(-11.0 + i) + "," + std::to_string(0.37 * i - 4.0) + "," +
+            std::to_string(0.6 + 0.03 * i) + "," + std::to_string(0.27 * i) + "\n";
+  const auto dir = vantage::test::scratchDir("score-mpi");
+  vantage::test::writeFile(dir / "c.csv", text);
+  const std::string cands = "\"" + (dir / "c.csv").string() + "\"";
+  const std::string flags = " score --map " + mapPath() + " --candidates " + cands + " --step 4 --threads 1";
+  const auto one = runCli(flags + " --out \"" + (dir / "one.csv").string() + "\"", "score-mpi-one");
+  REQUIRE(one.status == 0);
+  const std::string launcher = std::string("\"") + VANTAGE_MPIEXEC + "\" --oversubscribe" +
+                               (::geteuid() == 0 ? " --allow-run-as-root" : "");
+  for (const int n : {2, 3}) {
+    INFO(n << " ranks");
+    const auto out = dir / ("ranks" + std::to_string(n) + ".csv");
+    const std::string cmd = launcher + " -np " + std::to_string(n) + " \"" + VANTAGE_CLI_PATH + "\"" + flags +
+                            " --out \"" + out.string() + "\" 2>\"" + (dir / "err.txt").string() + "\"";
+    const int raw = std::system(cmd.c_str());
+    INFO(vantage::test::readFile(dir / "err.txt"));
+    REQUIRE(WIFEXITED(raw));
+    REQUIRE(WEXITSTATUS(raw) == 0);
+    CHECK(vantage::test::readFile(out) == vantage::test::readFile(dir / "one.csv"));
+  }
+  // A bad map: every rank names it, status 2, no output.
+  const auto bad = dir / "bad.csv";
+  const std::string cmd = launcher + " -np 2 \"" + VANTAGE_CLI_PATH + "\" score --map \"" +
+                          (dir / "missing.bt").string() + "\" --candidates " + cands + " --out \"" + bad.string() +
+                          "\" >/dev/null 2>\"" + (dir / "bad-err.txt").string() + "\"";
+  const int raw = std::system(cmd.c_str());
+  REQUIRE(WIFEXITED(raw));
+  CHECK(WEXITSTATUS(raw) == 2);
+  CHECK_THAT(vantage::test::readFile(dir / "bad-err.txt"), Catch::Contains("vantage: error: (rank 0 of 2)"));
+  CHECK_FALSE(std::filesystem::exists(bad));
+  // Other commands do not shard: under 2 ranks they refuse instead of running twice.
+  const std::string sim = launcher + " -np 2 \"" + VANTAGE_CLI_PATH + "\" simulate --scene car --max-scans 1 --out \"" +
+                          (dir / "sim").string() + "\" >/dev/null 2>\"" + (dir / "sim-err.txt").string() + "\"";
+  const int sim_raw = std::system(sim.c_str());
+  REQUIRE(WIFEXITED(sim_raw));
+  CHECK(WEXITSTATUS(sim_raw) == 2);
+  CHECK_THAT(vantage::test::readFile(dir / "sim-err.txt"), Catch::Contains("only 'score' runs under mpirun"));
+  CHECK_FALSE(std::filesystem::exists(dir / "sim"));
+}
+#endif
