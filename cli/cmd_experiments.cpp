@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -13,6 +14,7 @@
 #include <memory>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -20,6 +22,7 @@
 
 #include "commands.hpp"
 #include "mission_run.hpp"
+#include "ranks.hpp"
 #include "vantage/engine/mission_config.hpp"
 #include "vantage/engine/simulation.hpp"
 #include "vantage/io/atomic_file.hpp"
@@ -57,6 +60,8 @@ void addTable1Options(CLI::App* table1, Table1Args& a) {
 }
 
 int runTable1(const Table1Args& a) {
+  if (Ranks::world().size() > 1)
+    throw InputError("'experiments table1' runs as one process; under mpirun use 'experiments compare'");
   struct Paper {
     const char* scene;
     const char* gain;
@@ -605,6 +610,63 @@ void checkMissions(const CompareArgs& a, const ComparePlan& p) {
       throw InputError("--scenes: scene '" + s.name() + "' has no ground under its start pose");
 }
 
+// A run's measured fields, as bytes for the gather to rank 0 (the labels come from the plan).
+void appendBytes(std::string& b, const void* data, std::size_t n) {
+  b.append(static_cast<const char*>(data), n);
+}
+template <class T>
+void put(std::string& b, T v) {
+  appendBytes(b, &v, sizeof v);
+}
+template <class T>
+T take(const std::string& b, std::size_t& at) {
+  if (at + sizeof(T) > b.size()) throw std::runtime_error("experiments compare: truncated run record");
+  T v;
+  std::memcpy(&v, b.data() + at, sizeof v);
+  at += sizeof v;
+  return v;
+}
+
+void encodeRun(std::string& b, std::uint64_t index, const RunRow& r) {
+  put(b, index);
+  put(b, r.coverage_pct);
+  put(b, r.distance_m);
+  put(b, static_cast<std::int64_t>(r.scans));
+  put(b, r.t_nbv_s);
+  put(b, r.t_planning_s);
+  put(b, r.t_all_s);
+  put(b, static_cast<std::uint64_t>(r.rays_per_candidate));
+  put(b, static_cast<std::uint64_t>(r.collisions));
+  put(b, r.min_clearance_m);
+  put(b, static_cast<std::uint64_t>(r.terminated_by.size()));
+  b += r.terminated_by;
+  put(b, static_cast<std::uint64_t>(r.coverage_per_scan_pct.size()));
+  for (const double c : r.coverage_per_scan_pct) put(b, c);
+}
+
+/// Reads one record into rows[index] (whose labels are already set); returns the index.
+std::size_t decodeRun(const std::string& b, std::size_t& at, std::vector<RunRow>& rows) {
+  const auto index = static_cast<std::size_t>(take<std::uint64_t>(b, at));
+  if (index >= rows.size()) throw std::runtime_error("experiments compare: bad run index in a record");
+  RunRow& r = rows[index];
+  r.coverage_pct = take<double>(b, at);
+  r.distance_m = take<double>(b, at);
+  r.scans = static_cast<int>(take<std::int64_t>(b, at));
+  r.t_nbv_s = take<double>(b, at);
+  r.t_planning_s = take<double>(b, at);
+  r.t_all_s = take<double>(b, at);
+  r.rays_per_candidate = static_cast<std::size_t>(take<std::uint64_t>(b, at));
+  r.collisions = static_cast<std::size_t>(take<std::uint64_t>(b, at));
+  r.min_clearance_m = take<double>(b, at);
+  const auto n_term = static_cast<std::size_t>(take<std::uint64_t>(b, at));
+  if (at + n_term > b.size()) throw std::runtime_error("experiments compare: truncated run record");
+  r.terminated_by = b.substr(at, n_term);
+  at += n_term;
+  r.coverage_per_scan_pct.resize(static_cast<std::size_t>(take<std::uint64_t>(b, at)));
+  for (double& c : r.coverage_per_scan_pct) c = take<double>(b, at);
+  return index;
+}
+
 int runCompare(const CompareArgs& a) {
   // Everything is checked before the first run.
   const ComparePlan p = planCompare(a);
@@ -612,24 +674,46 @@ int runCompare(const CompareArgs& a) {
   const fs::path out(a.out);
   createDirectory(out / "runs");
   const fs::path csv_path = out / "runs.csv";
-  // Rewritten whole after every run: a reader sees the finished runs, never half a row.
+  // Under mpirun the runs are shared out by their (scene, configuration, gain, seed): the NBV run and
+  // the baselines that take its number of scans stay on one rank, and rank r takes the groups
+  // [r·g/N, (r+1)·g/N) in plan order. Each rank writes its runs' directories; rank 0 gathers what
+  // runs.csv keeps of every run and writes the tables and charts, the same as one process apart
+  // from the measured times.
+  const Ranks& ranks = Ranks::world();
+  std::vector<std::size_t> group_of(p.runs.size());
+  {
+    std::map<std::tuple<std::size_t, std::size_t, std::string, std::uint64_t>, std::size_t> groups;
+    for (std::size_t i = 0; i < p.runs.size(); ++i) {
+      const RunSpec& s = p.runs[i];
+      group_of[i] = groups.emplace(std::make_tuple(s.scene, s.column, s.gain, s.seed), groups.size()).first->second;
+    }
+  }
+  const std::size_t group_count = p.runs.empty() ? 0 : *std::max_element(group_of.begin(), group_of.end()) + 1;
+  const auto [group_begin, group_end] = ranks.block(group_count);
+  std::vector<std::size_t> mine;
+  for (std::size_t i = 0; i < p.runs.size(); ++i)
+    if (group_of[i] >= group_begin && group_of[i] < group_end) mine.push_back(i);
+  // Rewritten whole after every run: a reader sees the finished runs, never half a row. Under
+  // mpirun, written once by rank 0 at the end.
   std::string csv = std::string(kRunsHeader) + "\n";
-  io::writeFileAtomically(csv_path.string(), csv);
+  if (ranks.root()) io::writeFileAtomically(csv_path.string(), csv);
 
   std::size_t gain_count = 0;
   for (const auto& c : p.columns) gain_count += c.gains.size();
-  if (!a.quiet)
+  if (!a.quiet && ranks.root())
     std::cout << "vantage experiments compare: " << p.scenes.size() << " scene(s) x " << p.columns.size()
               << " configuration(s) x " << gain_count << " gain column(s) x " << p.seeds.size()
               << " seed(s), planners " << joinList(p.planner_labels) << ": " << p.runs.size()
-              << " runs, output " << out.string() << std::endl;
+              << " runs, output " << out.string()
+              << (ranks.size() > 1 ? " (" + std::to_string(ranks.size()) + " ranks)" : std::string()) << std::endl;
 
-  std::vector<RunRow> rows;
-  rows.reserve(p.runs.size());
+  std::vector<RunRow> rows(p.runs.size());
+  std::string records;  // this rank's runs, for rank 0
   // (scene, column, gain, seed) -> scans of its NBV run
   std::map<std::tuple<std::size_t, std::size_t, std::string, std::uint64_t>, int> nbv_scans;
   const auto t0 = std::chrono::steady_clock::now();
-  for (std::size_t i = 0; i < p.runs.size(); ++i) {
+  for (std::size_t done = 0; done < mine.size(); ++done) {
+    const std::size_t i = mine[done];
     const RunSpec& spec = p.runs[i];
     const Scene& scene = p.scenes[spec.scene];
     const Column& col = p.columns[spec.column];
@@ -663,20 +747,43 @@ int runCompare(const CompareArgs& a) {
                r.min_clearance_m,
                {}};
     for (const auto& s : r.scans) row.coverage_per_scan_pct.push_back(100.0 * s.coverage);
-    csv += csvRow(row) + "\n";
-    io::writeFileAtomically(csv_path.string(), csv);
-    rows.push_back(std::move(row));
+    if (ranks.size() == 1) {
+      csv += csvRow(row) + "\n";
+      io::writeFileAtomically(csv_path.string(), csv);
+    } else {
+      encodeRun(records, i, row);
+    }
+    rows[i] = std::move(row);
 
     if (!a.quiet) {
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double left = elapsed / static_cast<double>(i + 1) * static_cast<double>(p.runs.size() - i - 1);
-      std::cout << '[' << i + 1 << '/' << p.runs.size() << "] " << scene.name() << ' ' << col.label << ' '
+      const double left =
+          elapsed / static_cast<double>(done + 1) * static_cast<double>(mine.size() - done - 1);
+      if (ranks.size() > 1) std::cout << "rank " << ranks.rank() << ": ";
+      std::cout << '[' << done + 1 << '/' << mine.size() << "] " << scene.name() << ' ' << col.label << ' '
                 << spec.gain << ' ' << label << " seed " << spec.seed << ": c_p "
                 << fmt("%.2f", 100.0 * r.coverage) << " %, " << r.scans.size() << " scans, "
                 << fmt("%.1f", wall) << " s";
-      if (i + 1 < p.runs.size()) std::cout << ", about " << formatMinutesSeconds(left) << " left";
+      if (done + 1 < mine.size()) std::cout << ", about " << formatMinutesSeconds(left) << " left";
       std::cout << std::endl;
     }
+  }
+
+  if (ranks.size() > 1) {
+    const std::vector<std::string> all = ranks.gather(records);
+    if (!ranks.root()) return 0;
+    for (std::size_t i = 0; i < p.runs.size(); ++i) {  // the labels, as the runs set them
+      const RunSpec& spec = p.runs[i];
+      rows[i].scene = p.scenes[spec.scene].name();
+      rows[i].config = p.columns[spec.column].label;
+      rows[i].gain = spec.gain;
+      rows[i].planner = spec.plannerLabel();
+      rows[i].seed = spec.seed;
+    }
+    for (const std::string& b : all)
+      for (std::size_t at = 0; at < b.size();) (void)decodeRun(b, at, rows);
+    for (const RunRow& row : rows) csv += csvRow(row) + "\n";
+    io::writeFileAtomically(csv_path.string(), csv);
   }
 
   const fs::path summary_path = out / "summary.md";

@@ -72,13 +72,13 @@ int main(int argc, char** argv) {
     return fail(what, kUsageError);
   }
 
-  // Only `score` shards its work over MPI ranks; any other command would run N times into the same
-  // files.
+  // Only `score` and `experiments compare` share their work out over MPI ranks; any other command
+  // would run N times into the same files.
   if (ranks.size() > 1)
     for (const auto& c : commands)
-      if (c.app->parsed() && c.app->get_name() != "score")
-        return fail("'" + c.app->get_name() + "' runs as one process; only 'score' runs under mpirun with " +
-                        "more than one rank",
+      if (c.app->parsed() && c.app->get_name() != "score" && c.app->get_name() != "experiments")
+        return fail("'" + c.app->get_name() + "' runs as one process; only 'score' and 'experiments compare' " +
+                        "run under mpirun with more than one rank",
                     kUsageError);
 
   try {

@@ -91,6 +91,34 @@ std::vector<std::uint64_t> Ranks::gather(const std::vector<std::uint64_t>& mine,
   return mine;
 }
 
+std::vector<std::string> Ranks::gather(const std::string& mine) const {
+#ifdef VANTAGE_HAVE_MPI
+  if (mpi_ && size_ > 1) {
+    const auto n = static_cast<std::size_t>(size_);
+    int length = static_cast<int>(mine.size());
+    std::vector<int> lengths(rank_ == 0 ? n : 0), displs(rank_ == 0 ? n : 0);
+    MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+    std::string all;
+    if (rank_ == 0) {
+      std::size_t at = 0;
+      for (std::size_t r = 0; r < n; ++r) {
+        displs[r] = static_cast<int>(at);
+        at += static_cast<std::size_t>(lengths[r]);
+      }
+      all.resize(at);
+    }
+    MPI_Gatherv(mine.data(), length, MPI_BYTE, all.data(), lengths.data(), displs.data(), MPI_BYTE, 0,
+                MPI_COMM_WORLD);
+    std::vector<std::string> out;
+    if (rank_ == 0)
+      for (std::size_t r = 0; r < n; ++r)
+        out.push_back(all.substr(static_cast<std::size_t>(displs[r]), static_cast<std::size_t>(lengths[r])));
+    return out;
+  }
+#endif
+  return {mine};
+}
+
 void Ranks::abort(int status) const {
 #ifdef VANTAGE_HAVE_MPI
   if (mpi_ && size_ > 1) MPI_Abort(MPI_COMM_WORLD, status);

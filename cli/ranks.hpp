@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -36,6 +37,10 @@ class Ranks {
                                            std::size_t width) const;
   [[nodiscard]] std::vector<std::uint64_t> gather(const std::vector<std::uint64_t>& mine, std::size_t n,
                                                   std::size_t width) const;
+
+  /// Every rank's bytes on rank 0, indexed by rank; other ranks get an empty vector. One process:
+  /// {mine}.
+  [[nodiscard]] std::vector<std::string> gather(const std::string& mine) const;
 
   /// Ends every rank with `status` (a rank that failed while the others wait in a gather).
   [[noreturn]] void abort(int status) const;

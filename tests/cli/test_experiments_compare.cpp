@@ -5,6 +5,9 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -347,6 +350,30 @@ TEST_CASE("vantage experiments compare gives the same outputs for any thread cou
   CHECK(untimedSummary("1") == untimedSummary("2"));
   CHECK(vantage::test::readFile(dir / "1" / "coverage_crate.svg") ==
         vantage::test::readFile(dir / "2" / "coverage_crate.svg"));
+#if defined(VANTAGE_CLI_MPI) && defined(VANTAGE_MPIEXEC)
+  // mpirun -np 2: the (scene, configuration, gain, seed) groups shared out over two ranks, rank 0
+  // writing the tables: the same as one process (two seeds, so each rank has runs).
+  const std::string flags = " experiments compare --quiet --scenes " + quoted(crate) +
+                            " --planners nbv,circle --seeds 3-4 --max-scans 2 --ceiling 2 --config " +
+                            quoted(dir / "tiny.yaml") + " --threads 1 --out ";
+  const auto one = vantage::test::runCli(flags + quoted(dir / "one"), "compare-mpi-one");
+  REQUIRE(one.status == 0);
+  const std::string cmd = std::string("\"") + VANTAGE_MPIEXEC + "\" --oversubscribe" +
+                          (::geteuid() == 0 ? " --allow-run-as-root" : "") + " -np 2 \"" + VANTAGE_CLI_PATH +
+                          "\"" + flags + quoted(dir / "mpi") + " >/dev/null 2>" + quoted(dir / "mpi-err.txt");
+  const int raw = std::system(cmd.c_str());
+  INFO(vantage::test::readFile(dir / "mpi-err.txt"));
+  REQUIRE(WIFEXITED(raw));
+  REQUIRE(WEXITSTATUS(raw) == 0);
+  CHECK(untimedRuns("mpi") == untimedRuns("one"));
+  CHECK(count(untimedRuns("mpi"), "\n") == 7);  // header, and nbv, circle, circle2 for each seed
+  CHECK(untimedSummary("mpi") == untimedSummary("one"));
+  CHECK(vantage::test::readFile(dir / "mpi" / "coverage_crate.svg") ==
+        vantage::test::readFile(dir / "one" / "coverage_crate.svg"));
+  for (const char* run : {"crate-tiny-oa-nbv-s3", "crate-tiny-oa-nbv-s4"})
+    CHECK(vantage::test::readFile(dir / "mpi" / "runs" / run / "path.csv") ==
+          vantage::test::readFile(dir / "one" / "runs" / run / "path.csv"));
+#endif
 }
 
 TEST_CASE("vantage experiments compare refuses bad input in one line before any run", "[integration]") {

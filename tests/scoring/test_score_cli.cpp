@@ -186,13 +186,14 @@ TEST_CASE("mpirun -np 2 and 3 vantage score write the bytes one process writes",
   CHECK(WEXITSTATUS(raw) == 2);
   CHECK_THAT(vantage::test::readFile(dir / "bad-err.txt"), Catch::Contains("vantage: error: (rank 0 of 2)"));
   CHECK_FALSE(std::filesystem::exists(bad));
-  // Other commands do not shard: under 2 ranks they refuse instead of running twice.
+  // Commands that do not share out their work refuse under 2 ranks instead of running twice.
   const std::string sim = launcher + " -np 2 \"" + VANTAGE_CLI_PATH + "\" simulate --scene car --max-scans 1 --out \"" +
                           (dir / "sim").string() + "\" >/dev/null 2>\"" + (dir / "sim-err.txt").string() + "\"";
   const int sim_raw = std::system(sim.c_str());
   REQUIRE(WIFEXITED(sim_raw));
   CHECK(WEXITSTATUS(sim_raw) == 2);
-  CHECK_THAT(vantage::test::readFile(dir / "sim-err.txt"), Catch::Contains("only 'score' runs under mpirun"));
+  CHECK_THAT(vantage::test::readFile(dir / "sim-err.txt"),
+             Catch::Contains("runs as one process; only 'score' and 'experiments compare'"));
   CHECK_FALSE(std::filesystem::exists(dir / "sim"));
 }
 #endif
