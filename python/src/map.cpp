@@ -126,11 +126,12 @@ occupied (OctoMap's insertPointCloud, bit for bit). ``max_range`` < 0: unlimited
           "insert_sweep",
           [](MapHandle& h, const Rows<float>& points, const std::array<double, 3>& origin,
              const std::optional<Rows<float>>& void_directions, double max_range, bool clear_void_rays,
-             double void_ray_range, int threads) {
+             double void_ray_range, bool clear_through_roi, int threads) {
             InsertOptions options;
             options.max_range = max_range;
             options.clear_void_rays = clear_void_rays;
             options.void_ray_range = void_ray_range;
+            options.clear_through_roi = clear_through_roi;
             options.threads = threads;
             insert(h, toSweep(points, origin, void_directions), options);
           },
@@ -138,11 +139,14 @@ occupied (OctoMap's insertPointCloud, bit for bit). ``max_range`` < 0: unlimited
           py::arg("max_range") = insert_defaults.max_range,
           py::arg("clear_void_rays") = insert_defaults.clear_void_rays,
           py::arg("void_ray_range") = insert_defaults.void_ray_range,
+          py::arg("clear_through_roi") = insert_defaults.clear_through_roi,
           py::arg("threads") = insert_defaults.threads,
           R"doc(
 Inserts one sweep taken from ``origin``: ``points`` are its returns ((N, 3), metres, map frame). With
 ``clear_void_rays``, each unit direction of ``void_directions`` ((M, 3): rays with no return) also
-frees the cells up to ``void_ray_range`` metres. Only cells inside ``roi`` change when one is set.
+frees the cells up to ``void_ray_range`` metres. Only cells inside ``roi`` change when one is set;
+a return outside it is ignored whole (OctoMap's bounding-box limit) unless ``clear_through_roi``,
+which frees the ``roi`` cells its ray crosses (``map.clear_through_roi``).
 Raises ValueError for non-finite input.
 )doc")
       .def(

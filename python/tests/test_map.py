@@ -56,6 +56,14 @@ def test_the_roi_limits_insertion_and_round_trips(tmp_path):
     assert x0 >= 3.0 - 0.1 and x1 <= 6.0 + 0.1 and y0 >= -1.1 and y1 <= 1.1
     with pytest.raises(ValueError):
         octree.roi = (1.0, 0.0, 0.0, 0.0, 1.0, 1.0)
+    # A return beyond the ROI is ignored whole, unless its ray is to clear the ROI cells it crosses.
+    through = vantage.OccupancyMap(resolution=0.1)
+    through.roi = (1.0, -1.0, 0.0, 3.0, 1.0, 2.0)  # between the sensor and the wall at x = 5
+    through.insert_sweep(points, origin)
+    assert through.leaf_count == 0
+    through.insert_sweep(points, origin, clear_through_roi=True)
+    assert through.leaf_count > 0 and through.occupied_leaf_count == 0
+    assert through.probability(np.array([[2.0, 0.0, 1.0]]))[0] < 0.5
     octree.roi = None
     assert octree.roi is None
 

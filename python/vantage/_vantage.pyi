@@ -37,6 +37,7 @@ class OccupancyMap:
         max_range: float = -1.0,
         clear_void_rays: bool = False,
         void_ray_range: float = 10.0,
+        clear_through_roi: bool = False,
         threads: int = 0,
     ) -> None: ...
     def save(self, path: PathLike) -> None: ...
