@@ -409,6 +409,15 @@ void timeProduction(benchmark::State& state, GainKind kind) {
   state.counters["boxes"] = static_cast<double>(scorer.sceneStats().boxes);
 }
 
+// Scorer::setMap, which runs after every map update, on the workload the globals select.
+void timeSceneBuild(benchmark::State& state, GainKind kind) {
+  Scorer scorer(optionsFor(kind));
+  scorer.setMap(workload().map);
+  for (auto _ : state) scorer.setMap(workload().map);
+  state.counters["leaves"] = static_cast<double>(scorer.sceneStats().leaves);
+  state.counters["boxes"] = static_cast<double>(scorer.sceneStats().boxes);
+}
+
 void BM_Scoring_Production(benchmark::State& state) { timeProduction(state, kindOf(state)); }
 BENCHMARK(BM_Scoring_Production)
     ->ArgNames({"rse", "threads", "roi_margin"})
@@ -439,16 +448,7 @@ BENCHMARK(BM_Transparent_Production)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
-void BM_Transparent_SceneBuild(benchmark::State& state) {
-  g_scans = static_cast<int>(state.range(0));
-  g_threads = static_cast<int>(state.range(1));
-  g_margin = static_cast<int>(state.range(2));
-  Scorer scorer(optionsFor(GainKind::OcclusionAware));
-  scorer.setMap(workload().map);
-  for (auto _ : state) scorer.setMap(workload().map);
-  state.counters["leaves"] = static_cast<double>(scorer.sceneStats().leaves);
-  state.counters["boxes"] = static_cast<double>(scorer.sceneStats().boxes);
-}
+void BM_Transparent_SceneBuild(benchmark::State& state) { timeSceneBuild(state, transparentKind(state)); }
 BENCHMARK(BM_Transparent_SceneBuild)
     ->ArgNames({"scans", "threads", "roi_margin"})
     ->ArgsProduct({{3, 10}, {2}, {1, 6}})
@@ -459,11 +459,7 @@ void BM_Scoring_SceneBuild(benchmark::State& state) {
   g_threads = static_cast<int>(state.range(0));
   g_margin = static_cast<int>(state.range(1));
   g_scans = 0;
-  Scorer scorer(optionsFor(GainKind::OcclusionAware));
-  scorer.setMap(workload().map);
-  for (auto _ : state) scorer.setMap(workload().map);
-  state.counters["leaves"] = static_cast<double>(scorer.sceneStats().leaves);
-  state.counters["boxes"] = static_cast<double>(scorer.sceneStats().boxes);
+  timeSceneBuild(state, GainKind::OcclusionAware);
 }
 BENCHMARK(BM_Scoring_SceneBuild)
     ->ArgNames({"threads", "roi_margin"})
