@@ -36,6 +36,7 @@ ig:
     far: 1e+01  # frontier weight's far range, m; <= 0 disables it
     dense: 0  # the weight grows as r^2 up to this range and as r beyond, m; <= 0: r^2 up to far
   endpoint_information: true  # the occupied endpoint of a ray adds its information (SPEC §2); false: only the unknown space before the surface counts
+  unknown_transmittance: 0  # transparent model: the visibility an unknown voxel lets through, in (0, 1); 0: 1 - P_o (SPEC §2b)
   ground_occludes: true  # candidate rays end below the known terrain (SPEC §2b)
   ground_margin: 0.1  # how far below the known floor a ray is cut, m
   unresolved:
@@ -99,6 +100,8 @@ termination:
   absolute: 0  # stop when U_best < this (Eq. 10); 0 disables
   relative: 0.2  # stop when U_best < this x the first U_best; 0 disables
   patience: 3  # the rule must hold on this many consecutive decisions
+  growth: 0  # a decision also meets the rule when its scan added fewer surface cells than this share of those found; 0 disables
+  cell: 0.2  # side of the surface cells the growth rule counts, m
 
 lidar:
   beams: 16  # VLP-16: 16 lasers

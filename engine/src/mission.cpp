@@ -177,6 +177,10 @@ struct Mission::Impl {
     if (!(o.surface_frontier.min_height >= 0.0) || !std::isfinite(o.surface_frontier.min_height))
       throw InputError("ig.surface_frontier.min_height must be a finite number >= 0");
     if (o.max_scans < 1) throw InputError("mission.max_scans must be at least 1");
+    if (!(o.termination_growth >= 0.0) || !std::isfinite(o.termination_growth))
+      throw InputError("termination.growth must be a finite number >= 0");
+    if (!(o.termination_cell >= 1e-3) || !std::isfinite(o.termination_cell))
+      throw InputError("termination.cell must be a finite length of at least 1 mm");
     if (!(o.sensor_height > 0.0)) throw InputError("mission.sensor_height must be positive");
     if (o.planner == PlannerKind::kCircle && o.circle_scans < 1)
       throw InputError("mission.circle.scans must be >= 1");
@@ -198,6 +202,7 @@ struct Mission::Impl {
   void integrate(const Sweep& sweep, const Pose2& pose, ScanRecord& rec);
   void updateTerrain(const Sweep& sweep, const Pose2& pose);
   PointCloud objectVoxels(double ground_z) const;
+  void addSurfaceCells(const PointCloud& points);
   std::size_t chooseBaseline(const planners::ScanCandidates& c);
 
   MissionOptions options;
@@ -212,6 +217,8 @@ struct Mission::Impl {
   std::optional<planners::TraversabilityMap> traversability;
   PointCloud cloud;
   PointCloud last;
+  PointCloud object;                         // objectVoxels() after the last scan
+  std::vector<std::uint64_t> surface_cells;  // sorted keys of the cells the object was seen in
   std::vector<Pose2> visited;
   int scans = 0;
   int circle_next = 0;
@@ -286,6 +293,37 @@ void Mission::Impl::integrate(const Sweep& sweep, const Pose2& pose, ScanRecord&
   cloud.insert(cloud.end(), last.begin(), last.end());
   rec.processed = last.size();
   visited.push_back(pose);
+  // The object as the map now shows it, and the surface found so far (termination.growth): the coarse
+  // cells any scan has shown an object voxel in. A union, so that a voxel a later scan turns free does
+  // not count again when it returns, and coarse, so that range noise thickening a seen surface adds
+  // nothing; what grows it is surface no scan had shown.
+  object = objectVoxels(sweep.origin.z() - options.sensor_height);
+  rec.object_voxels = object.size();
+  const std::size_t before = surface_cells.size();
+  addSurfaceCells(object);
+  rec.surface_cells = surface_cells.size();
+  rec.new_surface_cells = surface_cells.size() - before;
+}
+
+void Mission::Impl::addSurfaceCells(const PointCloud& points) {
+  // Cell keys: floor(p / cell) per axis, biased into 21 bits each (±1e5 cells: ±20 km at 0.2 m).
+  const double inv = 1.0 / options.termination_cell;
+  std::vector<std::uint64_t> keys;
+  keys.reserve(points.size());
+  for (const auto& p : points) {
+    std::uint64_t key = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double c = std::clamp(std::floor(p[a] * inv), -1048575.0, 1048575.0) + 1048576.0;
+      key = (key << 21) | static_cast<std::uint64_t>(c);
+    }
+    keys.push_back(key);
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  std::vector<std::uint64_t> merged;
+  merged.reserve(surface_cells.size() + keys.size());
+  std::set_union(surface_cells.begin(), surface_cells.end(), keys.begin(), keys.end(), std::back_inserter(merged));
+  surface_cells = std::move(merged);
 }
 
 void Mission::Impl::updateTerrain(const Sweep& sweep, const Pose2& pose) {
@@ -396,8 +434,7 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
     const auto scores = scorer.score(views);
     for (std::size_t k = 0; k < scores.size(); ++k) gains[k] = scores[k].gain;
   }
-  const auto objv = objectVoxels(ground_z);
-  const auto decision = selector.decide(poses, gains, pose, visited, objv);
+  const auto decision = selector.decide(poses, gains, pose, visited, object);
   std::size_t chosen = decision.best.value_or(0);
   bool converged = decision.terminate;
   if (!nbv) {
@@ -466,6 +503,12 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
     converged =
         first &&
         planners::TerminationRule(options.termination).shouldStop(decision.utilities[chosen_goal], *first);
+  }
+  if (nbv && options.termination_growth > 0.0) {
+    // termination.growth: this scan found less new surface than that share of all found so far.
+    const bool stalled = static_cast<double>(rec.new_surface_cells) <
+                         options.termination_growth * static_cast<double>(rec.surface_cells);
+    converged = converged || stalled;
   }
   rec.t_nbv_s = secondsSince(t_nbv);
 

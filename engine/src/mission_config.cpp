@@ -110,6 +110,8 @@ Table makeTable(MissionConfig& c) {
   t.boolean("ig.endpoint_information", m.ig.endpoint_information,
             "the occupied endpoint of a ray adds its information (SPEC §2); false: only the unknown space "
             "before the surface counts");
+  t.real("ig.unknown_transmittance", m.ig.unknown_transmittance,
+         "transparent model: the visibility an unknown voxel lets through, in (0, 1); 0: 1 - P_o (SPEC §2b)");
   t.boolean("ig.ground_occludes", m.ground_occludes, "candidate rays end below the known terrain (SPEC §2b)");
   t.real("ig.ground_margin", m.ground_margin, "how far below the known floor a ray is cut, m");
   t.real("ig.unresolved.factor", m.unresolved.factor,
@@ -189,6 +191,9 @@ Table makeTable(MissionConfig& c) {
          "stop when U_best < this x the first U_best; 0 disables");
   t.integer("termination.patience", m.termination_patience,
             "the rule must hold on this many consecutive decisions", 1);
+  t.real("termination.growth", m.termination_growth,
+         "a decision also meets the rule when its scan added fewer surface cells than this share of those found; 0 disables");
+  t.real("termination.cell", m.termination_cell, "side of the surface cells the growth rule counts, m");
 
   LidarOptions& l = c.lidar;
   t.integer("lidar.beams", l.beams, "VLP-16: 16 lasers", 1);

@@ -847,6 +847,7 @@ kernels::GainParams gainParams(const ScoreOptions& o) noexcept {
   p.weight_far = o.weight_far;
   p.weight_dense = o.weight_dense;
   p.endpoint_information = o.endpoint_information;
+  p.unknown_transmittance = o.unknown_transmittance;
   return p;
 }
 

@@ -13,7 +13,7 @@ namespace {
 using nlohmann::json;
 
 constexpr const char* kFormat = "vantage-simulation-checkpoint";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;
 
 // JSON has no NaN: a non-finite number is written as null and read back as NaN (only a scan's
 // coverage can be one, before it is evaluated).
@@ -91,6 +91,9 @@ std::string checkpointJson(const SimulationCheckpoint& c) {
     e["coverage"] = number(s.coverage);
     e["returns"] = s.returns;
     e["processed"] = s.processed;
+    e["object_voxels"] = s.object_voxels;
+    e["surface_cells"] = s.surface_cells;
+    e["new_surface_cells"] = s.new_surface_cells;
     e["decided"] = s.decided;
     e["candidates"] = s.candidates;
     e["u_best"] = number(s.u_best);
@@ -160,6 +163,9 @@ SimulationCheckpoint parseCheckpoint(const std::string& text, const std::string&
     s.coverage = r.realAt(e, "coverage");
     s.returns = r.count(e, "returns");
     s.processed = r.count(e, "processed");
+    s.object_voxels = r.count(e, "object_voxels");
+    s.surface_cells = r.count(e, "surface_cells");
+    s.new_surface_cells = r.count(e, "new_surface_cells");
     s.decided = r.boolean(e, "decided");
     s.candidates = r.count(e, "candidates");
     s.u_best = r.realAt(e, "u_best");

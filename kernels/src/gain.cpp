@@ -64,6 +64,8 @@ void validate(const GainParams& params) {
     throw InputError("frontier weight ranges must satisfy 0 <= near <= far (far <= 0 disables the weight)");
   if (!std::isfinite(params.weight_dense))
     throw InputError("frontier weight's dense range must be a finite number of metres");
+  if (!(params.unknown_transmittance >= 0.0 && params.unknown_transmittance < 1.0))
+    throw InputError("unknown transmittance must lie in [0, 1) (0: 1 - P_o)");
 }
 
 }  // namespace vantage::kernels

@@ -137,6 +137,9 @@ py::dict scanDict(const ScanRecord& s, const MissionStep& step) {
   d["coverage"] = s.coverage;
   d["returns"] = s.returns;
   d["processed"] = s.processed;
+  d["object_voxels"] = s.object_voxels;
+  d["surface_cells"] = s.surface_cells;
+  d["new_surface_cells"] = s.new_surface_cells;
   d["candidates"] = s.decided ? py::cast(s.candidates) : py::none();
   d["u_best"] = orNone(s.decided, s.u_best);
   d["gain"] = orNone(s.decided, s.gain);

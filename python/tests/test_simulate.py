@@ -9,7 +9,8 @@ import pytest
 import vantage
 
 SCAN_KEYS = [
-    "scan", "x", "y", "yaw", "coverage", "returns", "processed", "candidates", "u_best", "gain",
+    "scan", "x", "y", "yaw", "coverage", "returns", "processed", "object_voxels", "surface_cells",
+    "new_surface_cells", "candidates", "u_best", "gain",
     "position_cost", "traversal_cost", "next_x", "next_y", "next_yaw", "path_length", "transit", "goal_x",
     "goal_y", "t_nbv", "t_planning", "outcome",
 ]

@@ -59,7 +59,8 @@ std::string describe(const ScanRecord& s) {
   std::ostringstream o;
   o.precision(17);
   o << s.index << ' ' << s.pose.x << ' ' << s.pose.y << ' ' << s.pose.yaw << ' ' << s.coverage << ' '
-    << s.returns << ' ' << s.processed << ' ' << s.decided << ' ' << s.candidates << ' ' << s.u_best << ' '
+    << s.returns << ' ' << s.processed << ' ' << s.object_voxels << ' ' << s.surface_cells << ' '
+    << s.new_surface_cells << ' ' << s.decided << ' ' << s.candidates << ' ' << s.u_best << ' '
     << s.gain << ' ' << s.position_cost << ' ' << s.traversal_cost << ' ' << s.next.x << ' ' << s.next.y
     << ' ' << s.next.yaw << ' ' << s.path_length;
   return o.str();
@@ -87,6 +88,12 @@ TEST_CASE("a short mission on the car raises coverage, walks valid paths and end
   for (std::size_t k = 1; k < r.scans.size(); ++k) CHECK(r.scans[k].coverage >= r.scans[k - 1].coverage);
   CHECK(r.scans[0].coverage > 0.02);
   CHECK(r.scans.back().coverage > r.scans[0].coverage + 0.05);
+  // The surface found: a union of cells, so it never shrinks, and each scan's new cells are the step.
+  CHECK(r.scans[0].object_voxels > 0);
+  CHECK(r.scans[0].new_surface_cells == r.scans[0].surface_cells);
+  for (std::size_t k = 1; k < r.scans.size(); ++k)
+    CHECK(r.scans[k].surface_cells == r.scans[k - 1].surface_cells + r.scans[k].new_surface_cells);
+  CHECK(r.scans.back().surface_cells > r.scans[0].surface_cells);
   CHECK(r.coverage == r.scans.back().coverage);
   // The walked path, checked against the car's mesh every 5 cm, keeps the body clear of it.
   CHECK(r.path_states > r.path.size());
@@ -113,6 +120,23 @@ TEST_CASE("a short mission on the car raises coverage, walks valid paths and end
   for (const auto& q : r.path) CHECK_FALSE((std::abs(q.x) < 2.25 + 0.45 && std::abs(q.y) < 0.9 + 0.45));
   CHECK(r.t_all_s >= r.distance_m / 0.5 + 4 * 20.0);
   CHECK(r.rays_per_candidate == 36 * 120);  // 3°: 36 whole steps in 110° × 120 azimuths
+}
+
+TEST_CASE("termination.growth ends a mission whose scans stop finding surface", "[integration]") {
+  // With a share of 1 every scan after the first finds fewer new cells than all found so far, so the
+  // rule holds from the second decision on and, with patience 2, ends the mission after scan 3.
+  MissionConfig c = smallConfig(8, 0);
+  c.mission.termination = {0.0, 0.0};
+  c.mission.termination_patience = 2;
+  c.mission.termination_growth = 1.0;
+  const MissionResult r = runCar(c);
+  REQUIRE(r.scans.size() == 3);
+  CHECK(r.terminated_by == "utility_threshold");
+  CHECK(r.scans[1].new_surface_cells < r.scans[1].surface_cells);
+  // Off (0), the same mission runs to its budget: nothing else ends it.
+  c.mission.termination_growth = 0.0;
+  c.mission.max_scans = 4;
+  CHECK(runCar(c).terminated_by == "scan_budget");
 }
 
 TEST_CASE("a mission is identical for 1 and 2 threads and for two missions in one process", "[determinism]") {
@@ -244,6 +268,12 @@ TEST_CASE("Mission rejects bad options and input", "[unit]") {
   CHECK_THROWS_AS(vantage::Mission(f, roi), vantage::InputError);
   f.surface_frontier.weight = 0.0;  // closes the rims: allowed
   CHECK_NOTHROW(vantage::Mission(f, roi));
+  vantage::MissionOptions g;
+  g.termination_growth = -0.1;
+  CHECK_THROWS_AS(vantage::Mission(g, roi), vantage::InputError);
+  g.termination_growth = 0.05;
+  g.termination_cell = 0.0;
+  CHECK_THROWS_AS(vantage::Mission(g, roi), vantage::InputError);
   vantage::Mission m(vantage::MissionOptions{}, roi);
   vantage::Sweep sweep;
   sweep.origin = {0, 0, 0.7};

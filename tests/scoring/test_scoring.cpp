@@ -102,6 +102,7 @@ struct ModelCase {
   GainModel model;
   bool weight, terrain, unresolved;
   bool no_endpoint = false;  // ig.endpoint_information false
+  double transmittance = 0.0;  // ig.unknown_transmittance
 };
 
 // Compares the Scorer with the reference walk for every gain, both cutoffs and every model
@@ -116,7 +117,9 @@ void compareWithReference(const OccupancyMap& map, const std::vector<CandidateVi
                              {"transparent+weight+terrain+unresolved", GainModel::Transparent, true, true, true},
                              {"paper+unresolved", GainModel::Paper, false, false, true},
                              {"transparent+weight+terrain, no endpoint information", GainModel::Transparent, true,
-                              true, false, true}};
+                              true, false, true},
+                             {"transparent+weight+terrain+unresolved, unknown transmittance 0.9",
+                              GainModel::Transparent, true, true, true, false, 0.9}};
   const kernels::TerrainHeightfield terrain = roughTerrain(roi, 17);
   const kernels::InformationWeights weights = randomWeights(roi, map.resolution(), 23);
   for (const ModelCase& mc : cases) {
@@ -134,6 +137,7 @@ void compareWithReference(const OccupancyMap& map, const std::vector<CandidateVi
         o.weight_far = mc.weight ? 0.9 : 0.0;
         o.weight_dense = mc.weight && cutoff > 0.0 ? 0.5 : 0.0;  // both weight rules
         o.endpoint_information = !mc.no_endpoint;
+        o.unknown_transmittance = mc.transmittance;
         Scorer scorer(o);
         scorer.setMap(map, mc.unresolved ? &weights : nullptr);
         if (mc.terrain) scorer.setTerrain(terrain);
@@ -298,6 +302,59 @@ TEST_CASE("rear side entropy counts only the unknown run before an occupied endp
     b.add(0.5, 20);
     CHECK_FALSE(b.add(0.12, 1));  // a known free voxel breaks the run: nothing more can count
     CHECK(b.gain() == 0.0);
+  }
+}
+
+TEST_CASE("unknown transmittance: unknown voxels pass that visibility, in closed form as voxel by voxel", "[unit]") {
+  // Transparent model, OA: seen free (2), unknown (5), a band voxel (P_o 0.48), unknown (3), a surface.
+  // With ig.unknown_transmittance t every unknown voxel, band included, passes t of its visibility and
+  // adds V·I as before; the paper model ignores the key.
+  const double t = 0.9, h5 = kernels::entropy(0.5), h52 = kernels::entropy(0.48), h7 = kernels::entropy(0.7);
+  for (const GainKind kind : {GainKind::OcclusionAware, GainKind::RearSideEntropy}) {
+    INFO(kernels::gainKindName(kind));
+    kernels::GainParams params = paramsOf(kind, 0.0);
+    params.model = GainModel::Transparent;
+    params.unknown_low = 0.45;
+    params.unknown_high = 0.55;
+    params.unknown_transmittance = t;
+    kernels::RayGainAccumulator runs(params), voxels(params);
+    CHECK(runs.add(0.3, kernels::entropy(0.3), 2));
+    CHECK(runs.add(0.5, h5, 5));
+    CHECK(runs.add(0.48, h52, 1));
+    CHECK(runs.add(0.5, h5, 3));
+    CHECK_FALSE(runs.add(0.7, h7, 1));
+    for (int i = 0; i < 2; ++i) CHECK(voxels.add(0.3, kernels::entropy(0.3), 1));
+    for (int i = 0; i < 5; ++i) CHECK(voxels.add(0.5, h5, 1));
+    CHECK(voxels.add(0.48, h52, 1));
+    for (int i = 0; i < 3; ++i) CHECK(voxels.add(0.5, h5, 1));
+    CHECK_FALSE(voxels.add(0.7, h7, 1));
+    double expect = 0.0, v = 1.0;
+    for (int i = 0; i < 5; ++i, v *= t) expect += v * h5;
+    expect += v * h52;
+    v *= t;
+    for (int i = 0; i < 3; ++i, v *= t) expect += v * h5;
+    if (kind == GainKind::OcclusionAware) expect += v * h7;  // the surface, at visibility t^9
+    CHECK(runs.gain() == Approx(expect).epsilon(1e-12));
+    CHECK(voxels.gain() == Approx(expect).epsilon(1e-12));
+    CHECK(runs.visibility() == Approx(std::pow(t, 9)).epsilon(1e-12));
+    kernels::GainParams paper = params;
+    paper.model = GainModel::Paper;
+    paper.unknown_low = 0.2;
+    paper.unknown_high = 0.8;
+    kernels::GainParams plain = paper;
+    plain.unknown_transmittance = 0.0;
+    kernels::RayGainAccumulator a(paper), b(plain);
+    for (kernels::RayGainAccumulator* acc : {&a, &b}) {
+      acc->add(0.3, kernels::entropy(0.3), 2);
+      acc->add(0.5, h5, 5);
+      acc->add(0.7, h7, 1);
+    }
+    CHECK(a.gain() == b.gain());
+  }
+  kernels::GainParams bad = paramsOf(GainKind::OcclusionAware, 0.0);
+  for (const double x : {1.0, -0.1, std::nan("")}) {
+    bad.unknown_transmittance = x;
+    CHECK_THROWS_AS(kernels::validate(bad), vantage::InputError);
   }
 }
 

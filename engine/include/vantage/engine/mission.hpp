@@ -149,6 +149,10 @@ struct MissionOptions {
   /// then 0.20–0.34 while coverage rose to 86 %), so a single low decision does not end the mission.
   planners::TerminationRule termination{0.0, 0.20};
   int termination_patience = 3;  ///< `termination.patience`: consecutive decisions below the threshold
+  /// `termination.growth`: a decision also meets the rule when its scan added fewer surface cells
+  /// (ScanRecord::new_surface_cells) than this share of those found so far; 0 disables.
+  double termination_growth = 0.0;
+  double termination_cell = 0.2;  ///< `termination.cell`: side of the surface cells, m
   double walk_speed = 0.5;       ///< `time.walk_speed`, m/s (SPEC §4)
   double scan_duration = 20.0;   ///< `time.scan_duration`, s per scan action (SPEC §4)
 };

@@ -17,6 +17,12 @@ struct ScanRecord {
   double coverage = 0.0;      ///< c_p after inserting this scan (0–1); NaN when not evaluated
   std::size_t returns = 0;    ///< returns of the raw sweep
   std::size_t processed = 0;  ///< points inserted after processing
+  /// The object as the map shows it after this scan: occupied ROI voxels above the robot's ground
+  /// (`cost.position.object_min_height`), and the coarse cells (`termination.cell`) any scan so far
+  /// has shown such a voxel in, with those this scan added: the surface found, for the growth rule.
+  std::size_t object_voxels = 0;
+  std::size_t surface_cells = 0;
+  std::size_t new_surface_cells = 0;
   // Decision after this scan (absent for the last one when the mission ended).
   bool decided = false;
   std::size_t candidates = 0;

@@ -45,6 +45,9 @@ struct ScoreOptions {
   /// `ig.endpoint_information`: the occupied endpoint of a ray adds its information (SPEC §2). false:
   /// only the unknown space before the surface counts (kernels::GainParams::endpoint_information).
   bool endpoint_information = true;
+  /// `ig.unknown_transmittance`: the visibility an unknown voxel lets through under the transparent
+  /// model, instead of 1 − P_o; 0: 1 − P_o (kernels::GainParams::unknown_transmittance).
+  double unknown_transmittance = 0.0;
   kernels::RayPatternOptions rays;  ///< `ig.angular_step_deg` 1°, ±55°, `ig.max_range` 20 m (SPEC §2)
   double min_visibility = 1e-4;     ///< `ig.min_visibility` (SPEC §2 default; 0 disables the cutoff)
   /// `ig.unknown_low` / `ig.unknown_high`. 0.45–0.55: only never-observed voxels (0.5) are unknown; air

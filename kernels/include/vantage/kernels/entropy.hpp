@@ -42,4 +42,24 @@ struct SegmentIntegral {
   return out;
 }
 
+/// As integrateRun with the per-voxel visibility factor q given apart from p (and 1 − q passed as
+/// `one_minus_q`, exact for q = 1 − p): sum_{i<k} v q^i h = v h (1 - q^k) / (1 - q).
+[[nodiscard]] inline SegmentIntegral integrateRunQ(double v, double q, double one_minus_q, double h,
+                                                   std::int64_t k) noexcept {
+  SegmentIntegral out;
+  if (k <= 0) {
+    out.visibility = v;
+    return out;
+  }
+  if (k == 1) {
+    out.gain = v * h;
+    out.visibility = v * q;
+    return out;
+  }
+  const double qk = std::pow(q, static_cast<double>(k));
+  out.gain = (one_minus_q > 0.0) ? v * h * (1.0 - qk) / one_minus_q : 0.0;
+  out.visibility = v * qk;
+  return out;
+}
+
 }  // namespace vantage::kernels

@@ -79,6 +79,11 @@ struct GainParams {
   /// only the unknown voxels before the surface it ends on, so a seen surface pays nothing however
   /// uncertain its occupancy still is (SPEC §2b, "other models").
   bool endpoint_information = true;
+  /// `ig.unknown_transmittance` (transparent model only, SPEC §2b "other models"): the visibility an
+  /// unknown voxel lets through, instead of 1 − P_o (0.5 for a voxel no scan has reached). Most unknown
+  /// space is air: with 0.5 a ray sees two or three unknown voxels past its frontier, so a region no
+  /// scan has reached looks as small from 10 m as a rim of a few voxels. In (0, 1); 0 disables (1 − P_o).
+  double unknown_transmittance = 0.0;
 };
 
 /// Validates params; throws vantage::InputError for a negative or non-finite cutoff or an empty band.
@@ -102,6 +107,8 @@ class RayGainAccumulator {
         indicator_(params.kind == GainKind::UnobservedVoxel || params.kind == GainKind::RearSideVoxel),
         transparent_(params.model == GainModel::Transparent),
         endpoint_(params.endpoint_information),
+        tau_(params.model == GainModel::Transparent ? params.unknown_transmittance : 0.0),
+        log_tau_(tau_ > 0.0 ? std::log(tau_) : 0.0),
         cutoff_(params.min_visibility),
         low_(params.unknown_low),
         high_(params.unknown_high),
@@ -159,7 +166,9 @@ class RayGainAccumulator {
       return false;
     }
     const bool unknown = p >= low_ && p <= high_;
-    const double q = 1.0 - p;
+    const bool tau = tau_ > 0.0 && unknown;  // ig.unknown_transmittance
+    const double q = tau ? tau_ : 1.0 - p;
+    if (tau) log_q = log_tau_;
     // Voxels i = 0..k-1 of the run have visibility V q^i; those below the cutoff add nothing.
     double part, after;
     if (k == 1) {  // the common case of a walk: no pow, no log
@@ -169,10 +178,10 @@ class RayGainAccumulator {
       const double qk1 = std::exp(static_cast<double>(k - 1) * log_q);
       after = visibility_ * qk1 * q;
       if (visibility_ * qk1 >= cutoff_) {  // the whole run is above the cutoff (closed form, one pow)
-        part = p > 0.0 ? visibility_ * h * (1.0 - qk1 * q) / p : 0.0;
+        part = (tau ? q < 1.0 : p > 0.0) ? visibility_ * h * (1.0 - qk1 * q) / (tau ? 1.0 - q : p) : 0.0;
       } else {
         const std::int64_t m = countAboveCutoff(q, k);
-        part = m > 0 ? integrateRun(visibility_, p, h, m).gain : 0.0;
+        part = m > 0 ? integrateRunQ(visibility_, q, tau ? 1.0 - q : p, h, m).gain : 0.0;
       }
     }
     if (whole_ray_) {
@@ -245,6 +254,8 @@ class RayGainAccumulator {
   bool indicator_;    // UV, RSV: the information of a voxel is the unknown indicator, not its entropy
   bool transparent_;  // GainModel::Transparent: observed free space is transparent
   bool endpoint_;     // the occupied endpoint adds its information (OA, UV)
+  double tau_;        // ig.unknown_transmittance (0: 1 − P_o) and its log
+  double log_tau_;
   double cutoff_, low_, high_, occ_;
   double near_, far_;  // frontier weighting (far_ <= 0: off)
   double dense_;       // r² up to here, linear beyond (dense_ == far_: r² throughout)
