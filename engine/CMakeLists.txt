@@ -49,6 +49,7 @@ add_custom_command(OUTPUT ${_embedded}
 target_sources(vantage_engine PRIVATE
   src/scene.cpp
   src/builtin_scenes.cpp
+  src/builtin_yard.cpp
   src/lidar.cpp
   src/path_safety.cpp
   ${_embedded})

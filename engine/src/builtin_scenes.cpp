@@ -22,6 +22,7 @@ extern const unsigned char embedded_house_1_dae[];
 extern const std::size_t embedded_house_1_dae_size;
 extern const unsigned char embedded_water_tower_dae[];
 extern const std::size_t embedded_water_tower_dae_size;
+Scene yardScene();  // builtin_yard.cpp
 }  // namespace vantage::detail
 
 namespace vantage {
@@ -522,7 +523,7 @@ Scene waterTowerScene() {
 }  // namespace
 
 std::vector<std::string> builtinSceneNames() {
-  return {"car", "house", "facade", "helicopter", "suv", "house1", "water_tower", "hall"};
+  return {"car", "house", "facade", "helicopter", "suv", "house1", "water_tower", "hall", "yard"};
 }
 
 Scene builtinScene(const std::string& name) {
@@ -534,6 +535,7 @@ Scene builtinScene(const std::string& name) {
   if (name == "house1") return house1Scene();
   if (name == "water_tower") return waterTowerScene();
   if (name == "hall") return hallScene();
+  if (name == "yard") return detail::yardScene();
   std::string known;
   for (const auto& n : builtinSceneNames()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("unknown built-in scene '" + name + "' (known: " + known + ")");

@@ -105,10 +105,22 @@ Settings lightSettings() {
   return s;
 }
 
-/// Runs the first scan and decision at the start poses `which` (indices into startPoses()) of every
-/// built-in scene; checks each.
-void checkFirstDecisions(const std::vector<std::size_t>& which, const Settings& options) {
-  for (const auto& name : vantage::builtinSceneNames()) {
+/// The built-in scenes but the yard. Decisions over the yard's site-sized ROI (101 × 66 × 44 m) cost
+/// more than all the other scenes' together (with the light settings, its two took 13 s where the
+/// other sixteen took 9 s; with the defaults, 56 s and 2.4 GB), so the yard's first decisions have a
+/// test of their own, labelled slow.
+std::vector<std::string> missionScenes() {
+  std::vector<std::string> names;
+  for (const auto& name : vantage::builtinSceneNames())
+    if (name != "yard") names.push_back(name);
+  return names;
+}
+
+/// Runs the first scan and decision at the start poses `which` (indices into startPoses()) of each
+/// scene; checks each.
+void checkFirstDecisions(const std::vector<std::string>& scenes, const std::vector<std::size_t>& which,
+                         const Settings& options) {
+  for (const auto& name : scenes) {
     const vantage::Scene scene = vantage::builtinScene(name);
     const vantage::LidarSimulator lidar(scene, options.lidar, options.mission.threads);
     const auto all = startPoses(scene);
@@ -148,12 +160,17 @@ void checkFirstDecisions(const std::vector<std::size_t>& which, const Settings& 
 
 TEST_CASE("every built-in scene plans its first decision from eight start poses round the object",
           "[integration][slow]") {
-  checkFirstDecisions({0, 1, 2, 3, 4, 5, 6, 7}, defaultSettings());
+  checkFirstDecisions(missionScenes(), {0, 1, 2, 3, 4, 5, 6, 7}, defaultSettings());
 }
 
 TEST_CASE("every built-in scene plans its first decision at a heading of +pi (light settings)",
           "[integration]") {
   // Poses 0 and 4: east of the object facing it and west of it facing away (on the facade, pose 4 is
   // sideways along the front), so every scene has a start heading of exactly +pi among them.
-  checkFirstDecisions({0, 4}, lightSettings());
+  checkFirstDecisions(missionScenes(), {0, 4}, lightSettings());
+}
+
+TEST_CASE("the yard plans its first decision east and west of the site with default settings",
+          "[integration][slow]") {
+  checkFirstDecisions({"yard"}, {0, 4}, defaultSettings());
 }

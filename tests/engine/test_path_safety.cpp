@@ -84,6 +84,10 @@ TEST_CASE("missions on every built-in scene, seeds 1-3: no walked state touches 
   // The default configuration (the real LiDAR, 150 candidates, 1-degree rays, the view goals), a
   // budget of 12 scans: long enough to walk round every object and onto the helicopter's deck.
   for (const auto& name : vantage::builtinSceneNames()) {
+    // Not the yard: on its site-sized ROI a default decision takes about half a minute and over 2 GB
+    // (its first decisions, test_first_decision.cpp), so its three missions would add 36 of them, a
+    // quarter of an hour at least, to a test that runs the other scenes' in a few minutes.
+    if (name == "yard") continue;
     const Scene scene = vantage::builtinScene(name);
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       vantage::MissionConfig c;

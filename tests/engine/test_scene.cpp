@@ -1,10 +1,13 @@
 // Scenes: scene-file parsing and its errors, built-in scene sanity, ground heights, export round trip.
 #include <catch2/catch.hpp>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <utility>
+#include <vector>
 
 #include "test_util.hpp"
 #include "vantage/engine/scene.hpp"
@@ -226,6 +229,108 @@ TEST_CASE("hall: larger than the elevation window, a free ring round it, nothing
   CHECK(st.x < -16.5);
   CHECK(st.y < -8.5);
   CHECK(st.yaw == 0.0);
+}
+
+TEST_CASE("yard: a plant-sized site on uneven ground, lanes free, nothing of the object under it",
+          "[unit]") {
+  const Scene s = vantage::builtinScene("yard");
+  // About 100 x 65 m in plan, 40 m high: the rack's pipes end at x = +-49.5, the tank farm's ladders
+  // reach y = 32.47, the south shed's slab is at y = -31.8 and the shed starts at -31.5.
+  const auto b = s.objectBounds();
+  CHECK(b.min.x() == Approx(-49.5));
+  CHECK(b.max.x() == Approx(49.5));
+  CHECK(b.min.y() == Approx(-31.5));
+  CHECK(b.max.y() == Approx(32.47));
+  CHECK(b.size().x() > 95.0);
+  CHECK(b.size().x() < 105.0);
+  CHECK(b.size().y() > 60.0);
+  CHECK(b.size().y() < 70.0);
+  // The tallest column's ladder: 40 m above its footing, which stands 0.15–0.5 m above the relief.
+  const double column_ground = s.groundHeight(-8.0, 25.0);
+  CHECK(b.max.z() - column_ground > 40.1);
+  CHECK(b.max.z() - column_ground < 40.5);
+  CHECK(s.roiMargin() == 1.0);
+  // The same triangles as when the scene was made (a change to the geometry must be deliberate), and
+  // a count a LiDAR's BVH builds in milliseconds.
+  CHECK(s.object().triangles.size() == 13228);
+  CHECK(s.environment().triangles.size() == 52178);
+  REQUIRE(s.surroundings().size() == 3);
+  CHECK(s.surroundings()[0].name == "roofs");
+  CHECK(s.surroundings()[1].name == "footings");
+  CHECK(s.surroundings()[2].name == "vehicles");
+  for (const auto& p : s.surroundings()) CHECK_FALSE(p.walkable);
+
+  // Uneven ground: a relief between 0 and 1.2 m, fading to the plane at z = 0, no slope steeper than
+  // 12 degrees; the walkable surface is the terrain everywhere on it.
+  REQUIRE(s.terrain().has_value());
+  REQUIRE(s.groundPlaneHeight() == std::optional<double>(0.0));
+  const auto& terrain = *s.terrain();
+  float lowest = 1e9f, highest = -1e9f;
+  double steepest = 0.0;
+  for (const auto& t : terrain.triangles) {
+    const Eigen::Vector3f a = terrain.vertices[static_cast<std::size_t>(t[0])],
+                          bb = terrain.vertices[static_cast<std::size_t>(t[1])],
+                          c = terrain.vertices[static_cast<std::size_t>(t[2])];
+    const Eigen::Vector3f n = (bb - a).cross(c - a).normalized();
+    REQUIRE(n.z() > 0.0f);  // facing up
+    steepest = std::max(steepest, std::acos(static_cast<double>(n.z())));
+    for (const auto& v : {a, bb, c}) {
+      lowest = std::min(lowest, v.z());
+      highest = std::max(highest, v.z());
+    }
+  }
+  CHECK(lowest >= 0.0f);
+  CHECK(highest <= 1.2f);
+  CHECK(highest - lowest > 0.9f);  // uneven, not flat
+  CHECK(steepest < 12.0 * 3.14159265358979323846 / 180.0);
+  CHECK(s.groundHeight(0.0, 0.0) > 0.0);
+  CHECK(s.groundHeight(200.0, 0.0) == 0.0);  // beyond the terrain, the plane
+  // The ground inside the ROI lies above its floor, so the map holds all of it.
+  for (double x = -50.0; x <= 50.0; x += 0.5)
+    for (double y = -32.0; y <= 33.0; y += 0.5) REQUIRE(s.groundHeight(x, y) >= s.roi().min.z());
+
+  // No face of the object lies under the ground: every vertex is on or above the terrain (the
+  // footings, surroundings, reach below it).
+  for (const auto& v : s.object().vertices)
+    REQUIRE(static_cast<double>(v.z()) >= s.groundHeight(v.x(), v.y()) - 1e-4);
+
+  // The lanes (the spine |y| <= 2.5 and the cross lanes |x -+ 17| <= 2.5, from the perimeter across the
+  // site) are free of everything but the ground up to 4 m above its highest point: only the rack and
+  // the pipe bridge cross them, overhead.
+  struct Lane {
+    double x0, y0, x1, y1;
+  };
+  const std::vector<Lane> lanes{{-58.0, -2.5, 58.0, 2.5}, {-19.5, -40.0, -14.5, 40.0}, {14.5, -40.0, 19.5, 40.0}};
+  auto checkFree = [&](const vantage::TriangleMesh& m, const char* what) {
+    INFO(what);
+    std::size_t overhead = 0;
+    for (const auto& t : m.triangles) {
+      Eigen::Vector3f lo = m.vertices[static_cast<std::size_t>(t[0])], hi = lo;
+      for (int k = 1; k < 3; ++k) {
+        lo = lo.cwiseMin(m.vertices[static_cast<std::size_t>(t[k])]);
+        hi = hi.cwiseMax(m.vertices[static_cast<std::size_t>(t[k])]);
+      }
+      for (const Lane& l : lanes) {
+        if (hi.x() <= l.x0 || lo.x() >= l.x1 || hi.y() <= l.y0 || lo.y() >= l.y1) continue;
+        INFO("triangle " << lo.transpose() << " .. " << hi.transpose());
+        REQUIRE(lo.z() >= highest + 4.0f);
+        ++overhead;
+      }
+    }
+    return overhead;
+  };
+  CHECK(checkFree(s.object(), "object") > 0);  // the rack and the bridge
+  for (const auto& p : s.surroundings()) CHECK(checkFree(p.mesh, p.name.c_str()) == 0);
+
+  // The start stands on the relief 4 m off the south-west corner of the object's box, facing east,
+  // with nothing but the ground within 3 m.
+  const auto st = s.startPose();
+  CHECK(st.x == Approx(b.min.x() - 4.0));
+  CHECK(st.y == Approx(b.min.y() - 4.5));
+  CHECK(st.yaw == 0.0);
+  CHECK(s.groundHeight(st.x, st.y) > 0.0);
+  for (const auto* m : {&s.object(), &s.surroundings()[1].mesh, &s.surroundings()[2].mesh})
+    for (const auto& v : m->vertices) REQUIRE(std::hypot(v.x() - st.x, v.y() - st.y) > 3.0);
 }
 
 TEST_CASE("helicopter deck: stairwells and edges are drops, the ramp climbs", "[unit]") {

@@ -95,7 +95,9 @@ class Scene {
 
 /// Names of the built-in scenes: "car", "house", "facade", "helicopter" (procedural, modelled on
 /// the paper's test sites), "suv", "house1", "water_tower" (the Gazebo models shipped inside the
-/// library) and "hall" (procedural, an industrial building several times the elevation window).
+/// library), "hall" (procedural, an industrial building several times the elevation window) and
+/// "yard" (procedural, a 99 × 64 m plant with structures up to 40 m on uneven ground, placing copies of
+/// the other meshes: the scale benchmarks' site).
 [[nodiscard]] std::vector<std::string> builtinSceneNames();
 
 /// Builds a built-in scene; deterministic (the same triangles every call). Throws
