@@ -379,9 +379,15 @@ ComparePlan planCompare(const CompareArgs& a) {
       if (std::find(p.gains.begin(), p.gains.end(), g) == p.gains.end()) p.gains.push_back(g);
 
   // Scenes: loading checks names and files (and builds each scene once for all its runs).
-  const std::vector<std::string> names =
-      a.scenes == "all" ? builtinSceneNames()
-                        : parseEach(a.scenes, "--scenes", [](const std::string& s) { return s; });
+  // `all`: every built-in scene but the yard, a site for the scale benchmarks where a default decision
+  // takes about half a minute (five seeds of its missions would take hours); naming it runs it.
+  std::vector<std::string> names;
+  if (a.scenes == "all") {
+    for (const auto& n : builtinSceneNames())
+      if (n != "yard") names.push_back(n);
+  } else {
+    names = parseEach(a.scenes, "--scenes", [](const std::string& s) { return s; });
+  }
   std::map<std::string, std::string> scene_names;  // file-name form -> name
   for (const auto& n : names) {
     try {
@@ -798,7 +804,7 @@ int runCompare(const CompareArgs& a) {
 void addCompareOptions(CLI::App* compare, CompareArgs& a) {
   compare->add_option("--scenes", a.scenes,
                       "Comma-separated built-in scene names or scene files, or 'all' (default: every "
-                      "built-in scene)");
+                      "built-in scene but the yard)");
   compare->add_option("--planners", a.planners,
                       "Comma-separated planners of nbv, circle, random (default all three)");
   compare->add_option("--gains", a.gains,
