@@ -16,8 +16,8 @@ endif()
 # --- mapping (map, coverage) ---
 target_sources(vantage_cli PRIVATE cmd_map.cpp cmd_coverage.cpp)
 
-# --- world (scene, scan) ---
-target_sources(vantage_cli PRIVATE cmd_scene.cpp cmd_scan.cpp)
+# --- world (scene, scan, survey) ---
+target_sources(vantage_cli PRIVATE cmd_scene.cpp cmd_scan.cpp cmd_survey.cpp)
 
 # --- mission (simulate, experiments) ---
 target_sources(vantage_cli PRIVATE cmd_simulate.cpp cmd_experiments.cpp mission_run.cpp mission_run.hpp)

@@ -25,6 +25,7 @@ Command addCoverageCommand(CLI::App& root);
 // world
 Command addSceneCommand(CLI::App& root);
 Command addScanCommand(CLI::App& root);
+Command addSurveyCommand(CLI::App& root);
 
 // mission
 Command addSimulateCommand(CLI::App& root);

@@ -36,9 +36,10 @@ int main(int argc, char** argv) {
   // scoring
   commands.push_back(addScoreCommand(app));
 
-  // world (scene, scan)
+  // world (scene, scan, survey)
   commands.push_back(addSceneCommand(app));
   commands.push_back(addScanCommand(app));
+  commands.push_back(addSurveyCommand(app));
 
   // mapping (map, coverage)
   commands.push_back(addMapCommand(app));

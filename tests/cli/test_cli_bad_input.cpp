@@ -193,7 +193,8 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "vantage scene, scan and coverage: bad scene files get one line naming the file, status 2, no output",
+    "vantage scene, scan, survey and coverage: bad scene files get one line naming the file, status 2, no "
+    "output",
     "[integration]") {
   const auto dir = vantage::test::scratchDir("bad-input-scene");
   writeFile(dir / "m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
@@ -222,6 +223,8 @@ TEST_CASE(
                        "out");
     expectOneLineError(dir, "scan --scene {} --pose 0,0,0 --out \"" + (dir / "scan").string() + "\"", bad,
                        "scan");
+    expectOneLineError(dir, "survey --scene {} --pose 0,0,0 --out \"" + (dir / "survey.bt").string() + "\"",
+                       bad, "survey.bt");
   }
   // A mesh that is not one: the error names the mesh.
   for (const auto& [mesh, what] :

@@ -1,5 +1,6 @@
 // `vantage scan` and `vantage coverage`: one simulated scan of the car scene end to end (sweep,
-// processed sweep, summary, .ot/.bt map) and its coverage; one-line errors with status 2.
+// processed sweep, summary, .ot/.bt map) and its coverage; `vantage survey`: the map of several scans,
+// the mission's; one-line errors with status 2.
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -9,7 +10,10 @@
 #include <vector>
 
 #include "test_util.hpp"
+#include "vantage/engine/lidar.hpp"
+#include "vantage/engine/mission.hpp"
 #include "vantage/engine/occupancy_map.hpp"
+#include "vantage/engine/scene.hpp"
 #include "vantage/io/point_cloud_io.hpp"
 
 using vantage::test::runCli;
@@ -141,4 +145,73 @@ TEST_CASE("vantage scan writes the same files for 1 and 2 threads", "[determinis
     CHECK(one.size() > 1000);
     CHECK(one == vantage::test::readFile(dir / "2" / f));
   }
+}
+
+TEST_CASE("vantage survey maps a scene from several poses as a mission maps its scans", "[integration]") {
+  const auto dir = vantage::test::scratchDir("cli-survey");
+  const std::vector<vantage::Pose2> poses{{-5.0, 0.5, 0.0}, {0.3, 4.0, -1.5}, {5.5, -1.0, 3.0}};
+  std::string flags;
+  for (const auto& p : poses)
+    flags += " --pose=" + std::to_string(p.x) + "," + std::to_string(p.y) + "," + std::to_string(p.yaw);
+  for (const char* t : {"1", "2"}) {
+    const auto r = runCli("survey --scene car" + flags + " --seed 3 --threads " + t + " --out \"" +
+                              (dir / (std::string("survey") + t + ".ot")).string() + "\"",
+                          std::string("survey-car-") + t);
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    CHECK(j["scene"] == "car");
+    CHECK(j["scans"] == 3);
+    CHECK(j["seed"] == 3);
+    const std::int64_t rays = j["rays"], returns = j["returns"], voids = j["void_rays"];
+    CHECK(rays == 3 * 1152000);
+    CHECK(returns + voids == rays);
+    CHECK(j["processed_points"].get<std::int64_t>() < returns);
+    CHECK(j["map"]["leaves"].get<std::size_t>() > 0);
+  }
+  // The same bytes on any thread count, and the map of a mission that took those scans (its sweeps
+  // are functions of pose, seed and scan number), void rays, robot volume and all.
+  const std::string one = vantage::test::readFile(dir / "survey1.ot");
+  CHECK(vantage::test::readFile(dir / "survey2.ot") == one);
+  const vantage::Scene scene = vantage::builtinScene("car");
+  const vantage::LidarSimulator lidar(scene, vantage::LidarOptions{}, 2);
+  vantage::MissionOptions o;
+  o.threads = 2;
+  o.sensor_height = vantage::LidarOptions{}.mount_height;
+  vantage::Mission mission(o, scene.roi());
+  for (std::size_t k = 0; k < poses.size(); ++k) mission.replayScan(lidar.simulate(poses[k], 3, k), poses[k]);
+  mission.map().save((dir / "mission.ot").string());
+  CHECK(vantage::test::readFile(dir / "mission.ot") == one);
+  // A configuration file's map keys apply: without void rays clearing, less is known.
+  vantage::test::writeFile(dir / "no-void.yaml", "map:\n  clear_void_rays: false\n");
+  const auto r = runCli("survey --scene car" + flags + " --seed 3 --config \"" + (dir / "no-void.yaml").string() +
+                            "\" --out \"" + (dir / "no-void.bt").string() + "\"",
+                        "survey-car-no-void");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto all = vantage::OccupancyMap::load((dir / "survey1.ot").string());
+  const auto fewer = vantage::OccupancyMap::load((dir / "no-void.bt").string());
+  CHECK(fewer.leafCount() < all.leafCount());
+}
+
+TEST_CASE("vantage survey rejects bad input in one line with status 2, before any work", "[integration]") {
+  const auto dir = vantage::test::scratchDir("cli-survey-bad");
+  vantage::test::writeFile(dir / "file", "not a directory\n");
+  vantage::test::writeFile(dir / "bad.yaml", "map:\n  resolution: fine\n");
+  const std::string out = " --out \"" + (dir / "map.bt").string() + "\"";
+  for (const std::string& args : std::vector<std::string>{
+           "survey --scene nosuchscene --pose 0,-4,0" + out,
+           "survey --scene car" + out,
+           "survey --scene car --pose 1,2" + out,
+           "survey --scene car --pose 0,-4,0 --pose nan,0,0" + out,
+           "survey --scene facade --pose 0,-5,0 --pose 100,0,0" + out,  // off the facade's terrain: no ground
+           "survey --scene car --pose 0,-4,0 --seed -1" + out,
+           "survey --scene car --pose 0,-4,0 --config \"" + (dir / "bad.yaml").string() + "\"" + out,
+           "survey --scene car --pose 0,-4,0 --config \"" + (dir / "missing.yaml").string() + "\"" + out,
+           "survey --scene car --pose 0,-4,0 --out \"" + (dir / "map.ply").string() + "\"",
+           "survey --scene car --pose 0,-4,0 --out \"" + (dir / "file" / "map.bt").string() + "\"",
+           "survey --scene car --pose 0,-4,0",
+       })
+    checkOneLineError(args, "survey-bad");
+  CHECK_FALSE(std::filesystem::exists(dir / "map.bt"));
 }
