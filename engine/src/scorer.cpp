@@ -47,9 +47,11 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <utility>
 
 #include "vantage/engine/parallel.hpp"
 #include "vantage/kernels/error.hpp"
@@ -228,53 +230,39 @@ inline VoxelIndex voxelAt(const RayD& r, double t, double inv_res) noexcept {
           floorToInt((r.o[2] + t * r.d[2]) * inv_res)};
 }
 
-// Sort-and-sweep merge along axis a: boxes with equal probability bits, equal extents on the
-// other two axes and touching faces along a become one box.
-void mergeAlong(int a, std::vector<Box>& boxes, std::vector<double>& prob, std::vector<double>& weight) {
+// A box of the scene being built, with the index of its (probability, information weight) pair among
+// the scene's distinct pairs, numbered in the order of their bits. 28 bytes: on a site map the build
+// emits tens of millions of boxes before merging, and what they cost is the build's peak memory.
+struct ClassedBox {
+  Box box;
+  std::uint32_t cls;
+};
+
+// Sort-and-sweep merge along axis a: boxes with equal probability and weight bits (equal class), equal
+// extents on the other two axes and touching faces along a become one box. In place: no two boxes of a
+// partition share a key (same lower face on a and same extents on b and c would be the same box), so the
+// order is total, the parallel sort's result is unique, and the merged boxes come out in key order.
+void mergeAlong(int a, std::vector<ClassedBox>& boxes) {
   const int b = (a + 1) % 3, c = (a + 2) % 3;
-  struct Key {
-    std::uint64_t p;  // probability bits: only bit-identical probabilities merge
-    std::uint64_t w;  // and bit-identical information weights
-    std::int32_t lb, hb, lc, hc, la;
-    std::uint32_t index;
-  };
-  std::vector<Key> keys(boxes.size());
-  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(keys.size()), 1u << 14),
-                    [&](const tbb::blocked_range<std::uint32_t>& r) {
-                      for (std::uint32_t i = r.begin(); i < r.end(); ++i) {
-                        const Box& x = boxes[i];
-                        std::uint64_t bits, wbits;
-                        std::memcpy(&bits, &prob[i], sizeof bits);
-                        std::memcpy(&wbits, &weight[i], sizeof wbits);
-                        keys[i] = {bits, wbits, x.lo[b], x.hi[b], x.lo[c], x.hi[c], x.lo[a], i};
-                      }
-                    });
-  // No two boxes of a partition share a key (same lower face on a and same extents on b and c would
-  // be the same box), so the order is total and the parallel sort's result is unique.
-  tbb::parallel_sort(keys.begin(), keys.end(), [](const Key& x, const Key& y) {
-    return std::tie(x.p, x.w, x.lb, x.hb, x.lc, x.hc, x.la) < std::tie(y.p, y.w, y.lb, y.hb, y.lc, y.hc, y.la);
+  tbb::parallel_sort(boxes.begin(), boxes.end(), [a, b, c](const ClassedBox& x, const ClassedBox& y) {
+    return std::tie(x.cls, x.box.lo[b], x.box.hi[b], x.box.lo[c], x.box.hi[c], x.box.lo[a]) <
+           std::tie(y.cls, y.box.lo[b], y.box.hi[b], y.box.lo[c], y.box.hi[c], y.box.lo[a]);
   });
-  std::vector<Box> out;
-  std::vector<double> out_p, out_w;
-  out.reserve(boxes.size());
-  out_p.reserve(boxes.size());
-  out_w.reserve(boxes.size());
-  const Key* last = nullptr;
-  for (const Key& k : keys) {
-    const Box& x = boxes[k.index];
-    if (last && last->p == k.p && last->w == k.w && last->lb == k.lb && last->hb == k.hb && last->lc == k.lc &&
-        last->hc == k.hc && out.back().hi[a] == x.lo[a]) {
-      out.back().hi[a] = x.hi[a];
-      continue;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    const ClassedBox& x = boxes[i];
+    if (n > 0) {
+      ClassedBox& last = boxes[n - 1];
+      if (last.cls == x.cls && last.box.lo[b] == x.box.lo[b] && last.box.hi[b] == x.box.hi[b] &&
+          last.box.lo[c] == x.box.lo[c] && last.box.hi[c] == x.box.hi[c] && last.box.hi[a] == x.box.lo[a]) {
+        last.box.hi[a] = x.box.hi[a];
+        continue;
+      }
     }
-    out.push_back(x);
-    out_p.push_back(prob[k.index]);
-    out_w.push_back(weight[k.index]);
-    last = &k;
+    boxes[n++] = x;
   }
-  boxes.swap(out);
-  prob.swap(out_p);
-  weight.swap(out_w);
+  boxes.resize(n);
+  boxes.shrink_to_fit();
 }
 
 }  // namespace
@@ -358,19 +346,38 @@ void Scorer::Impl::build(const OccupancyMap& map, const kernels::InformationWeig
                            (params.kind == kernels::GainKind::OcclusionAware ||
                             params.kind == kernels::GainKind::UnobservedVoxel);
     free_dropped = drop_free;
-    // Emits box [lo, lo + size)³ clipped to the ROI's voxel range (rays never leave it).
+    // Emits box [lo, lo + size)³ clipped to the ROI's voxel range (rays never leave it). Two passes over
+    // the tree: the first counts the boxes, so the second writes them into memory reserved once (a growing
+    // vector would hold its old and new copies at once, twice the boxes' memory on a site map).
+    std::vector<ClassedBox> built;
+    std::size_t count = 0;
+    bool counting = true;
+    // (probability bits, weight bits) -> class, numbered as first met; renumbered in bit order below.
+    std::map<std::pair<std::uint64_t, std::uint64_t>, std::uint32_t> classes;
+    std::pair<std::uint64_t, std::uint64_t> last_bits{~0ull, ~0ull};
+    std::uint32_t last_class = 0;
     auto emit = [&](const std::array<std::int64_t, 3>& lo, std::int64_t size, double p, double w) {
       if (drop_free && p < params.unknown_low) return;  // (a free box, no weight can matter there)
-      Box b;
+      ClassedBox b;
       for (int a = 0; a < 3; ++a) {
         const std::int64_t l = std::max(lo[a], rlo[a]), h = std::min(lo[a] + size, rhi[a] + 1);
         if (l >= h) return;
-        b.lo[a] = static_cast<std::int32_t>(l);
-        b.hi[a] = static_cast<std::int32_t>(h);
+        b.box.lo[a] = static_cast<std::int32_t>(l);
+        b.box.hi[a] = static_cast<std::int32_t>(h);
       }
-      boxes.push_back(b);
-      prob.push_back(p);
-      weight.push_back(w);
+      if (counting) {
+        ++count;
+        return;
+      }
+      std::pair<std::uint64_t, std::uint64_t> bits;
+      std::memcpy(&bits.first, &p, sizeof p);
+      std::memcpy(&bits.second, &w, sizeof w);
+      if (bits != last_bits) {
+        last_bits = bits;
+        last_class = classes.emplace(bits, static_cast<std::uint32_t>(classes.size())).first->second;
+      }
+      b.cls = last_class;
+      built.push_back(b);
     };
     // One pass over the tree: known leaves become boxes of their probability, and missing children
     // (never observed) become unknown boxes (P_o = 0.5), so the boxes partition the ROI and every
@@ -401,12 +408,38 @@ void Scorer::Impl::build(const OccupancyMap& map, const kernels::InformationWeig
           emit(lo, size, p, weights && size == 1 ? weights->at(lo) : 1.0);
         };
     visit(tree.getRoot(), 0.5, {-half_range, -half_range, -half_range}, 2 * half_range);
+    built.reserve(count);
+    counting = false;
+    leaves = 0;
+    visit(tree.getRoot(), 0.5, {-half_range, -half_range, -half_range}, 2 * half_range);
+    // Classes in the order of their bits, so that sorting by class sorts by (probability, weight) bits.
+    std::vector<std::uint32_t> rank(classes.size());
+    std::vector<std::pair<double, double>> values(classes.size());
+    {
+      std::uint32_t r = 0;
+      for (const auto& [bits, first_met] : classes) {  // std::map: in bit order
+        rank[first_met] = r;
+        std::memcpy(&values[r].first, &bits.first, sizeof(double));
+        std::memcpy(&values[r].second, &bits.second, sizeof(double));
+        ++r;
+      }
+    }
+    for (ClassedBox& b : built) b.cls = rank[b.cls];
     // One round of x, y, z merging: 525k -> 119k boxes on the benchmark map, 3x faster scoring;
     // a second round only merges another 0.02% (measured).
     ThreadArena merge_arena(options.threads);
     merge_arena.execute([&] {
-      for (int a = 0; a < 3; ++a) mergeAlong(a, boxes, prob, weight);
+      for (int a = 0; a < 3; ++a) mergeAlong(a, built);
     });
+    boxes.resize(built.size());
+    prob.resize(built.size());
+    weight.resize(built.size());
+    for (std::size_t i = 0; i < built.size(); ++i) {
+      boxes[i] = built[i].box;
+      prob[i] = values[built[i].cls].first;
+      weight[i] = values[built[i].cls].second;
+    }
+    std::vector<ClassedBox>().swap(built);
     ent.resize(prob.size());
     log_q.resize(prob.size());
     step_p.resize(prob.size());
