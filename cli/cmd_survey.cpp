@@ -1,8 +1,10 @@
 // `vantage survey`: the map a mission builds from scans at given standing poses, without planning: each
 // pose's simulated sweep (SPEC §1 step 1), processed and inserted into the scene's ROI map as the mission
-// does (steps 2–3: void rays clearing, the robot's own volume), written as .ot or .bt. What a batch
-// scoring job starts from, for a site too large to map by running missions on it.
+// does (steps 2–3: void rays clearing, the robot's own volume), written as .ot (log-odds) or .bt (its
+// maximum likelihood, pruned, as OctoMap's writeBinary writes it). What a batch scoring job starts from,
+// for a site too large to map by running missions on it.
 #include <nlohmann/json.hpp>
+#include <octomap/OcTree.h>
 
 #include <chrono>
 #include <cmath>
@@ -118,6 +120,14 @@ Command addSurveyCommand(CLI::App& root) {
               insert_s += secondsSince(t0);
             }
             t0 = std::chrono::steady_clock::now();
+            const std::size_t leaves = map.leafCount();
+            if (ext == ".bt") {
+              // As OctoMap's writeBinary writes a tree: its maximum likelihood, pruned. The compact
+              // format keeps only free and occupied, and without pruning it would keep the log-odds
+              // tree's structure: on a site map, twice the leaves a reader has to hold.
+              map.tree().toMaxLikelihood();
+              map.tree().prune();
+            }
             map.save(args->out);
             const double write_s = secondsSince(t0);
 
@@ -133,8 +143,9 @@ Command addSurveyCommand(CLI::App& root) {
             j["void_rays"] = voids;
             j["processed_points"] = processed;
             j["map"] = {{"resolution", map.resolution()},
-                        {"leaves", map.leafCount()},
-                        {"occupied_leaves", map.occupiedLeafCount()}};
+                        {"leaves", leaves},
+                        {"leaves_written", map.leafCount()},
+                        {"occupied_leaves_written", map.occupiedLeafCount()}};
             j["seconds"] = {{"scene", scene_s},    {"simulate", simulate_s}, {"process", process_s},
                             {"insert", insert_s}, {"write", write_s}};
             j["out"] = args->out;

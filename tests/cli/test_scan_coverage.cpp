@@ -3,9 +3,11 @@
 // the mission's; one-line errors with status 2.
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
+#include <octomap/OcTree.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -182,6 +184,19 @@ TEST_CASE("vantage survey maps a scene from several poses as a mission maps its 
   for (std::size_t k = 0; k < poses.size(); ++k) mission.replayScan(lidar.simulate(poses[k], 3, k), poses[k]);
   mission.map().save((dir / "mission.ot").string());
   CHECK(vantage::test::readFile(dir / "mission.ot") == one);
+  // As .bt: what OctoMap's writeBinary writes of that map (its maximum likelihood, pruned).
+  const auto bt = runCli("survey --scene car" + flags + " --seed 3 --out \"" + (dir / "survey.bt").string() + "\"",
+                         "survey-car-bt");
+  INFO(bt.err);
+  REQUIRE(bt.status == 0);
+  octomap::OcTree ml(mission.map().tree());
+  std::ostringstream expected;
+  REQUIRE(ml.writeBinary(expected));
+  CHECK(vantage::test::readFile(dir / "survey.bt") == expected.str());
+  const auto jb = nlohmann::json::parse(bt.out);
+  CHECK(jb["map"]["leaves"].get<std::size_t>() == mission.map().leafCount());
+  CHECK(jb["map"]["leaves_written"].get<std::size_t>() == ml.getNumLeafNodes());
+  CHECK(jb["map"]["leaves_written"].get<std::size_t>() < mission.map().leafCount());
   // A configuration file's map keys apply: without void rays clearing, less is known.
   vantage::test::writeFile(dir / "no-void.yaml", "map:\n  clear_void_rays: false\n");
   const auto r = runCli("survey --scene car" + flags + " --seed 3 --config \"" + (dir / "no-void.yaml").string() +
