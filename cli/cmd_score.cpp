@@ -1,5 +1,8 @@
 // `vantage score`: information gain of scan candidates over an OctoMap file (SPEC §2), as CSV.
+#include <time.h>
 #include <unistd.h>
+
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -82,7 +85,7 @@ Command addScoreCommand(CLI::App& root) {
   // only the comma-separated ones are parsed here.
   struct Args {
     ScoreSettings settings;
-    std::string map, candidates, band, weight, roi, out;
+    std::string map, candidates, band, weight, roi, out, stats;
   };
   auto args = std::make_shared<Args>();
   ScoreSettings& s = args->settings;
@@ -122,6 +125,9 @@ Command addScoreCommand(CLI::App& root) {
   app->add_option("--threads", s.threads, "Worker threads (0: all); the output does not depend on it")
       ->capture_default_str();
   app->add_option("--out", args->out, "Output CSV (default: stdout)");
+  app->add_option("--stats", args->stats,
+                  "Also write a JSON file of where the time went: the map's load, the scene's build (leaves, "
+                  "boxes) and the scoring (rays, seconds; under mpirun, rank 0's share)");
   return {
       app, [args] {
         ScoreSettings settings = args->settings;
@@ -130,8 +136,13 @@ Command addScoreCommand(CLI::App& root) {
         if (!args->roi.empty()) settings.roi = parseRoi(args->roi);
         const ScoreOptions options = toScoreOptions(settings);
 
+        const auto since = [](std::chrono::steady_clock::time_point t0) {
+          return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        };
         const auto rows = io::readCandidatesCsv(args->candidates);
+        auto t0 = std::chrono::steady_clock::now();
         const OccupancyMap map = OccupancyMap::load(args->map);
+        const double load_s = since(t0);
         Scorer scorer(options);
         scorer.setMap(map);
         std::vector<CandidateView> views;
@@ -142,12 +153,23 @@ Command addScoreCommand(CLI::App& root) {
         const Ranks& ranks = Ranks::world();
         const auto [begin, end] = ranks.block(views.size());
         std::vector<CandidateScore> mine;
+        // CPU time of the process (all its threads): on a shared machine it moves far less with the
+        // other jobs' load than the wall time does.
+        const auto cpuSeconds = [] {
+          timespec ts{};
+          clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+          return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+        };
+        const double cpu0 = cpuSeconds();
+        t0 = std::chrono::steady_clock::now();
         {
           ProgressBar bar(ranks.root());
           mine = scorer.score({views.begin() + static_cast<std::ptrdiff_t>(begin),
                                views.begin() + static_cast<std::ptrdiff_t>(end)},
                               [&bar](std::size_t done, std::size_t total) { bar.update(done, total); });
         }
+        const double score_s = since(t0);
+        const double score_cpu_s = cpuSeconds() - cpu0;
         std::vector<double> values;
         std::vector<std::uint64_t> rays;
         for (const auto& s : mine) {
@@ -178,6 +200,23 @@ Command addScoreCommand(CLI::App& root) {
           std::cout << csv.str() << std::flush;
         } else {
           io::writeFileAtomically(args->out, csv.str());
+        }
+        if (!args->stats.empty()) {
+          std::uint64_t my_rays = 0;
+          for (const auto& sc : mine) my_rays += sc.rays;
+          const auto st = scorer.sceneStats();
+          nlohmann::json j;
+          j["map"] = {{"file", args->map}, {"leaves", map.leafCount()}, {"load_seconds", load_s}};
+          j["scene"] = {{"leaves", st.leaves}, {"boxes", st.boxes}, {"build_seconds", st.build_seconds}};
+          j["score"] = {{"candidates", mine.size()},
+                        {"rays", my_rays},
+                        {"seconds", score_s},
+                        {"ns_per_ray", my_rays > 0 ? 1e9 * score_s / static_cast<double>(my_rays) : 0.0},
+                        {"cpu_seconds", score_cpu_s},
+                        {"cpu_ns_per_ray", my_rays > 0 ? 1e9 * score_cpu_s / static_cast<double>(my_rays) : 0.0},
+                        {"threads", options.threads},
+                        {"ranks", ranks.size()}};
+          io::writeFileAtomically(args->stats, j.dump(2) + "\n");
         }
         return 0;
       }};

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include <nlohmann/json.hpp>
 #include <octomap/OcTree.h>
 #include "test_util.hpp"
 #include "vantage/engine/occupancy_map.hpp"
@@ -111,6 +112,37 @@ TEST_CASE("vantage score output is identical for 1, 2 and 4 threads and run to r
   REQUIRE(a.status == 0);
   CHECK(a.out.empty());
   CHECK(vantage::test::readFile(out) == b.out);
+}
+
+TEST_CASE("vantage score --stats writes where the time went beside the scores", "[integration]") {
+  const auto cands = writeCandidates("score-stats", "c.csv", kCandidates);
+  const auto dir = vantage::test::scratchDir("score-stats-out");
+  const auto plain = runCli("score --map " + mapPath() + " --candidates " + cands + " --step 6", "score-plain");
+  const auto r = runCli("score --map " + mapPath() + " --candidates " + cands + " --step 6 --threads 2 --stats \"" +
+                            (dir / "stats.json").string() + "\"",
+                        "score-stats");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  REQUIRE(plain.status == 0);
+  CHECK(r.out == plain.out);  // the scores are what they are without it
+  const auto j = nlohmann::json::parse(vantage::test::readFile(dir / "stats.json"));
+  const auto map = vantage::OccupancyMap::load((vantage::test::dataDir() / "octree_bt" / "geb079.bt").string());
+  CHECK(j["map"]["leaves"].get<std::size_t>() == map.leafCount());
+  CHECK(j["map"]["load_seconds"].get<double>() > 0.0);
+  CHECK(j["scene"]["leaves"].get<std::size_t>() > 0);
+  CHECK(j["scene"]["leaves"].get<std::size_t>() <= map.leafCount());  // those inside the ROI
+  CHECK(j["scene"]["boxes"].get<std::size_t>() > 0);
+  CHECK(j["scene"]["build_seconds"].get<double>() > 0.0);
+  CHECK(j["score"]["candidates"] == 6);
+  CHECK(j["score"]["rays"] == 6 * 1080);  // 6° step: 18 × 60 rays each
+  CHECK(j["score"]["threads"] == 2);
+  CHECK(j["score"]["ranks"] == 1);
+  const double seconds = j["score"]["seconds"];
+  CHECK(seconds > 0.0);
+  CHECK(j["score"]["ns_per_ray"].get<double>() == Approx(1e9 * seconds / (6 * 1080)));
+  const double cpu = j["score"]["cpu_seconds"];
+  CHECK(cpu > 0.0);
+  CHECK(j["score"]["cpu_ns_per_ray"].get<double>() == Approx(1e9 * cpu / (6 * 1080)));
 }
 
 TEST_CASE("vantage score rejects bad input with one line and status 2", "[integration]") {
