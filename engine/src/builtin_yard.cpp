@@ -160,7 +160,8 @@ struct Site {
     addCylinder(object, {x, y, base}, {x, y, base + h}, r, n, false, false);
     cap(x, y, base + h, r, n);
     if (h > 6.0) {
-      // Rails 0.25 m off the shell, 0.5 m apart, from 2.5 m up to the top, and hoops round them.
+      // Rails 0.25 m off the shell, 0.5 m apart, from 2.5 m up to 1 m above the top, and the cage: a bar
+      // across them 0.45 m off the shell every 2 m.
       const V out(std::cos(ladder), std::sin(ladder), 0.0), side(-out.y(), out.x(), 0.0);
       for (double s : {-0.25, 0.25}) {
         const V p = V(x, y, 0.0) + (r + 0.25) * out + s * side;
@@ -169,7 +170,7 @@ struct Site {
       for (double z = base + 3.0; z < base + h; z += 2.0) {
         const V c = V(x, y, 0.0) + (r + 0.45) * out;
         const V a = c - 0.4 * side, b = c + 0.4 * side;
-        addBox(object, a.cwiseMin(b) - V(0.02, 0.02, 0.0) + V(0, 0, z), a.cwiseMax(b) + V(0.02, 0.02, 0.05 + z));
+        addBox(object, a.cwiseMin(b) + V(-0.02, -0.02, z), a.cwiseMax(b) + V(0.02, 0.02, z + 0.05));
       }
     }
     return base;
