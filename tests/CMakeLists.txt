@@ -8,6 +8,7 @@ add_executable(vantage_tests
   kernels/test_entropy.cpp
   kernels/test_information_weights.cpp
   kernels/test_ray_pattern.cpp
+  kernels/test_tbb_parallel.cpp
   io/test_candidates_csv.cpp
   io/test_atomic_file.cpp
   io/test_config_tree.cpp
