@@ -1,7 +1,7 @@
 // Coverage c_p: uniform surface sampling and radius matching with a nanoflann k-d tree.
 #include "vantage/engine/coverage.hpp"
 
-#include <tbb/parallel_for.h>
+#include <tbb/blocked_range.h>
 #include <Eigen/Geometry>
 
 #include <atomic>
@@ -13,6 +13,7 @@
 
 #include "vantage/engine/parallel.hpp"
 #include "vantage/kernels/error.hpp"
+#include "vantage/kernels/tbb_parallel.hpp"
 
 namespace vantage {
 namespace {
@@ -80,7 +81,7 @@ PointCloud sampleSurface(const TriangleMesh& mesh, double spacing, std::uint64_t
   PointCloud out;
   arena.execute([&] {
     // counts: floor(A / s²) plus one with probability frac(A / s²), from the triangle's own stream
-    tbb::parallel_for(
+    par::parallel_for(
         tbb::blocked_range<std::size_t>(0, n_tri, kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
           for (std::size_t t = r.begin(); t < r.end(); ++t) {
             const auto& tri = mesh.triangles[t];
@@ -95,7 +96,7 @@ PointCloud sampleSurface(const TriangleMesh& mesh, double spacing, std::uint64_t
         });
     for (std::size_t t = 0; t < n_tri; ++t) offset[t + 1] += offset[t];
     out.resize(offset[n_tri]);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_tri, kGrain),
+    par::parallel_for(tbb::blocked_range<std::size_t>(0, n_tri, kGrain),
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         for (std::size_t t = r.begin(); t < r.end(); ++t) {
                           const auto& tri = mesh.triangles[t];
@@ -128,7 +129,7 @@ struct CoverageEvaluator::Impl {
     const float r2 = static_cast<float>(options.radius * options.radius);
     ThreadArena arena(options.threads);
     arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cloud.size(), kGrain),
+      par::parallel_for(tbb::blocked_range<std::size_t>(0, cloud.size(), kGrain),
                         [&](const tbb::blocked_range<std::size_t>& r) {
                           for (std::size_t i = r.begin(); i < r.end(); ++i) {
                             MarkWithin cb{r2, marks};

@@ -3,7 +3,6 @@
 
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 
 #include <cmath>
@@ -12,6 +11,7 @@
 
 #include "vantage/engine/parallel.hpp"
 #include "vantage/kernels/error.hpp"
+#include "vantage/kernels/tbb_parallel.hpp"
 
 namespace vantage {
 namespace {
@@ -171,7 +171,7 @@ Sweep LidarSimulator::simulate(const Pose2& pose, std::uint64_t seed, std::uint6
   const double sigma = o.range_noise_sigma;
 
   impl_->arena.execute([&] {
-    tbb::parallel_for(
+    par::parallel_for(
         tbb::blocked_range<std::int64_t>(0, blocks, 1),
         [&](const tbb::blocked_range<std::int64_t>& range) {
           enableFlushDenormals();

@@ -30,8 +30,8 @@
 #include "vantage/engine/map_builder.hpp"
 
 #include <octomap/OcTree.h>
+#include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
@@ -43,6 +43,7 @@
 
 #include "vantage/engine/parallel.hpp"
 #include "vantage/kernels/error.hpp"
+#include "vantage/kernels/tbb_parallel.hpp"
 
 namespace vantage {
 namespace {
@@ -392,7 +393,7 @@ class BatchUpdater {
     }
     std::array<char, 8> touched{};
     if (n > 1 && e - b >= kParallelKeys) {  // big enough to be worth a task per child
-      tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+      par::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
         const Group& g = groups[i];
         touched[i] = apply(g.child, g.created, depth + 1, g.b, g.e);
       });
@@ -459,7 +460,7 @@ void insertSweep(OccupancyMap& map, const Sweep& sweep, const InsertOptions& opt
   tbb::enumerable_thread_specific<Worker> workers;
   ThreadArena arena(options.threads);
   arena.execute([&] {
-    tbb::parallel_for(
+    par::parallel_for(
         tbb::blocked_range<std::size_t>(0, n_rays, kChunk),
         [&](const tbb::blocked_range<std::size_t>& r) {
           Worker& w = workers.local();

@@ -13,6 +13,7 @@
 #endif
 
 #include "vantage/kernels/error.hpp"
+#include "vantage/kernels/tbb_parallel.hpp"
 
 namespace vantage {
 
@@ -32,7 +33,7 @@ ThreadArena::ThreadArena(int threads) {
 ThreadArena::~ThreadArena() = default;
 
 void ThreadArena::run(TaskBase& task) {
-  impl_->arena.execute([&task] { task.call(); });
+  par::execute(impl_->arena, [&task] { task.call(); });
 }
 
 void enableFlushDenormals() noexcept {

@@ -3,7 +3,6 @@
 #include "vantage/engine/path_safety.hpp"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
@@ -11,6 +10,7 @@
 #include <limits>
 
 #include "vantage/kernels/error.hpp"
+#include "vantage/kernels/tbb_parallel.hpp"
 
 namespace vantage {
 namespace {
@@ -191,7 +191,7 @@ PathSafety PathSafetyChecker::check(const std::vector<Pose2>& path, double step)
     }
   }
   std::vector<double> gaps(states.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, states.size(), 64), [&](const auto& r) {
+  par::parallel_for(tbb::blocked_range<std::size_t>(0, states.size(), 64), [&](const auto& r) {
     for (std::size_t i = r.begin(); i < r.end(); ++i) gaps[i] = impl_->clearance(states[i].x(), states[i].y());
   });
   PathSafety s;

@@ -33,8 +33,6 @@
 #include <embree3/rtcore.h>
 #include <octomap/OcTree.h>
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 #include <tbb/partitioner.h>
 #include <cstdio>
 #include <cstdlib>
@@ -53,6 +51,7 @@
 
 #include "vantage/engine/parallel.hpp"
 #include "vantage/kernels/error.hpp"
+#include "vantage/kernels/tbb_parallel.hpp"
 #include "vantage/kernels/voxel_walk.hpp"
 
 #if defined(__SSE__) || defined(_M_X64)
@@ -158,10 +157,12 @@ struct GeometryData {
   const Box* boxes = nullptr;
   double res = 0.0;
   const unsigned* ids = nullptr;  // primitive -> box; nullptr: primitive i is box i
+  par::CallbackTokens tokens{};   // the BVH build calls boundsCallback from Embree's TBB tasks
 };
 
 void boundsCallback(const RTCBoundsFunctionArguments* args) {
   const auto* data = static_cast<const GeometryData*>(args->geometryUserPtr);
+  const par::CallbackScope scope(data->tokens);
   const Box& b = data->boxes[data->ids ? data->ids[args->primID] : args->primID];
   const double res = data->res;
   RTCBounds* o = args->bounds_o;
@@ -239,7 +240,7 @@ void mergeAlong(int a, std::vector<Box>& boxes, std::vector<double>& prob, std::
     std::uint32_t index;
   };
   std::vector<Key> keys(boxes.size());
-  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(keys.size()), 1u << 14),
+  par::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(keys.size()), 1u << 14),
                     [&](const tbb::blocked_range<std::uint32_t>& r) {
                       for (std::uint32_t i = r.begin(); i < r.end(); ++i) {
                         const Box& x = boxes[i];
@@ -251,7 +252,7 @@ void mergeAlong(int a, std::vector<Box>& boxes, std::vector<double>& prob, std::
                     });
   // No two boxes of a partition share a key (same lower face on a and same extents on b and c would
   // be the same box), so the order is total and the parallel sort's result is unique.
-  tbb::parallel_sort(keys.begin(), keys.end(), [](const Key& x, const Key& y) {
+  par::parallel_sort(keys.begin(), keys.end(), [](const Key& x, const Key& y) {
     return std::tie(x.p, x.w, x.lb, x.hb, x.lc, x.hc, x.la) < std::tie(y.p, y.w, y.lb, y.hb, y.lc, y.hc, y.la);
   });
   std::vector<Box> out;
@@ -464,6 +465,7 @@ void Scorer::Impl::build(const OccupancyMap& map, const kernels::InformationWeig
   solid_scene = makeScene(&solid_data, solid_ids.size());
   ThreadArena arena(options.threads);
   arena.execute([&] {  // Embree's parallel build runs in our arena
+    const par::CallbackFork geometry_build(geometry_data.tokens), solid_build(solid_data.tokens);
     rtcCommitScene(scene);
     rtcCommitScene(solid_scene);
   });
@@ -811,7 +813,7 @@ void Scorer::Impl::scoreRange(const CandidateView* cands, std::size_t n, Candida
     ThreadArena arena(options.threads);
     arena.execute([&] {
       // simple_partitioner + grain 1: a fixed partition into (candidate, block) tasks (SPEC §5).
-      tbb::parallel_for(
+      par::parallel_for(
           tbb::blocked_range<std::size_t>(0, n * blocks, 1),
           [&](const tbb::blocked_range<std::size_t>& range) {
             FlushDenormalsScope ftz;
@@ -931,7 +933,7 @@ std::vector<double> Scorer::rayGains(const CandidateView& candidate) const {
   if (!impl_->roi || rays == 0) return out;
   ThreadArena arena(impl_->options.threads);
   arena.execute([&] {
-    tbb::parallel_for(
+    par::parallel_for(
         tbb::blocked_range<std::size_t>(0, rays, 64),
         [&](const tbb::blocked_range<std::size_t>& range) {
           FlushDenormalsScope ftz;

@@ -3,8 +3,7 @@
 // kept when at least `outlier_min_neighbours` other points lie within the radius, inclusive).
 #include "vantage/engine/sweep_processing.hpp"
 
-#include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
+#include <tbb/blocked_range.h>
 
 #include <algorithm>
 #include <array>
@@ -14,6 +13,7 @@
 
 #include "vantage/engine/parallel.hpp"
 #include "vantage/kernels/error.hpp"
+#include "vantage/kernels/tbb_parallel.hpp"
 
 namespace vantage {
 namespace {
@@ -43,7 +43,7 @@ void checkRange(const std::array<std::int64_t, 3>& c, double cell) {
 std::vector<std::pair<std::uint64_t, std::uint32_t>> sortedCells(const PointCloud& pts, double cell) {
   const double inv = 1.0 / cell;
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(pts.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pts.size(), kGrain),
+  par::parallel_for(tbb::blocked_range<std::size_t>(0, pts.size(), kGrain),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t i = r.begin(); i < r.end(); ++i) {
                         const auto c = cellOf(pts[i], inv);
@@ -51,7 +51,7 @@ std::vector<std::pair<std::uint64_t, std::uint32_t>> sortedCells(const PointClou
                         keys[i] = {packCell(c[0], c[1], c[2]), static_cast<std::uint32_t>(i)};
                       }
                     });
-  tbb::parallel_sort(keys.begin(), keys.end());
+  par::parallel_sort(keys.begin(), keys.end());
   return keys;
 }
 
@@ -62,7 +62,7 @@ PointCloud voxelDownsample(const PointCloud& pts, double leaf) {
     if (i == 0 || keys[i].first != keys[i - 1].first) starts.push_back(i);
   starts.push_back(keys.size());
   PointCloud out(starts.size() - 1);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.size(), kGrain),
+  par::parallel_for(tbb::blocked_range<std::size_t>(0, out.size(), kGrain),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t v = r.begin(); v < r.end(); ++v) {
                         Eigen::Vector3d sum = Eigen::Vector3d::Zero();  // summed in index order, in double
@@ -80,7 +80,7 @@ PointCloud removeOutliers(const PointCloud& pts, double radius, int min_neighbou
   const double inv = 1.0 / radius;
   const float r2 = static_cast<float>(radius * radius);
   std::vector<char> keep(pts.size(), 0);
-  tbb::parallel_for(
+  par::parallel_for(
       tbb::blocked_range<std::size_t>(0, pts.size(), kGrain), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t i = r.begin(); i < r.end(); ++i) {
           const auto c = cellOf(pts[i], inv);

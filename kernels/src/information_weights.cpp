@@ -3,12 +3,12 @@
 
 #include <octomap/OcTree.h>
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "vantage/kernels/error.hpp"
+#include "vantage/kernels/tbb_parallel.hpp"
 
 namespace vantage::kernels {
 namespace {
@@ -122,7 +122,7 @@ std::vector<VoxelIndex> unresolvedVoxels(const octomap::OcTree& tree, const RayP
     }
   };
   // Fixed blocks, each sorted; the final merge sorts the concatenation: no order depends on threads.
-  Keys all = tbb::parallel_reduce(
+  Keys all = par::parallel_reduce(
       tbb::blocked_range<std::size_t>(0, pattern.size(), 512), Keys{},
       [&](const tbb::blocked_range<std::size_t>& b, Keys acc) {
         walk(b.begin(), b.end(), acc);

@@ -8,11 +8,11 @@
 #include <unordered_map>
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
 #include "vantage/kernels/error.hpp"
+#include "vantage/kernels/tbb_parallel.hpp"
 
 namespace vantage::planners {
 namespace {
@@ -194,8 +194,8 @@ std::uint64_t insertPoints(StoreImpl& store, const ElevationMapOptions& o, const
       static_cast<std::size_t>(parts));
   std::vector<std::uint64_t> counts(static_cast<std::size_t>(parts), 0);
   tbb::task_arena arena(parts);
-  arena.execute([&] {
-    tbb::parallel_for(
+  par::execute(arena, [&] {
+    par::parallel_for(
         tbb::blocked_range<int>(0, parts, 1),
         [&](const tbb::blocked_range<int>& r) {
           for (int part = r.begin(); part < r.end(); ++part) {

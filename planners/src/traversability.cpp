@@ -2,7 +2,6 @@
 #include "vantage/planners/traversability.hpp"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
@@ -12,6 +11,7 @@
 #include <limits>
 
 #include "vantage/kernels/error.hpp"
+#include "vantage/kernels/tbb_parallel.hpp"
 
 namespace vantage::planners {
 namespace {
@@ -70,8 +70,8 @@ void forEachRow(int rows, int threads, const Body& body) {
   // Rows are independent and each cell's value depends only on the input grid, so neither the
   // partition nor the thread count can change a result.
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(
+  par::execute(arena, [&] {
+    par::parallel_for(
         tbb::blocked_range<int>(0, rows, 8),
         [&](const tbb::blocked_range<int>& r) {
           for (int j = r.begin(); j < r.end(); ++j) body(j);
