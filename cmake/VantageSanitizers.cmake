@@ -30,6 +30,11 @@ if(NOT _vantage_sanitize STREQUAL "")
   # Frame pointers keep the reports' stacks whole; the build type decides optimisation and debug info.
   add_compile_options(-fsanitize=${_vantage_sanitize} -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${_vantage_sanitize})
+  if(_vantage_sanitize MATCHES "thread")
+    # TBB's headers then call tbb::detail::r1::call_itt_notify where a task tree is joined and a
+    # wait ends; kernels/src/tbb_tsan.cpp turns those calls into TSan annotations (docs/RELIABILITY.md).
+    add_compile_definitions(TBB_USE_PROFILING_TOOLS=2)
+  endif()
   if(_vantage_sanitize MATCHES "undefined")
     # A UBSan report fails the run instead of printing and carrying on.
     add_compile_options(-fno-sanitize-recover=undefined)

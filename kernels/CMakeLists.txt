@@ -19,3 +19,6 @@ target_sources(vantage_kernels PRIVATE
   src/information_weights.cpp
   src/reference_walk.cpp
   src/terrain.cpp)
+
+# --- TBB under ThreadSanitizer (empty in other builds) ---
+target_sources(vantage_kernels PRIVATE src/tbb_tsan.cpp)
