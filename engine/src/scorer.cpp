@@ -33,8 +33,6 @@
 #include <embree3/rtcore.h>
 #include <octomap/OcTree.h>
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 #include <tbb/partitioner.h>
 #include <cstdio>
 #include <cstdlib>
@@ -55,6 +53,7 @@
 
 #include "vantage/engine/parallel.hpp"
 #include "vantage/kernels/error.hpp"
+#include "vantage/kernels/tbb_parallel.hpp"
 #include "vantage/kernels/voxel_walk.hpp"
 
 #if defined(__SSE__) || defined(_M_X64)
@@ -160,10 +159,12 @@ struct GeometryData {
   const Box* boxes = nullptr;
   double res = 0.0;
   const unsigned* ids = nullptr;  // primitive -> box; nullptr: primitive i is box i
+  par::CallbackTokens tokens{};   // the BVH build calls boundsCallback from Embree's TBB tasks
 };
 
 void boundsCallback(const RTCBoundsFunctionArguments* args) {
   const auto* data = static_cast<const GeometryData*>(args->geometryUserPtr);
+  const par::CallbackScope scope(data->tokens);
   const Box& b = data->boxes[data->ids ? data->ids[args->primID] : args->primID];
   const double res = data->res;
   RTCBounds* o = args->bounds_o;
@@ -244,7 +245,7 @@ struct ClassedBox {
 // order is total, the parallel sort's result is unique, and the merged boxes come out in key order.
 void mergeAlong(int a, std::vector<ClassedBox>& boxes) {
   const int b = (a + 1) % 3, c = (a + 2) % 3;
-  tbb::parallel_sort(boxes.begin(), boxes.end(), [a, b, c](const ClassedBox& x, const ClassedBox& y) {
+  par::parallel_sort(boxes.begin(), boxes.end(), [a, b, c](const ClassedBox& x, const ClassedBox& y) {
     return std::tie(x.cls, x.box.lo[b], x.box.hi[b], x.box.lo[c], x.box.hi[c], x.box.lo[a]) <
            std::tie(y.cls, y.box.lo[b], y.box.hi[b], y.box.lo[c], y.box.hi[c], y.box.lo[a]);
   });
@@ -497,6 +498,7 @@ void Scorer::Impl::build(const OccupancyMap& map, const kernels::InformationWeig
   solid_scene = makeScene(&solid_data, solid_ids.size());
   ThreadArena arena(options.threads);
   arena.execute([&] {  // Embree's parallel build runs in our arena
+    const par::CallbackFork geometry_build(geometry_data.tokens), solid_build(solid_data.tokens);
     rtcCommitScene(scene);
     rtcCommitScene(solid_scene);
   });
@@ -844,7 +846,7 @@ void Scorer::Impl::scoreRange(const CandidateView* cands, std::size_t n, Candida
     ThreadArena arena(options.threads);
     arena.execute([&] {
       // simple_partitioner + grain 1: a fixed partition into (candidate, block) tasks (SPEC §5).
-      tbb::parallel_for(
+      par::parallel_for(
           tbb::blocked_range<std::size_t>(0, n * blocks, 1),
           [&](const tbb::blocked_range<std::size_t>& range) {
             FlushDenormalsScope ftz;
@@ -964,7 +966,7 @@ std::vector<double> Scorer::rayGains(const CandidateView& candidate) const {
   if (!impl_->roi || rays == 0) return out;
   ThreadArena arena(impl_->options.threads);
   arena.execute([&] {
-    tbb::parallel_for(
+    par::parallel_for(
         tbb::blocked_range<std::size_t>(0, rays, 64),
         [&](const tbb::blocked_range<std::size_t>& range) {
           FlushDenormalsScope ftz;
