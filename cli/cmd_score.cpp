@@ -202,14 +202,18 @@ Command addScoreCommand(CLI::App& root) {
           io::writeFileAtomically(args->out, csv.str());
         }
         if (!args->stats.empty()) {
-          std::uint64_t my_rays = 0;
-          for (const auto& sc : mine) my_rays += sc.rays;
+          std::uint64_t my_rays = 0, my_voxels = 0;
+          for (const auto& sc : mine) {
+            my_rays += sc.rays;
+            my_voxels += sc.voxels;
+          }
           const auto st = scorer.sceneStats();
           nlohmann::json j;
           j["map"] = {{"file", args->map}, {"leaves", map.leafCount()}, {"load_seconds", load_s}};
           j["scene"] = {{"leaves", st.leaves}, {"boxes", st.boxes}, {"build_seconds", st.build_seconds}};
           j["score"] = {{"candidates", mine.size()},
                         {"rays", my_rays},
+                        {"voxels_per_ray", my_rays > 0 ? static_cast<double>(my_voxels) / static_cast<double>(my_rays) : 0.0},
                         {"seconds", score_s},
                         {"ns_per_ray", my_rays > 0 ? 1e9 * score_s / static_cast<double>(my_rays) : 0.0},
                         {"cpu_seconds", score_cpu_s},

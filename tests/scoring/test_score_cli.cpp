@@ -135,6 +135,7 @@ TEST_CASE("vantage score --stats writes where the time went beside the scores", 
   CHECK(j["scene"]["build_seconds"].get<double>() > 0.0);
   CHECK(j["score"]["candidates"] == 6);
   CHECK(j["score"]["rays"] == 6 * 1080);  // 6° step: 18 × 60 rays each
+  CHECK(j["score"]["voxels_per_ray"].get<double>() > 1.0);  // the voxels the rays integrated
   CHECK(j["score"]["threads"] == 2);
   CHECK(j["score"]["ranks"] == 1);
   const double seconds = j["score"]["seconds"];
