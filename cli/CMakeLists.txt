@@ -1,6 +1,7 @@
 # The `vantage` command-line program: one executable, one subcommand per job.
 add_executable(vantage_cli
   main.cpp
+  arguments.cpp
   ranks.cpp
   cmd_info.cpp)
 set_target_properties(vantage_cli PROPERTIES OUTPUT_NAME vantage)

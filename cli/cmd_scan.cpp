@@ -10,6 +10,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "arguments.hpp"
 #include "commands.hpp"
 #include "vantage/engine/lidar.hpp"
 #include "vantage/engine/map_builder.hpp"
@@ -23,22 +24,8 @@
 namespace vantage::cli {
 namespace {
 
-Pose2 parsePose(const std::string& text) {
-  std::stringstream in(text);
-  Pose2 p;
-  char c1 = 0, c2 = 0;
-  if (!(in >> p.x >> c1 >> p.y >> c2 >> p.yaw) || c1 != ',' || c2 != ',' || !(in >> std::ws).eof() ||
-      !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.yaw))
-    throw InputError("--pose must be three finite numbers 'x,y,yaw' (yaw in radians), got '" + text + "'");
-  return p;
-}
-
 nlohmann::json vec(const Eigen::Vector3d& v) {
   return {v.x(), v.y(), v.z()};
-}
-
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 /// Creates dir (and parents) and checks that a file can be written in it, before any expensive work.

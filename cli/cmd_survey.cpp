@@ -13,6 +13,7 @@
 #include <sstream>
 #include <vector>
 
+#include "arguments.hpp"
 #include "commands.hpp"
 #include "mission_run.hpp"
 #include "vantage/engine/lidar.hpp"
@@ -25,23 +26,6 @@
 #include "vantage/kernels/error.hpp"
 
 namespace vantage::cli {
-namespace {
-
-Pose2 parsePose(const std::string& text) {
-  std::stringstream in(text);
-  Pose2 p;
-  char c1 = 0, c2 = 0;
-  if (!(in >> p.x >> c1 >> p.y >> c2 >> p.yaw) || c1 != ',' || c2 != ',' || !(in >> std::ws).eof() ||
-      !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.yaw))
-    throw InputError("--pose must be three finite numbers 'x,y,yaw' (yaw in radians), got '" + text + "'");
-  return p;
-}
-
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
 
 Command addSurveyCommand(CLI::App& root) {
   auto* app = root.add_subcommand(
