@@ -34,6 +34,10 @@ if(NOT _vantage_sanitize STREQUAL "")
     # TBB's headers then call tbb::detail::r1::call_itt_notify where a task tree is joined and a
     # wait ends; kernels/src/tbb_tsan.cpp turns those calls into TSan annotations (docs/RELIABILITY.md).
     add_compile_definitions(TBB_USE_PROFILING_TOOLS=2)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+      # TBB's header code left as uninstrumented as its library (the list says why).
+      add_compile_options(-fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/cmake/tsan_ignorelist.txt)
+    endif()
   endif()
   if(_vantage_sanitize MATCHES "undefined")
     # A UBSan report fails the run instead of printing and carrying on.

@@ -6,8 +6,9 @@
 #   scripts/test.sh --sanitize address,undefined   ASan + UBSan in build/asan (clang, the tree the
 #                                                  fuzzers share): the unit, property and
 #                                                  integration labels
-#   scripts/test.sh --sanitize thread              TSan in build/tsan: the determinism label (every
-#                                                  test that runs work on several threads and compares)
+#   scripts/test.sh --sanitize thread              TSan in build/tsan (clang): the determinism label
+#                                                  (every test that runs work on several threads and
+#                                                  compares)
 #
 # The sanitizer trees are built at -O1 with line tables, and only the test program and the `vantage`
 # program it runs. A sanitizer report fails the test it occurs in (docs/RELIABILITY.md).
@@ -31,12 +32,22 @@ case "$SANITIZE" in
     DEFAULT_CTEST=(-L "unit|property|integration" -LE slow -E consumer_project)
     ;;
   thread)
+    # clang: its ignorelist leaves TBB's header code as uninstrumented as libtbb.so
+    # (cmake/tsan_ignorelist.txt). ignore_noninstrumented_modules: the memcpy, memset and malloc
+    # that Debian's uninstrumented libraries (libtbb, libembree, libstdc++'s own code) call are not
+    # checked either, as TSan cannot see those libraries' other accesses (docs/RELIABILITY.md).
     BUILD_DIR="${VANTAGE_BUILD_DIR:-$VANTAGE_ROOT/build/tsan}"
-    CMAKE_ARGS=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
+    CMAKE_ARGS=(-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
+                "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
                 -DVANTAGE_SANITIZE=thread -DVANTAGE_BUILD_BENCH=OFF -DVANTAGE_BUILD_PYTHON=OFF)
+    if [ -f "$BUILD_DIR/CMakeCache.txt" ] && ! grep -q '^CMAKE_CXX_COMPILER:.*clang' "$BUILD_DIR/CMakeCache.txt"; then
+      echo "$BUILD_DIR was configured with GCC, before the TSan tree was built with clang: remove it" >&2
+      exit 2
+    fi
     TARGETS=(vantage_tests)
+    EXTRA_PACKAGES=(clang)
     DEFAULT_CTEST=(-L determinism -LE slow)
-    export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1 history_size=7 second_deadlock_stack=1 suppressions=$VANTAGE_ROOT/tests/tsan.supp}"
+    export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1 history_size=7 second_deadlock_stack=1 ignore_noninstrumented_modules=1 suppressions=$VANTAGE_ROOT/tests/tsan.supp}"
     ;;
   *)
     echo "scripts/test.sh: --sanitize takes address,undefined or thread, got '$SANITIZE'" >&2
