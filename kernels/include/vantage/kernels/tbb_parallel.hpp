@@ -42,6 +42,7 @@
 
 #include <algorithm>
 #include <iterator>
+#include <optional>
 #include <type_traits>
 
 // The dynamic annotations of the TSan runtime (GCC's and clang's): the calling thread ignores its
@@ -124,7 +125,10 @@ class ForkJoin {
     release(tokens_.fork);
     release(tokens_.sort);
   }
-  ~ForkJoin() {
+  ~ForkJoin() { join(); }
+  /// Acquires join (and sort) now: before the caller reads what the tasks wrote into a result that
+  /// is still inside the call (parallel_reduce's body, execute's return value).
+  void join() const noexcept {
     acquire(tokens_.join);
     acquire(tokens_.sort);
   }
@@ -274,7 +278,7 @@ Value parallel_reduce(const Range& range, const Value& identity, const RealBody&
   detail::ForkJoin fj;
   detail::ReduceBody<Range, Value, RealBody, Reduction> body(identity, real_body, reduction, fj.tokens());
   tbb::parallel_reduce(range, body, std::forward<Rest>(rest)...);
-  detail::acquire(fj.tokens()->join);  // before the result is read, not only at the scope's end
+  fj.join();  // before the result is read, not only at the scope's end
   return body.take();
 }
 
@@ -317,11 +321,27 @@ void parallel_sort(RandomIt begin, RandomIt end) {
   par::parallel_sort(begin, end, std::less<typename std::iterator_traits<RandomIt>::value_type>());
 }
 
-/// arena.execute(f).
+/// arena.execute(f). The result is stored by the task and read by the caller after the join (the
+/// task may run on a worker thread, and task_arena::execute reads its result before returning).
 template <class Arena, class F>
 decltype(auto) execute(Arena& arena, F&& f) {
+  using Result = decltype(f());
   detail::ForkJoin fj;
-  return arena.execute(detail::ArenaTask<std::remove_reference_t<F>>(f, fj.tokens()));
+  if constexpr (std::is_void_v<Result>) {
+    arena.execute(detail::ArenaTask<std::remove_reference_t<F>>(f, fj.tokens()));
+  } else if constexpr (std::is_reference_v<Result>) {
+    std::remove_reference_t<Result>* result = nullptr;
+    auto run = [&] { result = &f(); };
+    arena.execute(detail::ArenaTask<decltype(run)>(run, fj.tokens()));
+    fj.join();
+    return static_cast<Result>(*result);
+  } else {
+    std::optional<Result> result;
+    auto run = [&] { result.emplace(f()); };
+    arena.execute(detail::ArenaTask<decltype(run)>(run, fj.tokens()));
+    fj.join();
+    return Result(std::move(*result));
+  }
 }
 
 /// Callbacks that another library runs on its own TBB tasks, as Embree's BVH build calls a user
