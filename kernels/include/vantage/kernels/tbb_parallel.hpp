@@ -20,6 +20,11 @@
 //
 // A task has to read where its tokens are before it can acquire one: those few reads, and nothing
 // else, are hidden from TSan (TaskPtr).
+//
+// That orders Vantage's data. TBB's own objects need two more things in the TSan tree: its last
+// writes to a wait node come after every body, and kernels/src/tbb_tsan.cpp forwards TBB's
+// notifications for threading tools to TSan; a thief touches the task tree before any body runs,
+// and clang's ignorelist (cmake/tsan_ignorelist.txt) leaves TBB's header code uninstrumented.
 #pragma once
 
 #include <tbb/parallel_for.h>
