@@ -95,6 +95,8 @@ goals:
   min_progress: 1  # a transit brings the robot this much closer to its goal, m
   around: true  # progress to a goal counts the walk round the ROI; false: the straight-line distance
   commit: true  # keep the last transit's goal while it still qualifies
+  scan_transits: true  # scan at each transit step; false: walk on and decide again there, scanning where a view of the window wins
+  max_hops: 6  # transit steps walked without a scan before one is scanned
 
 termination:
   absolute: 0  # stop when U_best < this (Eq. 10); 0 disables

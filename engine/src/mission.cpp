@@ -164,6 +164,7 @@ struct Mission::Impl {
       throw InputError("goals.keep_advantage must lie in (0, goals.advantage]");
     if (o.goals.enabled && !(o.goals.transit_share >= 0.0 && o.goals.transit_share <= 1.0))
       throw InputError("goals: transit_share must lie in [0, 1]");
+    if (o.goals.max_hops < 0) throw InputError("goals.max_hops must be >= 0");
     if (o.body_check && (!(o.body_floor_gap >= 0.0) || !(o.body_height > o.body_floor_gap)))
       throw InputError("traversability.body_height must exceed traversability.body_floor_gap >= 0");
     if (!(o.ground_margin >= 0.0) || !std::isfinite(o.ground_margin))
@@ -201,6 +202,20 @@ struct Mission::Impl {
   MissionStep addScan(const Sweep& sweep, const Pose2& pose);
   void integrate(const Sweep& sweep, const Pose2& pose, ScanRecord& rec);
   void updateTerrain(const Sweep& sweep, const Pose2& pose);
+  void rebuildTraversability();
+  /// The pose the RRT grows from at `pose`: itself, or the nearest valid pose (rrt.recovery_radius).
+  Pose2 plannableRoot(const Pose2& pose) const;
+  /// One decision from a standing pose: the utilities of the RRT's candidates and of the goals beyond
+  /// the window, and what the robot acts on (a candidate; with a transit, the step towards a goal).
+  struct Choice {
+    std::vector<Pose2> poses;  // the candidates, then the goals scored with them
+    planners::NbvDecision decision;
+    std::size_t chosen = 0;       // the candidate walked to
+    std::size_t chosen_goal = 0;  // the pose whose utility the decision acts on (chosen or a goal)
+    bool transit = false;
+    Pose2 far_goal;
+  };
+  Choice choose(const Pose2& pose, const planners::ScanCandidates& candidates, double ground_z);
   PointCloud objectVoxels(double ground_z) const;
   void addSurfaceCells(const PointCloud& points);
   std::size_t chooseBaseline(const planners::ScanCandidates& c);
@@ -326,13 +341,7 @@ void Mission::Impl::addSurfaceCells(const PointCloud& points) {
   surface_cells = std::move(merged);
 }
 
-void Mission::Impl::updateTerrain(const Sweep& sweep, const Pose2& pose) {
-  // Terrain (SPEC §1 steps 4–5). The LiDAR cannot see the ground under the robot's own body, which it
-  // is standing on: that disc is known ground at the feet's height.
-  const double ground_z = sweep.origin.z() - options.sensor_height;
-  elevation.insert(sweep.points);
-  elevation.addGroundDisc(pose.x, pose.y, ground_z, options.stance_radius);
-  elevation.recenter(pose.x, pose.y);
+void Mission::Impl::rebuildTraversability() {
   planners::TraversabilityOptions trav_options = options.traversability;
   trav_options.threads = options.threads;
   if (options.body_check) {
@@ -341,6 +350,118 @@ void Mission::Impl::updateTerrain(const Sweep& sweep, const Pose2& pose) {
   } else {
     traversability.emplace(elevation, trav_options);
   }
+}
+
+void Mission::Impl::updateTerrain(const Sweep& sweep, const Pose2& pose) {
+  // Terrain (SPEC §1 steps 4–5). The LiDAR cannot see the ground under the robot's own body, which it
+  // is standing on: that disc is known ground at the feet's height.
+  const double ground_z = sweep.origin.z() - options.sensor_height;
+  elevation.insert(sweep.points);
+  elevation.addGroundDisc(pose.x, pose.y, ground_z, options.stance_radius);
+  elevation.recenter(pose.x, pose.y);
+  rebuildTraversability();
+}
+
+Pose2 Mission::Impl::plannableRoot(const Pose2& pose) const {
+  // The robot stands where it stands, but its map may call that pose invalid once a closer look shows
+  // a nearby step inside the filter windows; it then plans from the nearest valid pose within
+  // `recovery_radius` (a short sidestep that starts the walked path).
+  if (!traversability->isPoseValid(pose.x, pose.y))
+    if (const auto r = nearestValidPose(*traversability, pose, options.recovery_radius)) return *r;
+  return pose;
+}
+
+Mission::Impl::Choice Mission::Impl::choose(const Pose2& pose, const planners::ScanCandidates& candidates,
+                                            double ground_z) {
+  Choice c;
+  const bool nbv = options.planner == PlannerKind::kNbv;
+  c.poses = candidates.poses;  // the RRT's candidates, then the goals beyond the window
+  if (nbv && options.goals.enabled)
+    for (const Pose2& g : viewGoalRings(roi, options.goals)) {
+      // Only goals beyond what the RRT covers: outside the window or on ground it has not seen. Inside,
+      // the RRT's candidates are the reachable views; a goal there would only replace a real view by the
+      // candidate nearest a point.
+      int i = 0, j = 0;
+      if (traversability->cellOf(g.x, g.y, i, j) && !std::isnan(traversability->traversability(i, j)))
+        continue;
+      c.poses.push_back(g);
+    }
+  std::vector<double> gains(c.poses.size(), 0.0);
+  if (nbv) {
+    std::vector<CandidateView> views;
+    views.reserve(c.poses.size());
+    for (const auto& p : c.poses) {
+      const auto h = elevation.height(p.x, p.y);
+      views.push_back({Eigen::Vector3d(p.x, p.y, (h ? *h : ground_z) + options.sensor_height), p.yaw});
+    }
+    const auto scores = scorer.score(views);
+    for (std::size_t k = 0; k < scores.size(); ++k) gains[k] = scores[k].gain;
+  }
+  c.decision = selector.decide(c.poses, gains, pose, visited, object);
+  c.chosen = c.decision.best.value_or(0);
+  if (!nbv) {
+    c.chosen = chooseBaseline(candidates);
+    c.chosen_goal = c.chosen;
+    return c;
+  }
+  c.chosen_goal = c.chosen;
+  if (c.chosen >= candidates.size()) {
+    // The best view is a goal beyond the window. Walk towards it only when it beats the best RRT
+    // candidate by `advantage` and a step gets at least `min_progress` closer; otherwise drop it and
+    // look at the next goal. The step is the best RRT candidate among those that make `transit_share`
+    // of the largest progress (1: the candidate nearest the goal). Distance is the walk round the ROI
+    // (`around`; a straight line would lead into the wall between the robot and a goal on the far
+    // side), and the last transit's goal is tried first (`commit`), so goals of near-equal utility on
+    // the far side do not alternate. Each transit so brings the robot closer to one goal.
+    const auto& u = c.decision.utilities;
+    std::size_t best_local = 0;
+    for (std::size_t k = 1; k < candidates.size(); ++k)
+      if (u[k] > u[best_local]) best_local = k;  // strict: lower index
+    std::vector<std::size_t> order;
+    for (std::size_t k = candidates.size(); k < c.poses.size(); ++k) order.push_back(k);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return u[a] > u[b]; });
+    std::optional<std::size_t> kept;  // the last transit's goal, first when still offered
+    if (options.goals.commit && committed_goal) {
+      const auto it = std::find_if(order.begin(), order.end(), [&](std::size_t k) {
+        return c.poses[k].x == committed_goal->x() && c.poses[k].y == committed_goal->y();
+      });
+      if (it != order.end()) {
+        kept = *it;
+        std::rotate(order.begin(), it, it + 1);
+      }
+    }
+    c.chosen = c.chosen_goal = best_local;
+    for (const std::size_t k : order) {
+      const double advantage = kept == k ? options.goals.keep_advantage : options.goals.advantage;
+      if (!(u[k] > advantage * u[best_local])) continue;
+      const Pose2& g = c.poses[k];
+      const Eigen::Vector2d goal_xy(g.x, g.y);
+      const auto distance = [&](const Pose2& p) {
+        return options.goals.around ? distanceAroundRoi(roi, options.goals.near_offset, {p.x, p.y}, goal_xy)
+                                    : std::hypot(p.x - g.x, p.y - g.y);
+      };
+      const double from = distance(pose);
+      const auto progress = [&](std::size_t k2) { return from - distance(candidates.poses[k2]); };
+      double most = -std::numeric_limits<double>::infinity();
+      for (std::size_t k2 = 0; k2 < candidates.size(); ++k2) most = std::max(most, progress(k2));
+      if (most < options.goals.min_progress) continue;
+      const double need = std::max(options.goals.min_progress, options.goals.transit_share * most);
+      std::optional<std::size_t> step_to;
+      for (std::size_t k2 = 0; k2 < candidates.size(); ++k2) {
+        if (progress(k2) < need) continue;
+        if (!step_to || u[k2] > u[*step_to]) step_to = k2;  // strict: lower index
+      }
+      if (!step_to) continue;
+      c.chosen = *step_to;
+      c.chosen_goal = k;
+      c.transit = true;
+      c.far_goal = g;
+      break;
+    }
+    committed_goal.reset();
+    if (c.transit) committed_goal = Eigen::Vector2d(c.far_goal.x, c.far_goal.y);
+  }
+  return c;
 }
 
 MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
@@ -358,14 +479,9 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   const double ground_z = sweep.origin.z() - options.sensor_height;
   updateTerrain(sweep, pose);
 
-  // Candidates (step 6). The robot stands where it stands, but its map may call that pose invalid
-  // once a closer look shows a nearby step inside the filter windows; it then plans from the nearest
-  // valid pose within `recovery_radius` (a short sidestep that starts the walked path).
-  Pose2 root = pose;
-  if (!traversability->isPoseValid(pose.x, pose.y)) {
-    if (const auto r = nearestValidPose(*traversability, pose, options.recovery_radius)) root = *r;
-  }
-  const auto candidates = planners::growCandidates(
+  // Candidates (step 6).
+  Pose2 root = plannableRoot(pose);
+  auto candidates = planners::growCandidates(
       *traversability, root, options.planning,
       planners::deriveSeed(options.seed, static_cast<std::uint64_t>(scans), kStreamCandidates));
   if (candidates.size() == 0) {
@@ -376,22 +492,10 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
 
   // Scoring, costs and the decision (steps 7–8): the t_nbv of SPEC §4. The baselines choose without
   // gains, so they do not score.
-  const auto t_nbv = std::chrono::steady_clock::now();
+  auto t_nbv = std::chrono::steady_clock::now();
   const bool nbv = options.planner == PlannerKind::kNbv;
-  std::vector<Pose2> poses = candidates.poses;  // the RRT's candidates, then the goals beyond the window
-  if (nbv && options.goals.enabled)
-    for (const Pose2& g : viewGoalRings(roi, options.goals)) {
-      // Only goals beyond what the RRT covers: outside the window or on ground it has not seen. Inside,
-      // the RRT's candidates are the reachable views; a goal there would only replace a real view by the
-      // candidate nearest a point.
-      int i = 0, j = 0;
-      if (traversability->cellOf(g.x, g.y, i, j) && !std::isnan(traversability->traversability(i, j)))
-        continue;
-      poses.push_back(g);
-    }
-  std::vector<double> gains(poses.size(), 0.0);
+  std::optional<kernels::TerrainHeightfield> terrain;
   if (nbv) {
-    std::optional<kernels::TerrainHeightfield> terrain;
     if (options.ground_occludes) terrain = terrainFromElevation(elevation, roi, options.ground_margin);
     if (options.unresolved.factor < 1.0) {
       // What this scan should have resolved, seen as the candidate it was, and did not (SPEC §2b). Only
@@ -425,84 +529,14 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
       scorer.setMap(map, &unresolved);
     }
     if (terrain) scorer.setTerrain(std::move(*terrain));
-    std::vector<CandidateView> views;
-    views.reserve(poses.size());
-    for (const auto& c : poses) {
-      const auto h = elevation.height(c.x, c.y);
-      views.push_back({Eigen::Vector3d(c.x, c.y, (h ? *h : ground_z) + options.sensor_height), c.yaw});
-    }
-    const auto scores = scorer.score(views);
-    for (std::size_t k = 0; k < scores.size(); ++k) gains[k] = scores[k].gain;
   }
-  const auto decision = selector.decide(poses, gains, pose, visited, object);
-  std::size_t chosen = decision.best.value_or(0);
-  bool converged = decision.terminate;
-  if (!nbv) {
-    chosen = chooseBaseline(candidates);
-    converged = false;  // baselines run to their scan budget
-  }
-  std::size_t chosen_goal = chosen;
-  if (nbv && chosen >= candidates.size()) {
-    // The best view is a goal beyond the window. Walk towards it only when it beats the best RRT
-    // candidate by `advantage` and a step gets at least `min_progress` closer; otherwise drop it and
-    // look at the next goal. The step is the best RRT candidate among those that make `transit_share`
-    // of the largest progress (1: the candidate nearest the goal). Distance is the walk round the ROI
-    // (`around`; a straight line would lead into the wall between the robot and a goal on the far
-    // side), and the last transit's goal is tried first (`commit`), so goals of near-equal utility on
-    // the far side do not alternate. Each transit so brings the robot closer to one goal.
-    std::size_t best_local = 0;
-    for (std::size_t k = 1; k < candidates.size(); ++k)
-      if (decision.utilities[k] > decision.utilities[best_local]) best_local = k;  // strict: lower index
-    std::vector<std::size_t> order;
-    for (std::size_t k = candidates.size(); k < poses.size(); ++k) order.push_back(k);
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return decision.utilities[a] > decision.utilities[b];
-    });
-    std::optional<std::size_t> kept;  // the last transit's goal, first when still offered
-    if (options.goals.commit && committed_goal) {
-      const auto it = std::find_if(order.begin(), order.end(), [&](std::size_t k) {
-        return poses[k].x == committed_goal->x() && poses[k].y == committed_goal->y();
-      });
-      if (it != order.end()) {
-        kept = *it;
-        std::rotate(order.begin(), it, it + 1);
-      }
-    }
-    chosen = chosen_goal = best_local;
-    for (const std::size_t k : order) {
-      const double advantage = kept == k ? options.goals.keep_advantage : options.goals.advantage;
-      if (!(decision.utilities[k] > advantage * decision.utilities[best_local])) continue;
-      const Pose2& g = poses[k];
-      const Eigen::Vector2d goal_xy(g.x, g.y);
-      const auto distance = [&](const Pose2& p) {
-        return options.goals.around ? distanceAroundRoi(roi, options.goals.near_offset, {p.x, p.y}, goal_xy)
-                                    : std::hypot(p.x - g.x, p.y - g.y);
-      };
-      const double from = distance(pose);
-      const auto progress = [&](std::size_t c) { return from - distance(candidates.poses[c]); };
-      double most = -std::numeric_limits<double>::infinity();
-      for (std::size_t c = 0; c < candidates.size(); ++c) most = std::max(most, progress(c));
-      if (most < options.goals.min_progress) continue;
-      const double need = std::max(options.goals.min_progress, options.goals.transit_share * most);
-      std::optional<std::size_t> step_to;
-      for (std::size_t c = 0; c < candidates.size(); ++c) {
-        if (progress(c) < need) continue;
-        if (!step_to || decision.utilities[c] > decision.utilities[*step_to]) step_to = c;  // strict: lower index
-      }
-      if (!step_to) continue;
-      chosen = *step_to;
-      chosen_goal = k;
-      rec.transit = true;
-      rec.far_goal = g;
-      break;
-    }
-    committed_goal.reset();
-    if (rec.transit) committed_goal = Eigen::Vector2d(rec.far_goal.x, rec.far_goal.y);
+  Choice choice = choose(pose, candidates, ground_z);
+  bool converged = false;
+  if (nbv) {
     // Eq. 10 on the utility of what the robot can act on.
     const auto first = selector.firstBestUtility();
-    converged =
-        first &&
-        planners::TerminationRule(options.termination).shouldStop(decision.utilities[chosen_goal], *first);
+    converged = first && planners::TerminationRule(options.termination)
+                             .shouldStop(choice.decision.utilities[choice.chosen_goal], *first);
   }
   if (nbv && options.termination_growth > 0.0) {
     // termination.growth: this scan found less new surface than that share of all found so far.
@@ -510,15 +544,18 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
                          options.termination_growth * static_cast<double>(rec.surface_cells);
     converged = converged || stalled;
   }
-  rec.t_nbv_s = secondsSince(t_nbv);
+  double t_nbv_s = secondsSince(t_nbv);
 
+  const auto& decision = choice.decision;
   rec.decided = true;
   rec.candidates = candidates.size();
-  rec.u_best = decision.utilities[chosen_goal];
-  rec.gain = decision.gains[chosen_goal];
-  rec.position_cost = decision.position_costs[chosen_goal];
-  rec.traversal_cost = decision.traversal_costs[chosen_goal];
-  rec.next = candidates.poses[chosen];
+  rec.u_best = decision.utilities[choice.chosen_goal];
+  rec.gain = decision.gains[choice.chosen_goal];
+  rec.position_cost = decision.position_costs[choice.chosen_goal];
+  rec.traversal_cost = decision.traversal_costs[choice.chosen_goal];
+  rec.transit = choice.transit;
+  if (choice.transit) rec.far_goal = choice.far_goal;
+  rec.next = candidates.poses[choice.chosen];
   step.candidates.reserve(candidates.size());
   for (std::size_t k = 0; k < candidates.size(); ++k)
     step.candidates.push_back({candidates.poses[k], decision.utilities[k], decision.gains[k]});
@@ -526,29 +563,78 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   low_decisions = converged ? low_decisions + 1 : 0;
   converged = converged && low_decisions >= std::max(1, options.termination_patience);
   if (converged) {
+    rec.t_nbv_s = t_nbv_s;
     step.outcome = MissionStep::Outcome::kConverged;
     rec.t_planning_s = secondsSince(t_plan);
     return step;
   }
 
-  // Path (step 9): RRT* to the chosen candidate, never longer than its RRT branch.
-  const auto branch = candidates.branch(chosen);
-  auto path = planners::planPath(
-      *traversability, root, candidates.poses[chosen], options.planning,
-      planners::deriveSeed(options.seed, static_cast<std::uint64_t>(scans), kStreamPath), &branch);
-  if (path.status == planners::PlannedPath::Status::kFound && (root.x != pose.x || root.y != pose.y)) {
-    path.states.insert(path.states.begin(), pose);
-    path.length += std::hypot(root.x - pose.x, root.y - pose.y);
+  // Path (step 9): RRT* to the chosen candidate, never longer than its RRT branch. With
+  // goals.scan_transits off, a transit step is not scanned: the robot walks on from it, decides
+  // again there on the same map (window, candidates and goals round the step), and scans only
+  // where a decision keeps a view of its own window (or after goals.max_hops such steps).
+  Pose2 at = pose;  // where the walked path has reached
+  std::vector<Pose2> walked{pose};
+  double walked_length = 0.0;
+  const auto walk = [&](const Pose2& from_root, const planners::ScanCandidates& from, std::size_t k,
+                        std::uint64_t path_stream) {
+    const auto branch = from.branch(k);
+    auto path = planners::planPath(*traversability, from_root, from.poses[k], options.planning,
+                                   planners::deriveSeed(options.seed, path_stream, kStreamPath), &branch);
+    if (path.status != planners::PlannedPath::Status::kFound) return false;
+    if (from_root.x != at.x || from_root.y != at.y) {
+      walked.push_back(from_root);
+      walked_length += std::hypot(from_root.x - at.x, from_root.y - at.y);
+    }
+    walked.insert(walked.end(), path.states.begin() + 1, path.states.end());
+    walked_length += path.length;
+    at = from.poses[k];
+    return true;
+  };
+  const auto scan_stream = static_cast<std::uint64_t>(scans);
+  int hops = 0;
+  while (nbv && choice.transit && !options.goals.scan_transits && hops < options.goals.max_hops) {
+    // Hop h's random streams: scan number + h × 2^32 (scan numbers stay far below 2^32).
+    const std::uint64_t stream = scan_stream + (static_cast<std::uint64_t>(hops) << 32);
+    if (!walk(root, candidates, choice.chosen, stream)) break;
+    ++hops;
+    const auto t_hop = std::chrono::steady_clock::now();
+    elevation.recenter(at.x, at.y);
+    rebuildTraversability();
+    if (options.ground_occludes) scorer.setTerrain(terrainFromElevation(elevation, roi, options.ground_margin));
+    root = plannableRoot(at);
+    auto next = planners::growCandidates(
+        *traversability, root, options.planning,
+        planners::deriveSeed(options.seed, scan_stream + (static_cast<std::uint64_t>(hops) << 32),
+                             kStreamCandidates));
+    if (next.size() == 0) {
+      t_nbv_s += secondsSince(t_hop);
+      candidates = planners::ScanCandidates{};
+      break;  // scan where the walk has reached
+    }
+    const auto h = elevation.height(at.x, at.y);
+    choice = choose(at, next, h ? *h : ground_z);
+    candidates = std::move(next);
+    t_nbv_s += secondsSince(t_hop);
+  }
+  rec.t_nbv_s = t_nbv_s;
+  if (candidates.size() > 0) {
+    const std::uint64_t stream = scan_stream + (static_cast<std::uint64_t>(hops) << 32);
+    if (!walk(root, candidates, choice.chosen, stream)) {
+      rec.t_planning_s = secondsSince(t_plan);
+      if (hops == 0) {
+        step.outcome = MissionStep::Outcome::kNoPath;
+        return step;
+      }
+      // A later hop found no path on: scan where the walk has reached.
+    }
   }
   rec.t_planning_s = secondsSince(t_plan);
-  if (path.status != planners::PlannedPath::Status::kFound) {
-    step.outcome = MissionStep::Outcome::kNoPath;
-    return step;
-  }
   step.outcome = MissionStep::Outcome::kGoal;
-  step.goal = candidates.poses[chosen];
-  step.path = path.states;
-  rec.path_length = path.length;
+  step.goal = at;
+  step.path = std::move(walked);
+  rec.next = at;
+  rec.path_length = walked_length;
   return step;
 }
 

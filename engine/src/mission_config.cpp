@@ -186,6 +186,9 @@ Table makeTable(MissionConfig& c) {
   t.boolean("goals.around", m.goals.around,
             "progress to a goal counts the walk round the ROI; false: the straight-line distance");
   t.boolean("goals.commit", m.goals.commit, "keep the last transit's goal while it still qualifies");
+  t.boolean("goals.scan_transits", m.goals.scan_transits,
+            "scan at each transit step; false: walk on and decide again there, scanning where a view of the window wins");
+  t.integer("goals.max_hops", m.goals.max_hops, "transit steps walked without a scan before one is scanned", 0);
   t.real("termination.absolute", m.termination.absolute, "stop when U_best < this (Eq. 10); 0 disables");
   t.real("termination.relative", m.termination.relative,
          "stop when U_best < this x the first U_best; 0 disables");

@@ -139,6 +139,38 @@ TEST_CASE("termination.growth ends a mission whose scans stop finding surface", 
   CHECK(runCar(c).terminated_by == "scan_budget");
 }
 
+TEST_CASE("goals.scan_transits false walks on from a transit step instead of scanning it", "[integration]") {
+  // The same mission twice: scanning every transit step, and walking on from it. Up to the first
+  // transit decision the two are the same mission; there the walk passes the step the other scans
+  // at and goes on, and its scan is taken elsewhere, at the end of a longer walk.
+  MissionConfig scan = smallConfig(8, 0);
+  MissionConfig walk = scan;
+  walk.mission.goals.scan_transits = false;
+  const MissionResult a = runCar(scan);
+  const auto first = std::find_if(a.scans.begin(), a.scans.end(), [](const ScanRecord& s) { return s.transit; });
+  REQUIRE(first != a.scans.end());
+  const std::size_t k = static_cast<std::size_t>(first - a.scans.begin());
+  walk.mission.max_scans = static_cast<int>(k) + 2;
+  const MissionResult b = runCar(walk);
+  REQUIRE(b.scans.size() == k + 2);
+  for (std::size_t i = 0; i < k; ++i) CHECK(describe(b.scans[i]) == describe(a.scans[i]));
+  const ScanRecord& sa = a.scans[k];
+  const ScanRecord& sb = b.scans[k];
+  CHECK(sb.transit);
+  CHECK(sb.far_goal.x == sa.far_goal.x);
+  CHECK(sb.far_goal.y == sa.far_goal.y);
+  CHECK(sb.u_best == sa.u_best);
+  // The step scanned at in the first mission is a state of the second's walk, which goes on.
+  const Pose2 step = a.scans[k + 1].pose;
+  CHECK(std::any_of(b.path.begin(), b.path.end(), [&](const Pose2& q) { return q.x == step.x && q.y == step.y; }));
+  const Pose2 scanned = b.scans[k + 1].pose;
+  CHECK((scanned.x != step.x || scanned.y != step.y));
+  CHECK(sb.next.x == scanned.x);
+  CHECK(sb.next.y == scanned.y);
+  CHECK(sb.path_length > sa.path_length);
+  CHECK(b.collisions == 0);
+}
+
 TEST_CASE("a mission is identical for 1 and 2 threads and for two missions in one process", "[determinism]") {
   std::string map1, map2, map1_again;
   const MissionResult a = runCar(smallConfig(3, 1), &map1);
@@ -274,6 +306,9 @@ TEST_CASE("Mission rejects bad options and input", "[unit]") {
   g.termination_growth = 0.05;
   g.termination_cell = 0.0;
   CHECK_THROWS_AS(vantage::Mission(g, roi), vantage::InputError);
+  vantage::MissionOptions h;
+  h.goals.max_hops = -1;
+  CHECK_THROWS_AS(vantage::Mission(h, roi), vantage::InputError);
   vantage::Mission m(vantage::MissionOptions{}, roi);
   vantage::Sweep sweep;
   sweep.origin = {0, 0, 0.7};

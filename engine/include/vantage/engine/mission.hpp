@@ -142,6 +142,13 @@ struct MissionOptions {
     /// than to whichever goal now scores best: goals of near-equal utility on the far side would
     /// otherwise alternate and the robot shuttle between their routes.
     bool commit = true;
+    /// `goals.scan_transits`: scan at every transit step (the robot decides again only after a scan).
+    /// false: a transit step is walked, not scanned; the robot decides again there on the same map
+    /// (the window, candidates and goals round the step) and scans where a decision keeps a view of
+    /// its own window, or at the step after `max_hops` such steps. A scan taken on the way mostly sees
+    /// what the scans before it saw.
+    bool scan_transits = true;
+    int max_hops = 6;  ///< `goals.max_hops`: transit steps walked without a scan, at most
   } goals;
   /// `termination.*` (Eq. 10). Relative form so one value serves objects of every size: stop when U_best
   /// falls below 20 % of the first decision's on `patience` consecutive decisions. Under the default
