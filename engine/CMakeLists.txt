@@ -1,9 +1,12 @@
 # engine: the occupancy map, the Embree scene built from octree leaves, TBB arenas, the simulated
 # world and the mission loop that ties planners and scoring together. Sits on io, planners, kernels.
+# Sources by room, in the pipeline's order: src/map/ (the occupancy map, sweeps into it, coverage),
+# src/scoring/ (the Embree scene of the map's leaves, rays integrated over it), src/world/ (scenes and
+# the simulated LiDAR), src/mission/ (the loop, its configuration, reports and the simulated mission).
 vantage_add_layer(engine
   SOURCES
     src/build_info.cpp
-    src/occupancy_map.cpp
+    src/map/occupancy_map.cpp
     src/parallel.cpp
   PUBLIC_DEPS
     vantage::kernels
@@ -15,7 +18,11 @@ vantage_add_layer(engine
 target_include_directories(vantage_engine SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 
 # --- information-gain scoring (Embree over octree leaves) ---
-target_sources(vantage_engine PRIVATE src/scorer.cpp src/score_settings.cpp)
+target_sources(vantage_engine PRIVATE
+  src/scoring/scene_build.cpp
+  src/scoring/scorer.cpp
+  src/scoring/scorer_impl.hpp
+  src/scoring/score_settings.cpp)
 
 
 
@@ -47,32 +54,32 @@ add_custom_command(OUTPUT ${_embedded}
   COMMENT "Embedding the built-in scenes' meshes"
   VERBATIM)
 target_sources(vantage_engine PRIVATE
-  src/scene.cpp
-  src/builtin_scenes.cpp
-  src/builtin_yard.cpp
-  src/lidar.cpp
-  src/path_safety.cpp
+  src/world/scene.cpp
+  src/world/builtin_scenes.cpp
+  src/world/builtin_yard.cpp
+  src/world/lidar.cpp
+  src/world/path_safety.cpp
   ${_embedded})
 
 
 
 # --- map building, sweep processing, coverage ---
 target_sources(vantage_engine PRIVATE
-  src/map_builder.cpp
-  src/sweep_processing.cpp
-  src/coverage.cpp)
+  src/map/map_builder.cpp
+  src/map/sweep_processing.cpp
+  src/map/coverage.cpp)
 target_link_libraries(vantage_engine PRIVATE nanoflann::nanoflann)
 
 
 
 # --- mission loop ---
 target_sources(vantage_engine PRIVATE
-  src/mission.cpp
-  src/terrain_occlusion.cpp
-  src/mission_config.cpp
-  src/mission_report.cpp
-  src/simulation.cpp
-  src/simulation_checkpoint.cpp)
+  src/mission/mission.cpp
+  src/mission/terrain_occlusion.cpp
+  src/mission/mission_config.cpp
+  src/mission/mission_report.cpp
+  src/mission/simulation.cpp
+  src/mission/simulation_checkpoint.cpp)
 target_link_libraries(vantage_engine PRIVATE nlohmann_json::nlohmann_json)
 
 set_source_files_properties(src/build_info.cpp PROPERTIES COMPILE_DEFINITIONS

@@ -33,7 +33,7 @@ vantage_add_fuzzer(fuzz_bz2 fuzz_point_cloud.cpp
 # the rest of the engine out of the fuzzing build (and its build time).
 foreach(_format bt ot)
   vantage_add_fuzzer(fuzz_octree_${_format} fuzz_octree.cpp
-    SOURCES ${PROJECT_SOURCE_DIR}/engine/src/occupancy_map.cpp
+    SOURCES ${PROJECT_SOURCE_DIR}/engine/src/map/occupancy_map.cpp
     DEFINITIONS VANTAGE_FUZZ_EXTENSION=".${_format}")
   target_include_directories(fuzz_octree_${_format} PRIVATE ${PROJECT_SOURCE_DIR}/engine/include)
 endforeach()
