@@ -248,21 +248,27 @@ def test_progress_is_reported_and_may_stop_the_scoring(fixture_octree):
 def test_ctrl_c_ends_the_scoring(fixture_octree):
     scorer = vantage.Scorer()
     scorer.set_map(fixture_octree)
+    # The bound is relative to this machine's speed now: a tenth of the work, uninterrupted. Python
+    # would raise KeyboardInterrupt after an uninterruptible call too, so only the time tells.
+    start = time.perf_counter()
+    scorer.score(random_candidates(40))
+    tenth = time.perf_counter() - start
     candidates = random_candidates(400)  # some 10 s of work on two cores
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     start = time.perf_counter()
     timer.start()
     with pytest.raises(KeyboardInterrupt):
         scorer.score(candidates)
-    assert time.perf_counter() - start < 3.0
+    elapsed = time.perf_counter() - start
     timer.join()
+    assert elapsed < 0.3 + 5.0 * tenth, (elapsed, tenth)  # well before the whole call's 10 tenths
 
 
 @pytest.mark.unit
 def test_score_releases_the_gil(fixture_octree):
     scorer = vantage.Scorer(step=1.5)
     scorer.set_map(fixture_octree)
-    candidates = random_candidates(40)
+    candidates = random_candidates(120)  # long enough that one late wake-up of this thread is small beside it
     worker = threading.Thread(target=scorer.score, args=(candidates,))
     start = last = time.perf_counter()
     longest = 0.0
