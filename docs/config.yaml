@@ -97,6 +97,7 @@ goals:
   commit: true  # keep the last transit's goal while it still qualifies
   scan_transits: true  # scan at each transit step; false: walk on and decide again there, scanning where a view of the window wins
   max_hops: 6  # transit steps walked without a scan before one is scanned
+  reach: false  # with scan_transits false: walk on to the goal without deciding again, scan at the candidate nearest it
 
 termination:
   absolute: 0  # stop when U_best < this (Eq. 10); 0 disables

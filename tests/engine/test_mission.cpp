@@ -171,6 +171,45 @@ TEST_CASE("goals.scan_transits false walks on from a transit step instead of sca
   CHECK(b.collisions == 0);
 }
 
+TEST_CASE("goals.reach walks on to the transit's goal and scans nearer it", "[integration]") {
+  // Walked transits with and without goals.reach decide alike up to the first transit; with it the
+  // robot walks on towards that goal without deciding again, as far as the seen ground takes it, so
+  // its next scan stands at least goals.min_progress nearer the goal (round the ROI) than the pose the
+  // transit was decided at.
+  MissionConfig walk = smallConfig(8, 0);
+  walk.mission.goals.scan_transits = false;
+  MissionConfig reach = walk;
+  reach.mission.goals.reach = true;
+  const MissionResult a = runCar(walk);
+  const auto first = std::find_if(a.scans.begin(), a.scans.end(), [](const ScanRecord& s) { return s.transit; });
+  REQUIRE(first != a.scans.end());
+  const std::size_t k = static_cast<std::size_t>(first - a.scans.begin());
+  reach.mission.max_scans = static_cast<int>(k) + 2;
+  const MissionResult b = runCar(reach);
+  REQUIRE(b.scans.size() == k + 2);
+  for (std::size_t i = 0; i < k; ++i) CHECK(describe(b.scans[i]) == describe(a.scans[i]));
+  const ScanRecord& sb = b.scans[k];
+  REQUIRE(sb.transit);
+  CHECK(sb.u_best == a.scans[k].u_best);
+  CHECK(sb.far_goal.x == a.scans[k].far_goal.x);
+  CHECK(sb.far_goal.y == a.scans[k].far_goal.y);
+  const vantage::Aabb roi = vantage::builtinScene("car").roi();
+  const Eigen::Vector2d goal(sb.far_goal.x, sb.far_goal.y);
+  const double offset = reach.mission.goals.near_offset;
+  const Pose2 from = sb.pose, scanned = b.scans[k + 1].pose;
+  CHECK(vantage::distanceAroundRoi(roi, offset, {scanned.x, scanned.y}, goal) <=
+        vantage::distanceAroundRoi(roi, offset, {from.x, from.y}, goal) - reach.mission.goals.min_progress);
+  CHECK(sb.next.x == scanned.x);
+  CHECK(sb.next.y == scanned.y);
+  CHECK(b.collisions == 0);
+  // Here the seen ground ends short of the goal after the first step: the robot scans there, a pose
+  // the mission without the key walks through before it decides on a view of its own window.
+  const Pose2 other = a.scans[k + 1].pose;
+  CHECK((scanned.x != other.x || scanned.y != other.y));
+  CHECK(std::any_of(a.path.begin(), a.path.end(),
+                    [&](const Pose2& q) { return q.x == scanned.x && q.y == scanned.y; }));
+}
+
 TEST_CASE("a mission is identical for 1 and 2 threads and for two missions in one process", "[determinism]") {
   std::string map1, map2, map1_again;
   const MissionResult a = runCar(smallConfig(3, 1), &map1);

@@ -612,8 +612,47 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
       candidates = planners::ScanCandidates{};
       break;  // scan where the walk has reached
     }
-    const auto h = elevation.height(at.x, at.y);
-    choice = choose(at, next, h ? *h : ground_z);
+    bool decided = false;
+    if (options.goals.reach) {
+      // goals.reach: walk on to the decision's goal without deciding again: the candidate that
+      // brings the robot nearest it (round the ROI) while it lies beyond the window or on ground not
+      // yet seen, then the candidate nearest it, where the scan is taken. Where no candidate gets
+      // min_progress closer (the seen ground ends short of the goal), the scan is taken here.
+      const Pose2 goal = choice.far_goal;
+      const Eigen::Vector2d goal_xy(goal.x, goal.y);
+      int gi = 0, gj = 0;
+      const bool in_window = traversability->cellOf(goal.x, goal.y, gi, gj) &&
+                             !std::isnan(traversability->traversability(gi, gj));
+      const auto around = [&](const Pose2& p) {
+        return options.goals.around ? distanceAroundRoi(roi, options.goals.near_offset, {p.x, p.y}, goal_xy)
+                                    : std::hypot(p.x - goal.x, p.y - goal.y);
+      };
+      const auto straight = [&](const Pose2& p) { return std::hypot(p.x - goal.x, p.y - goal.y); };
+      const auto nearest = [&](const auto& distance) {
+        std::size_t best = 0;
+        for (std::size_t k = 1; k < next.size(); ++k)
+          if (distance(next.poses[k]) < distance(next.poses[best])) best = k;  // strict: lower index
+        return best;
+      };
+      if (in_window) {
+        choice.chosen = nearest(straight);
+        choice.transit = false;  // the goal's own view: scan there
+        decided = true;
+      } else {
+        const std::size_t best = nearest(around);
+        if (!(around(at) - around(next.poses[best]) >= options.goals.min_progress)) {
+          t_nbv_s += secondsSince(t_hop);
+          candidates = planners::ScanCandidates{};
+          break;  // scan where the walk has reached
+        }
+        choice.chosen = best;
+        decided = true;
+      }
+    }
+    if (!decided) {
+      const auto h = elevation.height(at.x, at.y);
+      choice = choose(at, next, h ? *h : ground_z);
+    }
     candidates = std::move(next);
     t_nbv_s += secondsSince(t_hop);
   }

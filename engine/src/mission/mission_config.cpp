@@ -189,6 +189,8 @@ Table makeTable(MissionConfig& c) {
   t.boolean("goals.scan_transits", m.goals.scan_transits,
             "scan at each transit step; false: walk on and decide again there, scanning where a view of the window wins");
   t.integer("goals.max_hops", m.goals.max_hops, "transit steps walked without a scan before one is scanned", 0);
+  t.boolean("goals.reach", m.goals.reach,
+            "with scan_transits false: walk on to the goal without deciding again, scan at the candidate nearest it");
   t.real("termination.absolute", m.termination.absolute, "stop when U_best < this (Eq. 10); 0 disables");
   t.real("termination.relative", m.termination.relative,
          "stop when U_best < this x the first U_best; 0 disables");

@@ -149,6 +149,12 @@ struct MissionOptions {
     /// what the scans before it saw.
     bool scan_transits = true;
     int max_hops = 6;  ///< `goals.max_hops`: transit steps walked without a scan, at most
+    /// `goals.reach` (with `scan_transits` false): after the first step the robot does not decide
+    /// again on the way; it steps to the candidate nearest the goal (round the ROI) until the goal
+    /// stands on ground its window has seen, and scans at the candidate nearest the goal. Each step
+    /// then costs a tree of candidates, not a scoring. Where no candidate brings it min_progress
+    /// closer (the seen ground ends short of the goal), it scans where it stands.
+    bool reach = false;
   } goals;
   /// `termination.*` (Eq. 10). Relative form so one value serves objects of every size: stop when U_best
   /// falls below 20 % of the first decision's on `patience` consecutive decisions. Under the default
