@@ -209,7 +209,8 @@ TEST_CASE("mpirun -np 2 and 3 vantage score write the bytes one process writes",
     REQUIRE(WEXITSTATUS(raw) == 0);
     CHECK(vantage::test::readFile(out) == vantage::test::readFile(dir / "one.csv"));
   }
-  // A bad map: every rank names it, status 2, no output.
+  // A bad map: every rank names it, status 2, no output. The first rank to fail aborts the others,
+  // so which rank's line is written is a race: either will do.
   const auto bad = dir / "bad.csv";
   const std::string cmd = launcher + " -np 2 \"" + VANTAGE_CLI_PATH + "\" score --map \"" +
                           (dir / "missing.bt").string() + "\" --candidates " + cands + " --out \"" + bad.string() +
@@ -217,7 +218,8 @@ TEST_CASE("mpirun -np 2 and 3 vantage score write the bytes one process writes",
   const int raw = std::system(cmd.c_str());
   REQUIRE(WIFEXITED(raw));
   CHECK(WEXITSTATUS(raw) == 2);
-  CHECK_THAT(vantage::test::readFile(dir / "bad-err.txt"), Catch::Contains("vantage: error: (rank 0 of 2)"));
+  CHECK_THAT(vantage::test::readFile(dir / "bad-err.txt"),
+             Catch::Contains("vantage: error: (rank ") && Catch::Contains(" of 2) cannot open map file"));
   CHECK_FALSE(std::filesystem::exists(bad));
   // Commands that do not share out their work refuse under 2 ranks instead of running twice.
   const std::string sim = launcher + " -np 2 \"" + VANTAGE_CLI_PATH + "\" simulate --scene car --max-scans 1 --out \"" +
