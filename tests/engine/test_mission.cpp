@@ -77,6 +77,21 @@ std::vector<std::string> describe(const MissionResult& r) {
   return out;
 }
 
+/// Two missions that differ in one option: `base` to its budget, and `variant` up to one scan past
+/// base's first transit decision. Checks that the two are the same mission before that decision and
+/// returns its index (k: base.scans[k] is the transit).
+std::size_t runToFirstTransit(const MissionConfig& base, MissionConfig variant, MissionResult& a, MissionResult& b) {
+  a = runCar(base);
+  const auto first = std::find_if(a.scans.begin(), a.scans.end(), [](const ScanRecord& s) { return s.transit; });
+  REQUIRE(first != a.scans.end());
+  const std::size_t k = static_cast<std::size_t>(first - a.scans.begin());
+  variant.mission.max_scans = static_cast<int>(k) + 2;
+  b = runCar(variant);
+  REQUIRE(b.scans.size() == k + 2);
+  for (std::size_t i = 0; i < k; ++i) CHECK(describe(b.scans[i]) == describe(a.scans[i]));
+  return k;
+}
+
 }  // namespace
 
 TEST_CASE("a short mission on the car raises coverage, walks valid paths and ends by itself",
@@ -146,14 +161,8 @@ TEST_CASE("goals.scan_transits false walks on from a transit step instead of sca
   MissionConfig scan = smallConfig(8, 0);
   MissionConfig walk = scan;
   walk.mission.goals.scan_transits = false;
-  const MissionResult a = runCar(scan);
-  const auto first = std::find_if(a.scans.begin(), a.scans.end(), [](const ScanRecord& s) { return s.transit; });
-  REQUIRE(first != a.scans.end());
-  const std::size_t k = static_cast<std::size_t>(first - a.scans.begin());
-  walk.mission.max_scans = static_cast<int>(k) + 2;
-  const MissionResult b = runCar(walk);
-  REQUIRE(b.scans.size() == k + 2);
-  for (std::size_t i = 0; i < k; ++i) CHECK(describe(b.scans[i]) == describe(a.scans[i]));
+  MissionResult a, b;
+  const std::size_t k = runToFirstTransit(scan, walk, a, b);
   const ScanRecord& sa = a.scans[k];
   const ScanRecord& sb = b.scans[k];
   CHECK(sb.transit);
@@ -180,14 +189,8 @@ TEST_CASE("goals.reach walks on to the transit's goal and scans nearer it", "[in
   walk.mission.goals.scan_transits = false;
   MissionConfig reach = walk;
   reach.mission.goals.reach = true;
-  const MissionResult a = runCar(walk);
-  const auto first = std::find_if(a.scans.begin(), a.scans.end(), [](const ScanRecord& s) { return s.transit; });
-  REQUIRE(first != a.scans.end());
-  const std::size_t k = static_cast<std::size_t>(first - a.scans.begin());
-  reach.mission.max_scans = static_cast<int>(k) + 2;
-  const MissionResult b = runCar(reach);
-  REQUIRE(b.scans.size() == k + 2);
-  for (std::size_t i = 0; i < k; ++i) CHECK(describe(b.scans[i]) == describe(a.scans[i]));
+  MissionResult a, b;
+  const std::size_t k = runToFirstTransit(walk, reach, a, b);
   const ScanRecord& sb = b.scans[k];
   REQUIRE(sb.transit);
   CHECK(sb.u_best == a.scans[k].u_best);

@@ -216,6 +216,10 @@ struct Mission::Impl {
     Pose2 far_goal;
   };
   Choice choose(const Pose2& pose, const planners::ScanCandidates& candidates, double ground_z);
+  /// Whether (x, y) lies on ground the traversability window has seen.
+  bool onSeenGround(double x, double y) const;
+  /// How far p is from a goal: walked round the ROI (goals.around) or in a straight line.
+  double distanceToGoal(const Pose2& p, const Eigen::Vector2d& goal) const;
   PointCloud objectVoxels(double ground_z) const;
   void addSurfaceCells(const PointCloud& points);
   std::size_t chooseBaseline(const planners::ScanCandidates& c);
@@ -371,6 +375,16 @@ Pose2 Mission::Impl::plannableRoot(const Pose2& pose) const {
   return pose;
 }
 
+bool Mission::Impl::onSeenGround(double x, double y) const {
+  int i = 0, j = 0;
+  return traversability->cellOf(x, y, i, j) && !std::isnan(traversability->traversability(i, j));
+}
+
+double Mission::Impl::distanceToGoal(const Pose2& p, const Eigen::Vector2d& goal) const {
+  return options.goals.around ? distanceAroundRoi(roi, options.goals.near_offset, {p.x, p.y}, goal)
+                              : std::hypot(p.x - goal.x(), p.y - goal.y());
+}
+
 Mission::Impl::Choice Mission::Impl::choose(const Pose2& pose, const planners::ScanCandidates& candidates,
                                             double ground_z) {
   Choice c;
@@ -381,9 +395,7 @@ Mission::Impl::Choice Mission::Impl::choose(const Pose2& pose, const planners::S
       // Only goals beyond what the RRT covers: outside the window or on ground it has not seen. Inside,
       // the RRT's candidates are the reachable views; a goal there would only replace a real view by the
       // candidate nearest a point.
-      int i = 0, j = 0;
-      if (traversability->cellOf(g.x, g.y, i, j) && !std::isnan(traversability->traversability(i, j)))
-        continue;
+      if (onSeenGround(g.x, g.y)) continue;
       c.poses.push_back(g);
     }
   std::vector<double> gains(c.poses.size(), 0.0);
@@ -436,10 +448,7 @@ Mission::Impl::Choice Mission::Impl::choose(const Pose2& pose, const planners::S
       if (!(u[k] > advantage * u[best_local])) continue;
       const Pose2& g = c.poses[k];
       const Eigen::Vector2d goal_xy(g.x, g.y);
-      const auto distance = [&](const Pose2& p) {
-        return options.goals.around ? distanceAroundRoi(roi, options.goals.near_offset, {p.x, p.y}, goal_xy)
-                                    : std::hypot(p.x - g.x, p.y - g.y);
-      };
+      const auto distance = [&](const Pose2& p) { return distanceToGoal(p, goal_xy); };
       const double from = distance(pose);
       const auto progress = [&](std::size_t k2) { return from - distance(candidates.poses[k2]); };
       double most = -std::numeric_limits<double>::infinity();
@@ -591,12 +600,12 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
     at = from.poses[k];
     return true;
   };
-  const auto scan_stream = static_cast<std::uint64_t>(scans);
+  // Hop h's random streams: scan number + h × 2^32 (scan numbers stay far below 2^32); hop 0 is the scan's.
   int hops = 0;
+  const auto hopStream = [&] { return static_cast<std::uint64_t>(scans) + (static_cast<std::uint64_t>(hops) << 32); };
+  const auto scanHere = [&] { candidates = planners::ScanCandidates{}; };  // the walk ends where it stands
   while (nbv && choice.transit && !options.goals.scan_transits && hops < options.goals.max_hops) {
-    // Hop h's random streams: scan number + h × 2^32 (scan numbers stay far below 2^32).
-    const std::uint64_t stream = scan_stream + (static_cast<std::uint64_t>(hops) << 32);
-    if (!walk(root, candidates, choice.chosen, stream)) break;
+    if (!walk(root, candidates, choice.chosen, hopStream())) break;
     ++hops;
     const auto t_hop = std::chrono::steady_clock::now();
     elevation.recenter(at.x, at.y);
@@ -605,12 +614,11 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
     root = plannableRoot(at);
     auto next = planners::growCandidates(
         *traversability, root, options.planning,
-        planners::deriveSeed(options.seed, scan_stream + (static_cast<std::uint64_t>(hops) << 32),
-                             kStreamCandidates));
+        planners::deriveSeed(options.seed, hopStream(), kStreamCandidates));
     if (next.size() == 0) {
       t_nbv_s += secondsSince(t_hop);
-      candidates = planners::ScanCandidates{};
-      break;  // scan where the walk has reached
+      scanHere();
+      break;
     }
     bool decided = false;
     if (options.goals.reach) {
@@ -620,13 +628,8 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
       // min_progress closer (the seen ground ends short of the goal), the scan is taken here.
       const Pose2 goal = choice.far_goal;
       const Eigen::Vector2d goal_xy(goal.x, goal.y);
-      int gi = 0, gj = 0;
-      const bool in_window = traversability->cellOf(goal.x, goal.y, gi, gj) &&
-                             !std::isnan(traversability->traversability(gi, gj));
-      const auto around = [&](const Pose2& p) {
-        return options.goals.around ? distanceAroundRoi(roi, options.goals.near_offset, {p.x, p.y}, goal_xy)
-                                    : std::hypot(p.x - goal.x, p.y - goal.y);
-      };
+      const bool in_window = onSeenGround(goal.x, goal.y);
+      const auto around = [&](const Pose2& p) { return distanceToGoal(p, goal_xy); };
       const auto straight = [&](const Pose2& p) { return std::hypot(p.x - goal.x, p.y - goal.y); };
       const auto nearest = [&](const auto& distance) {
         std::size_t best = 0;
@@ -642,8 +645,8 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
         const std::size_t best = nearest(around);
         if (!(around(at) - around(next.poses[best]) >= options.goals.min_progress)) {
           t_nbv_s += secondsSince(t_hop);
-          candidates = planners::ScanCandidates{};
-          break;  // scan where the walk has reached
+          scanHere();
+          break;
         }
         choice.chosen = best;
         decided = true;
@@ -658,8 +661,7 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   }
   rec.t_nbv_s = t_nbv_s;
   if (candidates.size() > 0) {
-    const std::uint64_t stream = scan_stream + (static_cast<std::uint64_t>(hops) << 32);
-    if (!walk(root, candidates, choice.chosen, stream)) {
+    if (!walk(root, candidates, choice.chosen, hopStream())) {
       rec.t_planning_s = secondsSince(t_plan);
       if (hops == 0) {
         step.outcome = MissionStep::Outcome::kNoPath;
