@@ -41,6 +41,7 @@ constexpr std::size_t kSubsetStride =
     12;            // the reference times every 12th candidate (13 of 150) and reports rates
 int g_margin = 1;  // ROI margin in metres, set per benchmark from its `roi_margin` argument
 int g_scans = 0;   // 0: the paper model's workload (4 scans, OctoMap insertion); 3 or 10: the hall's ring
+ScoreKernel g_kernel = ScoreKernel::Automatic;  // the kernel the next Scorer is built with
 
 // ---- workload ---------------------------------------------------------------------------------
 
@@ -168,6 +169,7 @@ ScoreOptions optionsFor(GainKind kind) {
   o.gain = kind;
   o.roi = workload().roi;
   o.threads = g_threads;
+  o.kernel = g_kernel;
   return o;
 }
 
@@ -388,14 +390,38 @@ BENCHMARK(BM_Scoring_DenseGrid)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
-void timeProduction(benchmark::State& state, GainKind kind) {
+void setSceneCounters(benchmark::State& state, const Scorer::SceneStats& st) {
+  state.counters["leaves"] = static_cast<double>(st.leaves);
+  if (st.grid) {
+    state.counters["bricks"] = static_cast<double>(st.bricks);
+    state.counters["mixed_bricks"] = static_cast<double>(st.mixed_bricks);
+    state.counters["classes"] = static_cast<double>(st.classes);
+    state.counters["grid_MB"] = static_cast<double>(st.scene_bytes) / 1e6;
+  } else {
+    state.counters["boxes"] = static_cast<double>(st.boxes);
+  }
+}
+
+void timeProduction(benchmark::State& state, GainKind kind, ScoreKernel kernel = ScoreKernel::Automatic) {
+  g_kernel = kernel;
   Scorer scorer(optionsFor(kind));
+  g_kernel = ScoreKernel::Automatic;
   scorer.setMap(workload().map);
   const auto& w = workload();
   {
     std::vector<double> g;
     for (const auto& s : scorer.score(subset(w.candidates))) g.push_back(s.gain);
     checkAgainstReference("production", kind, g);
+    // The grid walks the reference's steps, so each ray's gain is the reference's to the bit; a
+    // candidate's G_c differs only by the order of the sum (blocks of rays, then the blocks).
+    if (scorer.sceneStats().grid)
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        const double ref = referenceGains(kind)[i];
+        if (std::abs(g[i] - ref) > 1e-12 * std::abs(ref)) {
+          std::fprintf(stderr, "grid candidate %zu: %.17g against the reference's %.17g\n", i, g[i], ref);
+          std::abort();
+        }
+      }
   }
   std::size_t voxels = 0;
   for (auto _ : state) {
@@ -405,17 +431,17 @@ void timeProduction(benchmark::State& state, GainKind kind) {
     benchmark::DoNotOptimize(scores.data());
   }
   setCounters(state, kCandidates, voxels);
-  state.counters["leaves"] = static_cast<double>(scorer.sceneStats().leaves);
-  state.counters["boxes"] = static_cast<double>(scorer.sceneStats().boxes);
+  setSceneCounters(state, scorer.sceneStats());
 }
 
 // Scorer::setMap, which runs after every map update, on the workload the globals select.
-void timeSceneBuild(benchmark::State& state, GainKind kind) {
+void timeSceneBuild(benchmark::State& state, GainKind kind, ScoreKernel kernel = ScoreKernel::Automatic) {
+  g_kernel = kernel;
   Scorer scorer(optionsFor(kind));
+  g_kernel = ScoreKernel::Automatic;
   scorer.setMap(workload().map);
   for (auto _ : state) scorer.setMap(workload().map);
-  state.counters["leaves"] = static_cast<double>(scorer.sceneStats().leaves);
-  state.counters["boxes"] = static_cast<double>(scorer.sceneStats().boxes);
+  setSceneCounters(state, scorer.sceneStats());
 }
 
 void BM_Scoring_Production(benchmark::State& state) { timeProduction(state, kindOf(state)); }
@@ -448,8 +474,27 @@ BENCHMARK(BM_Transparent_Production)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
+// The box kernel on the same workload: what the grid replaced as the default model's kernel.
+void BM_Transparent_Boxes(benchmark::State& state) {
+  timeProduction(state, transparentKind(state), ScoreKernel::Boxes);
+}
+BENCHMARK(BM_Transparent_Boxes)
+    ->ArgNames({"scans", "threads", "roi_margin"})
+    ->ArgsProduct({{3, 10}, {1, 2}, {1, 6}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
 void BM_Transparent_SceneBuild(benchmark::State& state) { timeSceneBuild(state, transparentKind(state)); }
 BENCHMARK(BM_Transparent_SceneBuild)
+    ->ArgNames({"scans", "threads", "roi_margin"})
+    ->ArgsProduct({{3, 10}, {1, 2}, {1, 6}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+void BM_Transparent_BoxesSceneBuild(benchmark::State& state) {
+  timeSceneBuild(state, transparentKind(state), ScoreKernel::Boxes);
+}
+BENCHMARK(BM_Transparent_BoxesSceneBuild)
     ->ArgNames({"scans", "threads", "roi_margin"})
     ->ArgsProduct({{3, 10}, {2}, {1, 6}})
     ->UseRealTime()

@@ -124,10 +124,15 @@ Command addScoreCommand(CLI::App& root) {
       ->capture_default_str();
   app->add_option("--threads", s.threads, "Worker threads (0: all); the output does not depend on it")
       ->capture_default_str();
+  app->add_option("--kernel", s.kernel,
+                  "Scoring kernel (ig.kernel): auto (the grid where it applies, else the boxes), boxes (the "
+                  "map's leaves as merged boxes in an Embree scene) or grid (the ROI as 8^3 voxel bricks; "
+                  "transparent model, oa or uv); the scores agree within SPEC section 2's exactness")
+      ->capture_default_str();
   app->add_option("--out", args->out, "Output CSV (default: stdout)");
   app->add_option("--stats", args->stats,
-                  "Also write a JSON file of where the time went: the map's load, the scene's build (leaves, "
-                  "boxes) and the scoring (rays, seconds; under mpirun, rank 0's share)");
+                  "Also write a JSON file of where the time went: the map's load, the scene's build (kernel, "
+                  "leaves, boxes or bricks) and the scoring (rays, seconds; under mpirun, rank 0's share)");
   return {
       app, [args] {
         ScoreSettings settings = args->settings;
@@ -210,7 +215,10 @@ Command addScoreCommand(CLI::App& root) {
           const auto st = scorer.sceneStats();
           nlohmann::json j;
           j["map"] = {{"file", args->map}, {"leaves", map.leafCount()}, {"load_seconds", load_s}};
-          j["scene"] = {{"leaves", st.leaves}, {"boxes", st.boxes}, {"build_seconds", st.build_seconds}};
+          j["scene"] = {{"kernel", st.grid ? "grid" : "boxes"}, {"leaves", st.leaves},
+                        {"boxes", st.boxes},      {"bricks", st.bricks},
+                        {"mixed_bricks", st.mixed_bricks}, {"grid_bytes", st.scene_bytes},
+                        {"build_seconds", st.build_seconds}};
           j["score"] = {{"candidates", mine.size()},
                         {"rays", my_rays},
                         {"voxels_per_ray", my_rays > 0 ? static_cast<double>(my_voxels) / static_cast<double>(my_rays) : 0.0},

@@ -36,6 +36,7 @@ ig:
     far: 1e+01  # frontier weight's far range, m; <= 0 disables it
     dense: 0  # the weight grows as r^2 up to this range and as r beyond, m; <= 0: r^2 up to far
   endpoint_information: true  # the occupied endpoint of a ray adds its information (SPEC §2); false: only the unknown space before the surface counts
+  kernel: auto  # scoring kernel: auto (the grid where it applies, else the boxes), boxes (Embree over merged leaves) or grid (8^3 voxel bricks; transparent model, oa or uv); the same gains within SPEC §2's exactness
   unknown_transmittance: 0  # transparent model: the visibility an unknown voxel lets through, in (0, 1); 0: 1 - P_o (SPEC §2b)
   ground_occludes: true  # candidate rays end below the known terrain (SPEC §2b)
   ground_margin: 0.1  # how far below the known floor a ray is cut, m

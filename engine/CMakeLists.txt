@@ -19,6 +19,8 @@ target_include_directories(vantage_engine SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 
 # --- information-gain scoring (Embree over octree leaves) ---
 target_sources(vantage_engine PRIVATE
+  src/scoring/brick_grid.cpp
+  src/scoring/brick_grid.hpp
   src/scoring/scene_build.cpp
   src/scoring/scorer.cpp
   src/scoring/scorer_impl.hpp

@@ -94,7 +94,7 @@ may run in several Python threads at once and releases the GIL while it works.
 )doc")
       .def(py::init([](const std::string& gain, const std::string& model, const Pair& unknown_band,
                        const Pair& frontier_weight, const std::optional<BoxTuple>& roi, double step,
-                       double max_range, double min_visibility, int threads) {
+                       double max_range, double min_visibility, int threads, const std::string& kernel) {
              ScoreSettings s;
              s.gain = gain;
              s.model = model;
@@ -105,13 +105,14 @@ may run in several Python threads at once and releases the GIL while it works.
              s.max_range = max_range;
              s.min_visibility = min_visibility;
              s.threads = threads;
+             s.kernel = kernel;
              return std::make_unique<ScorerHandle>(toScoreOptions(s));
            }),
            py::kw_only(), py::arg("gain") = defaults.gain, py::arg("model") = defaults.model,
            py::arg("unknown_band") = py::none(), py::arg("frontier_weight") = py::none(),
            py::arg("roi") = py::none(), py::arg("step") = defaults.step,
            py::arg("max_range") = defaults.max_range, py::arg("min_visibility") = defaults.min_visibility,
-           py::arg("threads") = defaults.threads,
+           py::arg("threads") = defaults.threads, py::arg("kernel") = defaults.kernel,
            R"doc(
 gain: oa (Occlusion Aware, Eq. 4), rse (Rear Side Entropy, Eq. 7), uv (Unobserved Voxel) or rsv
     (Rear Side Voxel).
@@ -122,6 +123,7 @@ roi: (x0, y0, z0, x1, y1, z1) box where gain is counted; None: the map's ROI, el
 step: angular step of the ray pattern, degrees.  max_range: ray length, metres.
 min_visibility: visibility cutoff (0 disables it).  threads: worker threads (0: all); results do
     not depend on it.
+kernel: auto (the default), boxes or grid (``vantage score --kernel``).
 Raises ValueError for an invalid setting, with ``vantage score``'s message.
 )doc")
       .def(

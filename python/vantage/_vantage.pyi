@@ -71,6 +71,7 @@ class Scorer:
         max_range: float = 20.0,
         min_visibility: float = 0.0001,
         threads: int = 0,
+        kernel: str = "auto",
     ) -> None: ...
     def set_map(self, map: OccupancyMap) -> None: ...
     def score(

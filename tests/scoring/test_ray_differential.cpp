@@ -1,4 +1,4 @@
-// Per-ray differential test of the production kernel against the per-voxel reference walk (SPEC §2,
+// Per-ray differential test of the production kernels against the per-voxel reference walk (SPEC §2,
 // §2b) on real maps: random sub-boxes as ROIs, origins inside and outside them and on voxel faces, so
 // that rays enter an ROI through its faces, edges and corners and pass voxel edges exactly. With the
 // visibility cutoff off, every ray agrees to 1e-9 (relative above 1). The rays it once found apart
@@ -47,7 +47,8 @@ struct Differential {
 
 // Compares every ray of `trials` random (ROI, candidate) pairs inside `bounds`.
 Differential differential(const OccupancyMap& map, const Aabb& bounds, std::uint32_t seed, int trials,
-                          kernels::GainModel model, kernels::GainKind kind, double tolerance = 1e-9) {
+                          kernels::GainModel model, kernels::GainKind kind, double tolerance = 1e-9,
+                          vantage::ScoreKernel kernel = vantage::ScoreKernel::Automatic, double cutoff = 0.0) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const double res = map.resolution();
@@ -77,7 +78,8 @@ Differential differential(const OccupancyMap& map, const Aabb& bounds, std::uint
     ScoreOptions opt;
     opt.gain = kind;
     opt.model = model;
-    opt.min_visibility = 0.0;  // exactness is defined without the cutoff
+    opt.min_visibility = cutoff;  // exactness is defined without the cutoff (0)
+    opt.kernel = kernel;
     opt.unknown_low = model == kernels::GainModel::Transparent ? 0.45 : 0.2;
     opt.unknown_high = model == kernels::GainModel::Transparent ? 0.55 : 0.8;
     opt.weight_far = model == kernels::GainModel::Transparent ? 10.0 : 0.0;
@@ -131,6 +133,27 @@ TEST_CASE("every ray equals the reference walk on geb079.bt: random ROIs, origin
               "geb079, paper, RSE");
 }
 
+// The grid kernel takes the reference walk's steps over its bricks: every ray is the reference's to
+// the bit, with the cutoff and without, for both whole-ray gains; the box kernel on the same rays
+// agrees to 1e-9.
+TEST_CASE("the grid kernel's rays are the reference walk's bit for bit on geb079.bt", "[property]") {
+  const OccupancyMap map = OccupancyMap::load((vantage::test::dataDir() / "octree_bt" / "geb079.bt").string());
+  const Aabb bounds = *map.knownBounds();
+  using vantage::ScoreKernel;
+  requireNone(differential(map, bounds, 11, 10, kernels::GainModel::Transparent, kernels::GainKind::OcclusionAware,
+                           0.0, ScoreKernel::Grid),
+              "geb079, grid, OA");
+  requireNone(differential(map, bounds, 12, 6, kernels::GainModel::Transparent, kernels::GainKind::OcclusionAware,
+                           0.0, ScoreKernel::Grid, 1e-4),
+              "geb079, grid, OA, cutoff 1e-4");
+  requireNone(differential(map, bounds, 13, 6, kernels::GainModel::Transparent, kernels::GainKind::UnobservedVoxel,
+                           0.0, ScoreKernel::Grid),
+              "geb079, grid, UV");
+  requireNone(differential(map, bounds, 11, 10, kernels::GainModel::Transparent, kernels::GainKind::OcclusionAware,
+                           1e-9, ScoreKernel::Boxes),
+              "geb079, boxes, OA");
+}
+
 TEST_CASE("every ray equals the reference walk on the map of OctoMap's real scan", "[property]") {
   vantage::Sweep sweep;
   sweep.points =
@@ -142,6 +165,12 @@ TEST_CASE("every ray equals the reference walk on the map of OctoMap's real scan
   const Aabb bounds{{-4.0, -8.0, -1.5}, {10.0, 6.0, 3.0}};
   requireNone(differential(map, bounds, 4, 12, kernels::GainModel::Transparent, kernels::GainKind::OcclusionAware),
               "scan.dat, transparent, OA");
+  requireNone(differential(map, bounds, 4, 12, kernels::GainModel::Transparent, kernels::GainKind::OcclusionAware,
+                           1e-9, vantage::ScoreKernel::Boxes),
+              "scan.dat, transparent, OA, boxes");
+  requireNone(differential(map, bounds, 14, 8, kernels::GainModel::Transparent, kernels::GainKind::OcclusionAware,
+                           0.0, vantage::ScoreKernel::Grid, 1e-4),
+              "scan.dat, grid, OA, cutoff 1e-4, bit for bit");
   requireNone(differential(map, bounds, 5, 8, kernels::GainModel::Paper, kernels::GainKind::OcclusionAware),
               "scan.dat, paper, OA");
 }

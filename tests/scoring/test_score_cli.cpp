@@ -131,7 +131,11 @@ TEST_CASE("vantage score --stats writes where the time went beside the scores", 
   CHECK(j["map"]["load_seconds"].get<double>() > 0.0);
   CHECK(j["scene"]["leaves"].get<std::size_t>() > 0);
   CHECK(j["scene"]["leaves"].get<std::size_t>() <= map.leafCount());  // those inside the ROI
-  CHECK(j["scene"]["boxes"].get<std::size_t>() > 0);
+  // The default model's OA: the grid kernel, whose scene is bricks (boxes are the other kernel's).
+  CHECK(j["scene"]["kernel"] == "grid");
+  CHECK(j["scene"]["bricks"].get<std::size_t>() > 0);
+  CHECK(j["scene"]["mixed_bricks"].get<std::size_t>() > 0);
+  CHECK(j["scene"]["mixed_bricks"].get<std::size_t>() <= j["scene"]["bricks"].get<std::size_t>());
   CHECK(j["scene"]["build_seconds"].get<double>() > 0.0);
   CHECK(j["score"]["candidates"] == 6);
   CHECK(j["score"]["rays"] == 6 * 1080);  // 6° step: 18 × 60 rays each
@@ -170,6 +174,8 @@ TEST_CASE("vantage score rejects bad input with one line and status 2", "[integr
       {"score" + m + " --candidates " + good + " --min-visibility -1", "--min-visibility"},
       {"score" + m + " --candidates " + good + " --gain xyz", "xyz"},
       {"score" + m + " --candidates " + good + " --threads -3", "--threads"},
+      {"score" + m + " --candidates " + good + " --kernel fast", "fast"},
+      {"score" + m + " --candidates " + good + " --kernel grid --model paper", "grid kernel"},
       {"score --candidates " + good, "--map"},
   };
   for (const auto& [args, needle] : cases) {

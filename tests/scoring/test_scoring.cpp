@@ -588,6 +588,93 @@ TEST_CASE("scores do not depend on the thread count or the progress callback", "
     }
 }
 
+TEST_CASE("grid and box kernels: each thread-invariant, equal to each other, chosen as documented",
+          "[determinism]") {
+  const OccupancyMap map = randomMap(5, 32, 0.05);
+  std::vector<CandidateView> cands;
+  for (int i = 0; i < 20; ++i)
+    cands.push_back({Eigen::Vector3d(0.05 + 0.07 * i, 0.8, 0.3 + 0.05 * i), 0.3 * i});
+  ScoreOptions o = coarseOptions(3.0, 3.0);
+  o.model = GainModel::Transparent;
+  o.unknown_low = 0.45;
+  o.unknown_high = 0.55;
+  o.weight_near = 1.0;
+  o.weight_far = 10.0;
+  o.min_visibility = 0.0;
+  std::vector<CandidateScore> by_kernel[2];
+  for (ScoreKernel kernel : {ScoreKernel::Grid, ScoreKernel::Boxes}) {
+    std::vector<CandidateScore> first;
+    for (int threads : {1, 2, 4}) {
+      o.kernel = kernel;
+      o.threads = threads;
+      Scorer s(o);
+      s.setMap(map);
+      CHECK(s.sceneStats().grid == (kernel == ScoreKernel::Grid));
+      const auto r = s.score(cands);
+      if (first.empty()) first = r;
+      for (std::size_t i = 0; i < cands.size(); ++i) {
+        CHECK(r[i].gain == first[i].gain);  // bitwise
+        CHECK(r[i].voxels == first[i].voxels);
+      }
+    }
+    by_kernel[kernel == ScoreKernel::Grid ? 0 : 1] = first;
+  }
+  std::size_t live = 0;
+  for (std::size_t i = 0; i < cands.size(); ++i) {
+    const double g = by_kernel[0][i].gain, b = by_kernel[1][i].gain;
+    live += g > 0.0;
+    CHECK(std::abs(g - b) <= 1e-9 * std::max(1.0, std::abs(g)));
+  }
+  CHECK(live > 10);
+  // Automatic: the grid for the transparent whole-ray gains, the boxes for the rest.
+  o.kernel = ScoreKernel::Automatic;
+  o.threads = 2;
+  for (GainKind kind : {GainKind::OcclusionAware, GainKind::UnobservedVoxel, GainKind::RearSideEntropy}) {
+    o.gain = kind;
+    Scorer s(o);
+    s.setMap(map);
+    CHECK(s.sceneStats().grid == (kind != GainKind::RearSideEntropy));
+  }
+  o.gain = GainKind::OcclusionAware;
+  {
+    ScoreOptions paper = coarseOptions(3.0, 3.0);
+    Scorer s(paper);
+    s.setMap(map);
+    CHECK_FALSE(s.sceneStats().grid);
+    paper.kernel = ScoreKernel::Grid;
+    CHECK_THROWS_AS(Scorer(paper), InputError);
+    ScoreOptions rse = o;
+    rse.gain = GainKind::RearSideEntropy;
+    rse.kernel = ScoreKernel::Grid;
+    CHECK_THROWS_AS(Scorer(rse), InputError);
+  }
+  // setOptions: OA -> UV keeps the grid and rescores as a fresh scorer; a change of kernel, or to a
+  // gain the grid does not serve, needs setMap().
+  Scorer s(o);
+  s.setMap(map);
+  o.gain = GainKind::UnobservedVoxel;
+  s.setOptions(o);
+  {
+    Scorer fresh(o);
+    fresh.setMap(map);
+    const auto a = s.score(cands), b = fresh.score(cands);
+    for (std::size_t i = 0; i < cands.size(); ++i) CHECK(a[i].gain == b[i].gain);
+  }
+  o.kernel = ScoreKernel::Boxes;
+  s.setOptions(o);
+  CHECK_THROWS_AS(s.score(cands), std::logic_error);
+  s.setMap(map);
+  CHECK_FALSE(s.sceneStats().grid);
+  o.kernel = ScoreKernel::Automatic;
+  s.setOptions(o);
+  CHECK_THROWS_AS(s.score(cands), std::logic_error);
+  s.setMap(map);
+  CHECK(s.sceneStats().grid);
+  o.gain = GainKind::RearSideVoxel;
+  s.setOptions(o);
+  CHECK_THROWS_AS(s.score(cands), std::logic_error);
+}
+
 TEST_CASE("score() called concurrently on one Scorer gives the serial scores", "[determinism]") {
   // The threading guarantee of Scorer: score() is const and may run from several threads at once.
   const OccupancyMap map = randomMap(7, 32, 0.05);

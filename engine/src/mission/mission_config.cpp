@@ -110,6 +110,11 @@ Table makeTable(MissionConfig& c) {
   t.boolean("ig.endpoint_information", m.ig.endpoint_information,
             "the occupied endpoint of a ray adds its information (SPEC §2); false: only the unknown space "
             "before the surface counts");
+  t.choice<ScoreKernel>(
+      "ig.kernel", m.ig.kernel,
+      "scoring kernel: auto (the grid where it applies, else the boxes), boxes (Embree over merged leaves) or "
+      "grid (8^3 voxel bricks; transparent model, oa or uv); the same gains within SPEC §2's exactness",
+      parseScoreKernel, [](ScoreKernel k) { return std::string(scoreKernelName(k)); });
   t.real("ig.unknown_transmittance", m.ig.unknown_transmittance,
          "transparent model: the visibility an unknown voxel lets through, in (0, 1); 0: 1 - P_o (SPEC §2b)");
   t.boolean("ig.ground_occludes", m.ground_occludes, "candidate rays end below the known terrain (SPEC §2b)");

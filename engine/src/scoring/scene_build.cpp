@@ -103,6 +103,25 @@ void Scorer::Impl::build(const OccupancyMap& map, const kernels::InformationWeig
   const auto start = std::chrono::steady_clock::now();
   res = map.resolution();
   roi = options.roi ? options.roi : (map.roi() ? map.roi() : map.knownBounds());
+  use_grid = false;
+  grid_unavailable = false;
+  if (roi && wantsGrid(options, params)) {
+    const VoxelIndex rlo = kernels::voxelOf(roi->min, res), rhi = kernels::voxelOf(roi->max, res);
+    if (scoring::BrickGrid::fits(rlo, rhi)) {
+      try {
+        grid.build(map.tree(), rlo, rhi, params, weights);
+        use_grid = true;
+      } catch (const std::length_error&) {
+        grid_unavailable = true;
+      }
+    } else {
+      grid_unavailable = true;
+    }
+    if (grid_unavailable && options.kernel == ScoreKernel::Grid)
+      throw InputError("the grid kernel cannot hold this map: its ROI spans more than 2^26 bricks of 8 voxels, "
+                       "or it has more than 65 535 distinct (P_o, weight) pairs");
+  }
+  if (!use_grid) grid.clear();
   boxes.clear();
   prob.clear();
   ent.clear();
@@ -110,7 +129,7 @@ void Scorer::Impl::build(const OccupancyMap& map, const kernels::InformationWeig
   weight.clear();
   step_p.clear();
   std::size_t leaves = 0;
-  if (roi) {
+  if (roi && !use_grid) {
     const octomap::OcTree& tree = map.tree();
     const VoxelIndex rlo = kernels::voxelOf(roi->min, res), rhi = kernels::voxelOf(roi->max, res);
     const int depth = static_cast<int>(tree.getTreeDepth());
@@ -281,8 +300,13 @@ void Scorer::Impl::build(const OccupancyMap& map, const kernels::InformationWeig
   if (rtcGetDeviceError(device) != RTC_ERROR_NONE)
     throw std::runtime_error("Embree failed to build the scene");
   has_map = true;
-  stats.leaves = leaves;
+  stats.leaves = use_grid ? grid.leaves() : leaves;
   stats.boxes = boxes.size();
+  stats.grid = use_grid;
+  stats.bricks = grid.bricks();
+  stats.mixed_bricks = grid.mixedBricks();
+  stats.scene_bytes = grid.bytes();
+  stats.classes = use_grid ? grid.classes() - 1 : 0;
   stats.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 

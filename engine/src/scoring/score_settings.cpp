@@ -48,6 +48,7 @@ ScoreOptions toScoreOptions(const ScoreSettings& s) {
   options.rays.max_range = s.max_range;
   options.min_visibility = s.min_visibility;
   options.threads = s.threads;
+  options.kernel = parseScoreKernel(s.kernel);
   if (s.roi) options.roi = checkedRoi(*s.roi);
   return options;
 }

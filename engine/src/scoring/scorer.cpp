@@ -352,6 +352,30 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
   voxels = total_voxels;
 }
 
+// The grid kernel: per ray, SPEC §2's clipped segment and end voxels (as the reference walk takes
+// them), then the DDA over the bricks (BrickGrid::walk).
+void Scorer::Impl::gridRayBlock(const CandidateView& c, std::size_t r0, std::size_t r1, double& gain,
+                                std::size_t& voxels) const {
+  const double cy = std::cos(c.yaw), sy = std::sin(c.yaw);
+  const double range = pattern.options().max_range;
+  double total = 0.0;
+  std::size_t total_voxels = 0;
+  for (std::size_t r = r0; r < r1; ++r) {
+    const Eigen::Vector3d d = kernels::worldDirection(pattern, r, cy, sy);
+    double t0, t1;
+    if (!kernels::clipSegment(c.origin, d, range, *roi, t0, t1)) continue;
+    t1 = terrain.clip(c.origin, d, t0, t1);  // SPEC §2b: the ground occludes (no-op without terrain)
+    if (!(t0 < t1)) continue;
+    VoxelIndex first, last;
+    kernels::segmentEndVoxels(c.origin, d, t0, t1, res, first, last);
+    kernels::RayGainAccumulator acc(params);
+    total_voxels += static_cast<std::size_t>(grid.walk(c.origin, d, res, t0, first, last, acc));
+    total += acc.gain();
+  }
+  gain = total;
+  voxels = total_voxels;
+}
+
 void Scorer::Impl::scoreRange(const CandidateView* cands, std::size_t n, CandidateScore* out) const {
   const std::size_t rays = pattern.size();
   const std::size_t blocks = (rays + kRayBlock - 1) / kRayBlock;
@@ -368,7 +392,7 @@ void Scorer::Impl::scoreRange(const CandidateView* cands, std::size_t n, Candida
             for (std::size_t t = range.begin(); t != range.end(); ++t) {
               const std::size_t ci = t / blocks, b = t % blocks;
               const std::size_t r0 = b * kRayBlock, r1 = std::min(rays, r0 + kRayBlock);
-              rayBlock(cands[ci], r0, r1, slot_gain[t], slot_voxels[t]);
+              block(cands[ci], r0, r1, slot_gain[t], slot_voxels[t]);
             }
           },
           tbb::simple_partitioner());
@@ -384,6 +408,25 @@ void Scorer::Impl::scoreRange(const CandidateView* cands, std::size_t n, Candida
     s.gain_per_ray = rays > 0 ? s.gain / static_cast<double>(rays) : 0.0;
     out[i] = s;
   }
+}
+
+ScoreKernel parseScoreKernel(const std::string& name) {
+  if (name == "auto") return ScoreKernel::Automatic;
+  if (name == "boxes") return ScoreKernel::Boxes;
+  if (name == "grid") return ScoreKernel::Grid;
+  throw InputError("unknown scoring kernel '" + name + "' (expected auto, boxes or grid)");
+}
+
+const char* scoreKernelName(ScoreKernel kernel) noexcept {
+  switch (kernel) {
+    case ScoreKernel::Boxes:
+      return "boxes";
+    case ScoreKernel::Grid:
+      return "grid";
+    case ScoreKernel::Automatic:
+      break;
+  }
+  return "auto";
 }
 
 kernels::GainParams gainParams(const ScoreOptions& o) noexcept {
@@ -437,10 +480,14 @@ void Scorer::setOptions(const ScoreOptions& options) {
   // main scene) chosen with the old band and model.
   const bool rear_side = options.gain == kernels::GainKind::RearSideEntropy ||
                          options.gain == kernels::GainKind::RearSideVoxel;
-  if (!same_roi || !same_band || (impl_->free_dropped && rear_side)) {
+  // A scene is the one setMap() would build now only if the kernel it chose is still the one chosen.
+  const bool same_kernel =
+      (impl_->wantsGrid(options, impl_->params) && !impl_->grid_unavailable) == impl_->use_grid;
+  if (!same_roi || !same_band || (impl_->free_dropped && rear_side) || !same_kernel) {
     impl_->has_map = false;
     return;
   }
+  if (impl_->use_grid) impl_->grid.setParams(impl_->params);
   // The per-box information depends on the gain kind (entropy or unknown indicator).
   for (std::size_t i = 0; i < impl_->prob.size(); ++i)
     impl_->ent[i] = impl_->weight[i] * kernels::voxelInformation(impl_->params, impl_->prob[i]);
@@ -487,7 +534,7 @@ std::vector<double> Scorer::rayGains(const CandidateView& candidate) const {
           FlushDenormalsScope ftz;
           for (std::size_t r = range.begin(); r != range.end(); ++r) {
             std::size_t voxels = 0;
-            impl_->rayBlock(candidate, r, r + 1, out[r], voxels);
+            impl_->block(candidate, r, r + 1, out[r], voxels);
           }
         },
         tbb::simple_partitioner());

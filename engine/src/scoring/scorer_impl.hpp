@@ -26,6 +26,7 @@
 #include <tuple>
 #include <utility>
 
+#include "brick_grid.hpp"
 #include "vantage/engine/parallel.hpp"
 #include "vantage/kernels/error.hpp"
 #include "vantage/kernels/tbb_parallel.hpp"
@@ -199,6 +200,10 @@ struct Scorer::Impl {
   bool free_dropped = false;  // the transparent model's free boxes were not built (OA, UV)
   std::vector<unsigned> scene_ids;  // sparse: primitive -> box of the main scene
   const unsigned* main_ids = nullptr;
+  // The brick grid (ScoreKernel::Grid): when use_grid, it alone is the scene and the boxes are empty.
+  scoring::BrickGrid grid;
+  bool use_grid = false;
+  bool grid_unavailable = false;  // the last setMap() wanted the grid, but the ROI or the classes did not fit
   RTCDevice device = nullptr;
   RTCScene scene = nullptr, solid_scene = nullptr;
   bool has_map = false;
@@ -218,13 +223,36 @@ struct Scorer::Impl {
       throw InputError("region of interest must be a finite box with min <= max on every axis");
     if (o.threads > 1024)
       throw InputError("thread count " + std::to_string(o.threads) + " is larger than 1024");
+    if (o.kernel == ScoreKernel::Grid && !gridServes(p))
+      throw InputError(
+          "the grid kernel serves the transparent model's whole-ray gains (oa, uv) with a visibility cutoff of "
+          "at most 1");
     params = p;
+  }
+
+  // Whether the grid can score with these parameters: it passes observed free space over, which is
+  // exact only where a free voxel cannot change the accumulator (transparent model, whole-ray gain,
+  // cutoff <= 1 so that a free voxel never meets visibility below it).
+  static bool gridServes(const kernels::GainParams& p) noexcept {
+    return p.model == kernels::GainModel::Transparent && kernels::countsWholeRay(p.kind) && p.min_visibility <= 1.0;
+  }
+  bool wantsGrid(const ScoreOptions& o, const kernels::GainParams& p) const noexcept {
+    return o.kernel != ScoreKernel::Boxes && gridServes(p);
   }
 
   void build(const OccupancyMap& map, const kernels::InformationWeights* weights);
   void scoreRange(const CandidateView* cands, std::size_t n, CandidateScore* out) const;
   void rayBlock(const CandidateView& c, std::size_t r0, std::size_t r1, double& gain,
                 std::size_t& voxels) const;
+  void gridRayBlock(const CandidateView& c, std::size_t r0, std::size_t r1, double& gain,
+                    std::size_t& voxels) const;
+  void block(const CandidateView& c, std::size_t r0, std::size_t r1, double& gain, std::size_t& voxels) const {
+    if (use_grid) {
+      gridRayBlock(c, r0, r1, gain, voxels);
+    } else {
+      rayBlock(c, r0, r1, gain, voxels);
+    }
+  }
   void query(QueryContext& ctx) const;
   void runQuery1(QueryContext& ctx, bool limited, RTCScene sc) const;
   void querySolid(QueryContext& ctx) const;

@@ -25,6 +25,7 @@ struct ScoreSettings {
   double max_range = ScoreOptions{}.rays.max_range;          ///< --max-range, m
   double min_visibility = ScoreOptions{}.min_visibility;     ///< --min-visibility (0 disables it)
   int threads = ScoreOptions{}.threads;                      ///< --threads (0: all)
+  std::string kernel = scoreKernelName(ScoreOptions{}.kernel);  ///< --kernel: auto, boxes or grid
 };
 
 /// The scorer's options for these settings. Throws vantage::InputError naming the flag, with the

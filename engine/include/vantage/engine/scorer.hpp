@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "vantage/engine/occupancy_map.hpp"
@@ -21,6 +22,25 @@ namespace vantage {
 
 using kernels::GainKind;
 using kernels::GainModel;
+
+/// Which production kernel integrates the rays (`ig.kernel`). Both give SPEC §2's G_c (the grid each
+/// ray's bit for bit as the per-voxel reference walk, the boxes within SPEC §2's exactness); they
+/// differ in cost.
+enum class ScoreKernel {
+  /// The grid where it applies (the transparent model's whole-ray gains, OA and UV, with a cutoff of
+  /// at most 1, on an ROI whose grid fits), the boxes otherwise.
+  Automatic,
+  /// The map's leaves as merged homogeneous boxes in an Embree scene, each box one closed-form run.
+  Boxes,
+  /// The ROI's voxels as 8³ bricks of classes, walked voxel by voxel by SPEC §2's DDA, observed free
+  /// space passed over (transparent model, OA and UV only).
+  Grid,
+};
+/// Parses "auto", "boxes" or "grid" (`ig.kernel`, `vantage score --kernel`). Throws vantage::InputError
+/// otherwise.
+[[nodiscard]] ScoreKernel parseScoreKernel(const std::string& name);
+/// The name parseScoreKernel() accepts.
+[[nodiscard]] const char* scoreKernelName(ScoreKernel kernel) noexcept;
 
 /// Options of the scorer (`ig.*` keys). Defaults are the product's gain model (SPEC §2b, chosen by
 /// measurement: docs/RESULTS.md): transparent free space, only never-observed voxels unknown, frontier
@@ -58,6 +78,8 @@ struct ScoreOptions {
   std::optional<Aabb>
       roi;          ///< gain is counted inside this box; default: the map's roi(), else its knownBounds()
   int threads = 0;  ///< <= 0: all hardware threads; results do not depend on it (SPEC §5)
+  /// `ig.kernel`: Grid for a model or gain it does not serve is an InputError.
+  ScoreKernel kernel = ScoreKernel::Automatic;
 };
 
 /// One scan candidate: sensor origin (map frame, metres) and heading (radians).
@@ -81,10 +103,13 @@ using ProgressFn = std::function<void(std::size_t done, std::size_t total)>;
 /// what the Scorer scores with, and what a reference walk must be given to compare with it.
 [[nodiscard]] kernels::GainParams gainParams(const ScoreOptions& options) noexcept;
 
-/// Scores candidates with the production kernel: the map's leaves, merged into homogeneous boxes,
-/// are an Embree scene; each ray integrates every box and every unknown gap it crosses in closed
-/// form (SPEC §2, Exactness). Results equal the per-voxel reference walk of SPEC §2 within 1e-9
-/// relative (cutoff 0) and 1e-5 (default cutoff), and are bitwise identical for any thread count.
+/// Scores candidates with a production kernel (ScoreKernel). Boxes: the map's leaves, merged into
+/// homogeneous boxes, are an Embree scene; each ray integrates every box and every unknown gap it
+/// crosses in closed form (SPEC §2, Exactness); results equal the per-voxel reference walk of SPEC §2
+/// within 1e-9 relative (cutoff 0) and 1e-5 (default cutoff). Grid (the default model's OA): the
+/// reference walk's own steps over a brick grid of the ROI; each ray's gain equals the reference's bit
+/// for bit (rayGains()), G_c up to the order of its sum. Either is
+/// bitwise identical for any thread count.
 /// \note Threading guarantees: score() is const and may be called concurrently from several
 /// threads; setMap() and setOptions() must not overlap any other call. The Scorer keeps its own
 /// copy of what it needs from the map: the map may change or go away after setMap() returns.
@@ -128,7 +153,12 @@ class Scorer {
   /// Statistics of the current scene (for benchmarks and diagnostics).
   struct SceneStats {
     std::size_t leaves = 0;      ///< octree leaves inside the ROI
-    std::size_t boxes = 0;       ///< homogeneous boxes after merging
+    std::size_t boxes = 0;       ///< homogeneous boxes after merging (box kernel)
+    bool grid = false;           ///< the brick grid scores (ScoreKernel::Grid, or Automatic chose it)
+    std::size_t bricks = 0;      ///< grid: 8³ bricks over the ROI
+    std::size_t mixed_bricks = 0;  ///< grid: bricks holding more than one class, stored voxel by voxel
+    std::size_t scene_bytes = 0;   ///< grid: memory of the bricks
+    std::size_t classes = 0;       ///< grid: distinct (P_o, weight) pairs of the voxels that are not free
     double build_seconds = 0.0;  ///< wall time of the last setMap()
   };
   [[nodiscard]] SceneStats sceneStats() const noexcept;

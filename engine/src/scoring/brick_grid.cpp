@@ -1,0 +1,324 @@
+// The brick grid of the transparent model's whole-ray gains: built from the octree, walked by DDA
+// (see brick_grid.hpp).
+#include "brick_grid.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <utility>
+
+namespace vantage::scoring {
+namespace {
+
+// 2^26 entries (256 MiB): a 5 cm grid of 3.2 × 3.2 × 3.2 km of bricks, far beyond any ROI a
+// scoring job has; past it the box scene, whose size follows the map's leaves, is used instead.
+constexpr std::size_t kMaxBricks = std::size_t{1} << 26;
+
+}  // namespace
+
+bool BrickGrid::fits(const kernels::VoxelIndex& lo, const kernels::VoxelIndex& hi) noexcept {
+  std::size_t n = 1;
+  for (int a = 0; a < 3; ++a) {
+    const std::int64_t extent = (hi[a] >> kShift) - (lo[a] >> kShift) + 1;
+    if (extent <= 0 || static_cast<std::size_t>(extent) > kMaxBricks) return false;
+    n *= static_cast<std::size_t>(extent);
+    if (n > kMaxBricks) return false;
+  }
+  return true;
+}
+
+void BrickGrid::clear() {
+  entries_.clear();
+  entries_.shrink_to_fit();
+  pool_.clear();
+  pool_.shrink_to_fit();
+  narrow_.clear();
+  narrow_.shrink_to_fit();
+  step_p_.clear();
+  ent_.clear();
+  prob_.clear();
+  weight_.clear();
+  leaves_ = 0;
+  for (int a = 0; a < 3; ++a) base_[a] = dims_[a] = 0;
+}
+
+void BrickGrid::setParams(const kernels::GainParams& params) {
+  const double opaque_p = std::nextafter(params.occupied_threshold, 2.0);
+  for (std::size_t k = 1; k < prob_.size(); ++k) {
+    const double p = prob_[k], w = weight_[k];
+    // The reference walk's rule: an unresolved voxel (w < 1) still in the band is opaque.
+    const bool opaque = w < 1.0 && p >= params.unknown_low && p <= params.unknown_high;
+    step_p_[k] = opaque ? opaque_p : p;
+    ent_[k] = w * kernels::voxelInformation(params, p);
+  }
+}
+
+void BrickGrid::build(const octomap::OcTree& tree, const kernels::VoxelIndex& lo, const kernels::VoxelIndex& hi,
+                      const kernels::GainParams& params, const kernels::InformationWeights* weights) {
+  clear();
+  std::size_t n = 1;
+  for (int a = 0; a < 3; ++a) {
+    base_[a] = lo[a] >> kShift;
+    dims_[a] = (hi[a] >> kShift) - base_[a] + 1;
+    n *= static_cast<std::size_t>(dims_[a]);
+  }
+  // Class 0: observed free space. The others numbered as first met; a class id only indexes the
+  // tables, so the numbering changes no result.
+  step_p_.assign(1, 0.0);
+  ent_.assign(1, 0.0);
+  prob_.assign(1, 0.0);
+  weight_.assign(1, 1.0);
+  std::map<std::pair<std::uint64_t, std::uint64_t>, ClassId> ids;
+  std::pair<std::uint64_t, std::uint64_t> last_bits{~0ull, ~0ull};
+  ClassId last_id = kFree;
+  auto classOf = [&](double p, double w) -> ClassId {
+    if (p < params.unknown_low) return kFree;  // transparent whatever its weight
+    std::pair<std::uint64_t, std::uint64_t> bits;
+    std::memcpy(&bits.first, &p, sizeof p);
+    std::memcpy(&bits.second, &w, sizeof w);
+    if (bits == last_bits) return last_id;
+    auto it = ids.find(bits);
+    if (it == ids.end()) {
+      if (prob_.size() > std::numeric_limits<ClassId>::max())  // (class ids 0 .. 65 535)
+        throw std::length_error("more distinct (P_o, w) pairs than a brick grid's class id holds");
+      it = ids.emplace(bits, static_cast<ClassId>(prob_.size())).first;
+      prob_.push_back(p);
+      weight_.push_back(w);
+      step_p_.push_back(0.0);
+      ent_.push_back(0.0);
+    }
+    last_bits = bits;
+    last_id = it->second;
+    return last_id;
+  };
+  const ClassId unknown = classOf(0.5, 1.0);  // space no scan reached (and voxels outside the tree)
+  entries_.assign(n, kUniform | unknown);
+
+  const int depth = static_cast<int>(tree.getTreeDepth());
+  const std::int64_t half_range = std::int64_t{1} << (depth - 1);
+  using Cube = std::array<std::int64_t, 3>;
+  auto fill = [&](const Cube& c0, std::int64_t size, ClassId cls) {
+    if (size >= kSide) {  // whole bricks (octree cubes of 8 voxels or more are brick-aligned)
+      std::int64_t b0[3], b1[3];
+      for (int a = 0; a < 3; ++a) {
+        b0[a] = std::max(c0[a] >> kShift, base_[a]);
+        b1[a] = std::min((c0[a] + size - 1) >> kShift, base_[a] + dims_[a] - 1);
+      }
+      for (std::int64_t z = b0[2]; z <= b1[2]; ++z)
+        for (std::int64_t y = b0[1]; y <= b1[1]; ++y) {
+          const std::size_t row = static_cast<std::size_t>(((z - base_[2]) * dims_[1] + (y - base_[1])) * dims_[0]);
+          for (std::int64_t x = b0[0]; x <= b1[0]; ++x)
+            entries_[row + static_cast<std::size_t>(x - base_[0])] = kUniform | cls;
+        }
+      return;
+    }
+    // A cube smaller than a brick lies inside one brick, which then holds its voxels one by one.
+    std::uint32_t& e = entries_[brickOf(c0)];
+    if (e & kUniform) {
+      const ClassId before = static_cast<ClassId>(e & 0xFFFFu);
+      const std::size_t index = pool_.size() / kBrickVoxels;
+      pool_.resize(pool_.size() + kBrickVoxels, before);
+      e = static_cast<std::uint32_t>(index);
+    }
+    ClassId* vox = pool_.data() + static_cast<std::size_t>(e) * kBrickVoxels;
+    for (std::int64_t z = 0; z < size; ++z)
+      for (std::int64_t y = 0; y < size; ++y)
+        for (std::int64_t x = 0; x < size; ++x) vox[voxelInBrick({c0[0] + x, c0[1] + y, c0[2] + z})] = cls;
+  };
+  // The box scene's traversal (scene_build.cpp): known leaves with their probability, missing
+  // children as never observed (0.5), a cube holding a weighted voxel split down to single voxels.
+  struct Visit {
+    const octomap::OcTree& tree;
+    const kernels::VoxelIndex &lo, &hi;
+    const kernels::InformationWeights* weights;
+    decltype(classOf)& class_of;
+    decltype(fill)& pour;
+    std::size_t& leaves;
+    void operator()(const octomap::OcTreeNode* node, double p, const Cube& c0, std::int64_t size) const {
+      for (int a = 0; a < 3; ++a)
+        if (c0[a] > hi[a] || c0[a] + size <= lo[a]) return;  // outside the range
+      const std::int64_t h = size / 2;
+      auto child = [&](unsigned i) {
+        return Cube{c0[0] + ((i & 1) ? h : 0), c0[1] + ((i & 2) ? h : 0), c0[2] + ((i & 4) ? h : 0)};
+      };
+      if (node && tree.nodeHasChildren(node)) {
+        for (unsigned i = 0; i < 8; ++i)
+          (*this)(tree.nodeChildExists(node, i) ? tree.getNodeChild(node, i) : nullptr, 0.5, child(i), h);
+        return;
+      }
+      if (node) {
+        ++leaves;
+        p = node->getOccupancy();
+      }
+      if (weights && size > 1 && weights->anyIn(c0, size)) {
+        for (unsigned i = 0; i < 8; ++i) (*this)(nullptr, p, child(i), h);
+        return;
+      }
+      pour(c0, size, class_of(p, weights && size == 1 ? weights->at(c0) : 1.0));
+    }
+  };
+  const Visit visit{tree, lo, hi, weights, classOf, fill, leaves_};
+  visit(tree.getRoot(), 0.5, {-half_range, -half_range, -half_range}, 2 * half_range);
+
+  // A brick whose voxels all fell into one class (air seen free with different miss counts is one
+  // class here) becomes a uniform entry; the pool keeps the others, in grid order.
+  std::vector<ClassId> kept;
+  std::size_t mixed = 0;
+  for (std::uint32_t& e : entries_) {
+    if (e & kUniform) continue;
+    const ClassId* vox = pool_.data() + static_cast<std::size_t>(e) * kBrickVoxels;
+    bool uniform = true;
+    for (std::size_t i = 1; i < kBrickVoxels && uniform; ++i) uniform = vox[i] == vox[0];
+    if (uniform) {
+      e = kUniform | vox[0];
+    } else {
+      ++mixed;
+    }
+  }
+  kept.reserve(mixed * kBrickVoxels);
+  for (std::uint32_t& e : entries_) {
+    if (e & kUniform) continue;
+    const ClassId* vox = pool_.data() + static_cast<std::size_t>(e) * kBrickVoxels;
+    e = static_cast<std::uint32_t>(kept.size() / kBrickVoxels);
+    kept.insert(kept.end(), vox, vox + kBrickVoxels);
+  }
+  pool_.swap(kept);
+  if (prob_.size() <= 256) {
+    narrow_.assign(pool_.begin(), pool_.end());
+    std::vector<ClassId>().swap(pool_);
+  }
+  setParams(params);
+}
+
+std::int64_t BrickGrid::walk(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res, double t0,
+                             const kernels::VoxelIndex& first, const kernels::VoxelIndex& last,
+                             kernels::RayGainAccumulator& acc) const noexcept {
+  return narrow_.empty() && !pool_.empty() ? walkOver(pool_.data(), o, d, res, t0, first, last, acc)
+                                           : walkOver(narrow_.data(), o, d, res, t0, first, last, acc);
+}
+
+template <class Id>
+std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res,
+                                 double t0, const kernels::VoxelIndex& first, const kernels::VoxelIndex& last,
+                                 kernels::RayGainAccumulator& acc) const noexcept {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  kernels::VoxelIndex c = first;
+  // kernels::faceCrossing of voxel index i on axis a, the same expression (and so the same bits);
+  // infinite for the last voxel on that axis, which the walk never leaves along it.
+  std::int64_t step[3], plus[3];
+  for (int a = 0; a < 3; ++a) {
+    step[a] = d[a] > 0.0 ? 1 : -1;
+    plus[a] = d[a] > 0.0 ? 1 : 0;
+  }
+  // The face crossings per axis, kernels::faceCrossing's expression (so the same bits), kept four
+  // ahead of the walk: a step along an axis takes the next one, computed four steps earlier, and
+  // computes the one four ahead. The divisions then overlap instead of each standing on the walk's
+  // critical path. Past the last voxel on an axis the crossing is infinite (the walk never leaves it
+  // along that axis).
+  double ring[3][4];
+  unsigned head[3] = {0, 0, 0};
+  std::int64_t next_i[3], remaining[3];
+  auto ahead = [&](int a) {  // the crossing of voxel next_i[a], then on to the one after
+    double x = kInf;
+    if (remaining[a] > 0) {
+      x = (static_cast<double>(next_i[a] + plus[a]) * res - o[a]) / d[a];
+      next_i[a] += step[a];
+      --remaining[a];
+    }
+    return x;
+  };
+  auto restart = [&](int a) {  // the crossings from voxel c[a] on
+    head[a] = 0;
+    next_i[a] = c[a];
+    remaining[a] = std::llabs(last[a] - c[a]);
+    for (double& x : ring[a]) x = ahead(a);
+  };
+  std::int64_t left = 0;
+  for (int a = 0; a < 3; ++a) {
+    left += std::llabs(last[a] - first[a]);
+    restart(a);
+  }
+  const std::int64_t entry_local[3] = {step[0] > 0 ? 0 : kSide - 1, step[1] > 0 ? 0 : kSide - 1,
+                                       step[2] > 0 ? 0 : kSide - 1};
+  std::int64_t visited = 1;
+  double t = t0;
+  for (;;) {
+    const std::uint32_t e = entries_[brickOf(c)];
+    if (e == (kUniform | std::uint32_t{kFree})) {
+      // A brick of observed free space adds nothing: go to where the walk leaves it without visiting
+      // its voxels. The walk leaves through the axis whose boundary crossing comes first (ties to the
+      // lowest axis, as every step's); before that it has taken, on each other axis, the crossings
+      // earlier than that one (or as early, for a lower axis, which a tie steps first).
+      double exit_t[3];
+      std::int64_t bound[3];
+      for (int a = 0; a < 3; ++a) {
+        const std::int64_t lo = c[a] & ~(kSide - 1);
+        bound[a] = step[a] > 0 ? lo + kSide - 1 : lo;  // the brick's last voxel along the walk on a
+        const bool leaves = step[a] > 0 ? last[a] > bound[a] : last[a] < bound[a];
+        exit_t[a] = leaves ? (static_cast<double>(bound[a] + plus[a]) * res - o[a]) / d[a] : kInf;
+      }
+      int x = exit_t[1] < exit_t[0] ? 1 : 0;
+      if (exit_t[2] < exit_t[x]) x = 2;
+      if (exit_t[x] == kInf) return visited + left;  // the ray ends in this brick: nothing more adds
+      const double t_exit = exit_t[x];
+      std::int64_t taken = 0;
+      for (int a = 0; a < 3; ++a) {
+        std::int64_t n;
+        if (a == x) {
+          n = std::llabs(bound[a] - c[a]) + 1;
+        } else {
+          // Crossings before t_exit on axis a, at most up to the brick's boundary (which comes later).
+          const std::int64_t most = std::min(std::llabs(bound[a] - c[a]), std::llabs(last[a] - c[a]));
+          auto before = [&](std::int64_t k) {  // whether the k-th crossing (k = 0: c's own face) precedes
+            const double tk = (static_cast<double>(c[a] + k * step[a] + plus[a]) * res - o[a]) / d[a];
+            return a < x ? tk <= t_exit : tk < t_exit;
+          };
+          // Estimate from the point at t_exit, then settle it on the crossings themselves.
+          n = 0;
+          if (most > 0) {
+            const double at = (o[a] + t_exit * d[a]) / res;
+            n = std::clamp<std::int64_t>(
+                step[a] > 0 ? static_cast<std::int64_t>(std::floor(at)) - c[a]
+                            : c[a] - static_cast<std::int64_t>(std::floor(at)),
+                0, most);
+            while (n > 0 && !before(n - 1)) --n;
+            while (n < most && before(n)) ++n;
+          }
+        }
+        c[a] += n * step[a];
+        taken += n;
+      }
+      t = t_exit;
+      visited += taken;
+      left -= taken;
+      for (int a = 0; a < 3; ++a) restart(a);  // the crossings from the new voxel on
+      continue;
+    }
+    const Id* vox = (e & kUniform) ? nullptr : pool + static_cast<std::size_t>(e) * kBrickVoxels;
+    const auto uniform = static_cast<ClassId>(e & 0xFFFFu);
+    for (;;) {  // the voxels of this brick
+      const ClassId k = vox ? ClassId{vox[voxelInBrick(c)]} : uniform;
+      if (k != kFree && !acc.add(step_p_[k], ent_[k], 1, 0.0, t)) return visited;
+      if (left == 0) return visited;
+      // kernels::nextAxis: the smallest crossing, ties to the lowest axis (selects, not branches:
+      // which axis comes next is what a branch predictor cannot guess).
+      const double tx = ring[0][head[0] & 3u], ty = ring[1][head[1] & 3u], tz = ring[2][head[2] & 3u];
+      const int xy = ty < tx ? 1 : 0;
+      const double m = xy ? ty : tx;
+      const int a = tz < m ? 2 : xy;
+      t = tz < m ? tz : m;
+      c[a] += step[a];
+      --left;
+      ++visited;
+      ring[a][head[a] & 3u] = ahead(a);  // the slot just used now holds the crossing four ahead
+      ++head[a];
+      if ((c[a] & (kSide - 1)) == entry_local[a]) break;  // into the next brick
+    }
+  }
+}
+
+}  // namespace vantage::scoring

@@ -1,0 +1,103 @@
+// The transparent model's scene for the whole-ray gains (SPEC §2b; OA and UV): the ROI's voxels as
+// 8³ bricks of class ids, and the walk that integrates a ray over them.
+//
+// Under the transparent rule observed free space adds nothing and lets visibility through, so a ray
+// needs only to know, voxel by voxel, which class each non-free voxel has. The octree's leaves are
+// poured into a grid of bricks once per setMap(): a brick the octree holds as one cube (or whose
+// voxels all fall into one class, as a brick of air seen with different miss counts does under the
+// transparent rule) is one 32-bit entry; any other brick has 512 class ids of its own. The walk is
+// SPEC §2's Amanatides–Woo DDA step for step (kernels::nextAxis's rule, the face crossing cached per
+// axis so that a step costs one division) and feeds the shared accumulator one voxel at a time, as
+// the reference walk does, so its G_c equals the reference's bit for bit. What it saves is the
+// octree: a lookup is two array reads, and a ray crosses a brick of air without reading a voxel.
+//
+// Not installed: only the files of engine/src/scoring include it.
+#pragma once
+
+#include <Eigen/Core>
+#include <octomap/OcTree.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "vantage/kernels/gain.hpp"
+#include "vantage/kernels/information_weights.hpp"
+#include "vantage/kernels/voxel_walk.hpp"
+
+namespace vantage::scoring {
+
+class BrickGrid {
+ public:
+  static constexpr int kShift = 3;  // 8 voxels a side
+  static constexpr std::int64_t kSide = std::int64_t{1} << kShift;
+  static constexpr std::size_t kBrickVoxels = std::size_t{1} << (3 * kShift);
+  // A map has few classes (4 on a building mapped by three sweeps, 14 after ten: occupied voxels hit
+  // a different number of times), so the bricks hold a byte per voxel (512 bytes a brick) when at most
+  // 256 classes occur, and two bytes otherwise (a map of random probabilities).
+  using ClassId = std::uint16_t;
+  static constexpr ClassId kFree = 0;  // observed free space: transparent, adds nothing
+
+  /// Whether a grid over the voxel range [lo, hi] (inclusive) stays within the entry budget.
+  [[nodiscard]] static bool fits(const kernels::VoxelIndex& lo, const kernels::VoxelIndex& hi) noexcept;
+
+  /// Pours the tree's leaves inside the voxel range [lo, hi] into the grid. A voxel's class is its
+  /// (P_o, w) pair; every P_o below the band is kFree. Throws std::length_error when the map has more
+  /// distinct (P_o, w) pairs than a class id holds, 65 535 (the caller falls back to the box scene).
+  void build(const octomap::OcTree& tree, const kernels::VoxelIndex& lo, const kernels::VoxelIndex& hi,
+             const kernels::GainParams& params, const kernels::InformationWeights* weights);
+  /// Recomputes the per-class information for another gain kind (OA <-> UV) on the same map.
+  void setParams(const kernels::GainParams& params);
+
+  /// SPEC §2's walk from `first` to `last` (kernels::walkVoxelsFrom's steps and t values) with each
+  /// voxel added to `acc` until it returns false; observed free voxels are passed over (they cannot
+  /// change a whole-ray accumulator under the transparent rule). Returns the number of voxels visited,
+  /// the one that ended the ray included, as the reference walk counts them.
+  std::int64_t walk(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res, double t0,
+                    const kernels::VoxelIndex& first, const kernels::VoxelIndex& last,
+                    kernels::RayGainAccumulator& acc) const noexcept;
+
+  [[nodiscard]] std::size_t bricks() const noexcept { return entries_.size(); }
+  [[nodiscard]] std::size_t mixedBricks() const noexcept {
+    return (pool_.size() + narrow_.size()) / kBrickVoxels;
+  }
+  [[nodiscard]] std::size_t leaves() const noexcept { return leaves_; }
+  [[nodiscard]] std::size_t classes() const noexcept { return step_p_.size(); }
+  [[nodiscard]] std::size_t bytes() const noexcept {
+    return entries_.size() * sizeof(std::uint32_t) + pool_.size() * sizeof(ClassId) + narrow_.size();
+  }
+  void clear();
+
+ private:
+  static constexpr std::uint32_t kUniform = 0x80000000u;  // entry: uniform brick of class (entry & 0xFFFF)
+
+  template <class Id>
+  std::int64_t walkOver(const Id* pool, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res,
+                        double t0, const kernels::VoxelIndex& first, const kernels::VoxelIndex& last,
+                        kernels::RayGainAccumulator& acc) const noexcept;
+
+  [[nodiscard]] std::size_t brickOf(const kernels::VoxelIndex& v) const noexcept {
+    return static_cast<std::size_t>(((v[2] >> kShift) - base_[2]) * dims_[1] + ((v[1] >> kShift) - base_[1])) *
+               static_cast<std::size_t>(dims_[0]) +
+           static_cast<std::size_t>((v[0] >> kShift) - base_[0]);
+  }
+  // Voxel order inside a brick: eight 4³ blocks of 64 bytes, one cache line each, so that the dozen
+  // voxels a ray crosses in a brick lie on two to four lines instead of a dozen.
+  [[nodiscard]] static std::size_t voxelInBrick(const kernels::VoxelIndex& v) noexcept {
+    const auto x = static_cast<std::size_t>(v[0] & 7), y = static_cast<std::size_t>(v[1] & 7),
+               z = static_cast<std::size_t>(v[2] & 7);
+    return ((z >> 2) << 8 | (y >> 2) << 7 | (x >> 2) << 6) | ((z & 3) << 4 | (y & 3) << 2 | (x & 3));
+  }
+
+  std::int64_t base_[3] = {0, 0, 0};  // brick index of the grid's first brick per axis
+  std::int64_t dims_[3] = {0, 0, 0};  // bricks per axis
+  std::vector<std::uint32_t> entries_;
+  std::vector<ClassId> pool_;         // kBrickVoxels class ids per mixed brick (more than 256 classes)
+  std::vector<std::uint8_t> narrow_;  // the same, a byte each (at most 256 classes; pool_ is then empty)
+  // Per class: what the accumulator is given (SPEC §2's step probability and w·I(P_o)), and the
+  // (P_o, w) it stands for.
+  std::vector<double> step_p_, ent_, prob_, weight_;
+  std::size_t leaves_ = 0;
+};
+
+}  // namespace vantage::scoring
