@@ -500,6 +500,109 @@ BENCHMARK(BM_Transparent_BoxesSceneBuild)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
+// ---- scene update after one scan (Scorer::updateMap) ------------------------------------------
+// The built-in facade mapped as a mission maps it: VLP-16 roll sweeps from the start pose and from
+// poses along the front, processed and inserted with void rays clearing 20 m and the robot's own
+// volume observed free; `before` holds the first scans, `after` one more, and `changes` what that
+// scan's insertions report. Candidates: 150 on the ground in front.
+struct FacadeUpdate {
+  OccupancyMap before{0.05}, after{0.05};
+  MapChanges changes;
+  Aabb roi;
+  std::vector<CandidateView> candidates;
+};
+
+const FacadeUpdate& facadeUpdate() {
+  static const FacadeUpdate f = [] {
+    FacadeUpdate out;
+    static const Scene facade = builtinScene("facade");
+    out.roi = facade.roi();
+    out.before.setRoi(out.roi);
+    const LidarSimulator lidar(facade, LidarOptions{}, 2);
+    InsertOptions io;
+    io.clear_void_rays = true;
+    io.void_ray_range = 20.0;
+    io.threads = 2;
+    SweepProcessingOptions po;
+    po.threads = 2;
+    const Pose2 start = facade.startPose();
+    const std::vector<Pose2> poses = {start, {start.x - 6.0, start.y - 1.0, 1.2}, {start.x + 6.0, start.y - 1.0, 1.9},
+                                      {start.x + 11.0, start.y + 0.5, 2.4}};
+    auto scan = [&](OccupancyMap& map, std::size_t k, MapChanges* changes) {
+      Sweep sweep = lidar.simulate(poses[k], 1, k);
+      sweep.points = processSweep(sweep.points, po);
+      insertSweep(map, sweep, io, changes);
+      const double ground = sweep.origin.z() - LidarOptions{}.mount_height;
+      insertFreeCylinder(map, sweep.origin.x(), sweep.origin.y(), ground + 0.1, sweep.origin.z() + 0.05, 0.4,
+                         changes);
+    };
+    for (std::size_t k = 0; k + 1 < poses.size(); ++k) scan(out.before, k, nullptr);
+    out.after = out.before;
+    scan(out.after, poses.size() - 1, &out.changes);
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    while (out.candidates.size() < kCandidates) {
+      const double x = out.roi.min.x() + (out.roi.max.x() - out.roi.min.x()) * u(rng), y = start.y - 3.0 * u(rng);
+      out.candidates.push_back({Eigen::Vector3d(x, y, facade.groundHeight(x, y) + 0.7), 6.283185307179586 * u(rng)});
+    }
+    return out;
+  }();
+  return f;
+}
+
+ScoreOptions facadeOptions(int threads, ScoreKernel kernel) {
+  ScoreOptions o;
+  o.roi = facadeUpdate().roi;
+  o.threads = threads;
+  o.kernel = kernel;
+  return o;
+}
+
+// The scene updated from the changed bricks: checked equal to a full build, ray by ray, first.
+void BM_FacadeUpdate_Incremental(benchmark::State& state) {
+  const FacadeUpdate& f = facadeUpdate();
+  const ScoreOptions o = facadeOptions(static_cast<int>(state.range(0)), ScoreKernel::Automatic);
+  {
+    Scorer updated(o), full(o);
+    updated.setMap(f.before);
+    updated.updateMap(f.after, f.changes);
+    full.setMap(f.after);
+    if (!updated.sceneStats().incremental) std::abort();
+    for (std::size_t i = 0; i < f.candidates.size(); i += kSubsetStride)
+      if (updated.rayGains(f.candidates[i]) != full.rayGains(f.candidates[i])) {
+        std::fprintf(stderr, "incremental scene differs from the full build at candidate %zu\n", i);
+        std::abort();
+      }
+  }
+  Scorer s(o);
+  Scorer::SceneStats st;
+  for (auto _ : state) {
+    state.PauseTiming();
+    s.setMap(f.before);
+    state.ResumeTiming();
+    s.updateMap(f.after, f.changes);
+    st = s.sceneStats();
+  }
+  state.counters["poured_bricks"] = static_cast<double>(st.poured_bricks);
+  state.counters["bricks"] = static_cast<double>(st.bricks);
+  state.counters["changed_bricks"] = static_cast<double>(f.changes.bricks.size());
+}
+BENCHMARK(BM_FacadeUpdate_Incremental)->ArgName("threads")->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// The same map built from scratch: the grid (the default) and the box scene it replaced.
+void BM_FacadeUpdate_Full(benchmark::State& state) {
+  const FacadeUpdate& f = facadeUpdate();
+  Scorer s(facadeOptions(static_cast<int>(state.range(0)),
+                         state.range(1) == 0 ? ScoreKernel::Automatic : ScoreKernel::Boxes));
+  for (auto _ : state) s.setMap(f.after);
+  setSceneCounters(state, s.sceneStats());
+}
+BENCHMARK(BM_FacadeUpdate_Full)
+    ->ArgNames({"threads", "boxes"})
+    ->ArgsProduct({{2}, {0, 1}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
 void BM_Scoring_SceneBuild(benchmark::State& state) {
   g_threads = static_cast<int>(state.range(0));
   g_margin = static_cast<int>(state.range(1));

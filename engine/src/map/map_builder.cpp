@@ -433,7 +433,7 @@ class BatchUpdater {
 
 }  // namespace
 
-void insertSweep(OccupancyMap& map, const Sweep& sweep, const InsertOptions& options) {
+void insertSweep(OccupancyMap& map, const Sweep& sweep, const InsertOptions& options, MapChanges* changes) {
   if (!sweep.origin.allFinite()) throw InputError("sweep origin must be finite");
   for (const auto& p : sweep.points)
     if (!p.allFinite()) throw InputError("sweep contains a non-finite point");
@@ -503,6 +503,16 @@ void insertSweep(OccupancyMap& map, const Sweep& sweep, const InsertOptions& opt
     if (!free_keys.find(id)) bricks.push_back({KeyBrickSet::brickMorton(id), {}, occupied_keys.mask(i)});
   }
   std::sort(bricks.begin(), bricks.end(), [](const Brick& a, const Brick& b) { return a.morton < b.morton; });
+  if (changes) {
+    for (std::size_t i = 0; i < free_keys.bricks().size(); ++i) {
+      const std::uint64_t id = free_keys.bricks()[i];
+      changes->bricks.push_back(occupied_keys.find(id) ? id | MapChanges::kHit : id);
+    }
+    for (std::size_t i = 0; i < occupied_keys.bricks().size(); ++i) {
+      const std::uint64_t id = occupied_keys.bricks()[i];
+      if (!free_keys.find(id)) changes->bricks.push_back(id | MapChanges::kHit);
+    }
+  }
 
   // 3. Morton-ordered updates, code << 1 | occupied
   std::vector<std::uint64_t> updates;
@@ -537,7 +547,8 @@ void insertSweep(OccupancyMap& map, const Sweep& sweep, const InsertOptions& opt
   updater.commitCounts();
 }
 
-void insertFreeCylinder(OccupancyMap& map, double x, double y, double z0, double z1, double radius) {
+void insertFreeCylinder(OccupancyMap& map, double x, double y, double z0, double z1, double radius,
+                        MapChanges* changes) {
   if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z0) || !std::isfinite(z1) ||
       !std::isfinite(radius))
     throw InputError("free cylinder: every coordinate must be finite");
@@ -557,6 +568,7 @@ void insertFreeCylinder(OccupancyMap& map, double x, double y, double z0, double
         octomap::OcTreeKey key;
         if (!tree.coordToKeyChecked(c.x(), c.y(), c.z(), key)) continue;
         tree.updateNode(key, false);
+        if (changes) changes->bricks.push_back(KeyBrickSet::brickOf(key));
       }
 }
 

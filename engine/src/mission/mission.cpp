@@ -229,6 +229,7 @@ struct Mission::Impl {
   ThreadArena arena;
   OccupancyMap map;
   Scorer scorer;
+  MapChanges changes;  // where the map changed since the scorer last saw it (Scorer::updateMap)
   kernels::InformationWeights unresolved;  // ig.unresolved: information weights of voxels scans left unknown
   std::optional<kernels::RayPattern> sensed;  // ig.unresolved: the candidate rays the rolling sweep samples
   planners::ElevationMap elevation;
@@ -302,12 +303,12 @@ void Mission::Impl::integrate(const Sweep& sweep, const Pose2& pose, ScanRecord&
   InsertOptions insert = options.insert;
   insert.threads = options.threads;
   Sweep processed{sweep.origin, last, sweep.void_directions};
-  insertSweep(map, processed, insert);
+  insertSweep(map, processed, insert, &changes);
   if (options.clear_robot_volume) {
     const double ground = sweep.origin.z() - options.sensor_height;
     // Up to a voxel above the sensor: the LiDAR head itself (and what the body check reads there).
     insertFreeCylinder(map, sweep.origin.x(), sweep.origin.y(), ground + options.robot_volume_floor,
-                       sweep.origin.z() + map.resolution(), options.traversability.footprint_radius);
+                       sweep.origin.z() + map.resolution(), options.traversability.footprint_radius, &changes);
   }
   cloud.insert(cloud.end(), last.begin(), last.end());
   rec.processed = last.size();
@@ -535,8 +536,9 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
         weights.scale(v, options.surface_frontier.weight);
       scorer.setMap(map, &weights);
     } else {
-      scorer.setMap(map, &unresolved);
+      scorer.updateMap(map, changes, &unresolved);  // only the bricks the scans touched, where it can
     }
+    changes.clear();
     if (terrain) scorer.setTerrain(std::move(*terrain));
   }
   Choice choice = choose(pose, candidates, ground_z);

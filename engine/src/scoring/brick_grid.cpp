@@ -32,6 +32,10 @@ bool BrickGrid::fits(const kernels::VoxelIndex& lo, const kernels::VoxelIndex& h
 }
 
 void BrickGrid::clear() {
+  ids_.clear();
+  last_bits_ = {~0ull, ~0ull};
+  last_id_ = kFree;
+  free_slots_.clear();
   entries_.clear();
   entries_.shrink_to_fit();
   pool_.clear();
@@ -57,51 +61,84 @@ void BrickGrid::setParams(const kernels::GainParams& params) {
   }
 }
 
+BrickGrid::ClassId BrickGrid::classOf(double p, double w) {
+  if (p < unknown_low_) return kFree;  // transparent whatever its weight
+  std::pair<std::uint64_t, std::uint64_t> bits;
+  std::memcpy(&bits.first, &p, sizeof p);
+  std::memcpy(&bits.second, &w, sizeof w);
+  if (bits == last_bits_) return last_id_;
+  auto it = ids_.find(bits);
+  if (it == ids_.end()) {
+    if (prob_.size() > std::numeric_limits<ClassId>::max())  // (class ids 0 .. 65 535)
+      throw std::length_error("more distinct (P_o, w) pairs than a brick grid's class id holds");
+    if (prob_.size() == 256 && !narrow_.empty()) {  // a byte no longer holds the ids
+      pool_.assign(narrow_.begin(), narrow_.end());
+      std::vector<std::uint8_t>().swap(narrow_);
+    }
+    it = ids_.emplace(bits, static_cast<ClassId>(prob_.size())).first;
+    prob_.push_back(p);
+    weight_.push_back(w);
+    step_p_.push_back(0.0);
+    ent_.push_back(0.0);
+  }
+  last_bits_ = bits;
+  last_id_ = it->second;
+  return last_id_;
+}
+
+// The box scene's traversal (scene_build.cpp): known leaves with their probability, missing children
+// as never observed (0.5), a cube holding a weighted voxel split down to single voxels; emit(lo, size,
+// p, w) for each cube that meets the voxel range [lo_, hi_].
+template <class Emit>
+void BrickGrid::visitLeaves(const octomap::OcTree& tree, const octomap::OcTreeNode* node, double p, const Cube& c0,
+                            std::int64_t size, const kernels::InformationWeights* weights, Emit& emit,
+                            std::size_t* leaves) const {
+  for (int a = 0; a < 3; ++a)
+    if (c0[a] > hi_[a] || c0[a] + size <= lo_[a]) return;  // outside the range
+  const std::int64_t h = size / 2;
+  auto child = [&](unsigned i) {
+    return Cube{c0[0] + ((i & 1) ? h : 0), c0[1] + ((i & 2) ? h : 0), c0[2] + ((i & 4) ? h : 0)};
+  };
+  if (node && tree.nodeHasChildren(node)) {
+    for (unsigned i = 0; i < 8; ++i)
+      visitLeaves(tree, tree.nodeChildExists(node, i) ? tree.getNodeChild(node, i) : nullptr, 0.5, child(i), h,
+                  weights, emit, leaves);
+    return;
+  }
+  if (node) {
+    if (leaves) ++*leaves;
+    p = node->getOccupancy();
+  }
+  if (weights && size > 1 && weights->anyIn(c0, size)) {
+    for (unsigned i = 0; i < 8; ++i) visitLeaves(tree, nullptr, p, child(i), h, weights, emit, leaves);
+    return;
+  }
+  emit(c0, size, p, weights && size == 1 ? weights->at(c0) : 1.0);
+}
+
 void BrickGrid::build(const octomap::OcTree& tree, const kernels::VoxelIndex& lo, const kernels::VoxelIndex& hi,
                       const kernels::GainParams& params, const kernels::InformationWeights* weights) {
   clear();
   std::size_t n = 1;
   for (int a = 0; a < 3; ++a) {
+    lo_[a] = lo[a];
+    hi_[a] = hi[a];
     base_[a] = lo[a] >> kShift;
     dims_[a] = (hi[a] >> kShift) - base_[a] + 1;
     n *= static_cast<std::size_t>(dims_[a]);
   }
   // Class 0: observed free space. The others numbered as first met; a class id only indexes the
   // tables, so the numbering changes no result.
+  unknown_low_ = params.unknown_low;
   step_p_.assign(1, 0.0);
   ent_.assign(1, 0.0);
   prob_.assign(1, 0.0);
   weight_.assign(1, 1.0);
-  std::map<std::pair<std::uint64_t, std::uint64_t>, ClassId> ids;
-  std::pair<std::uint64_t, std::uint64_t> last_bits{~0ull, ~0ull};
-  ClassId last_id = kFree;
-  auto classOf = [&](double p, double w) -> ClassId {
-    if (p < params.unknown_low) return kFree;  // transparent whatever its weight
-    std::pair<std::uint64_t, std::uint64_t> bits;
-    std::memcpy(&bits.first, &p, sizeof p);
-    std::memcpy(&bits.second, &w, sizeof w);
-    if (bits == last_bits) return last_id;
-    auto it = ids.find(bits);
-    if (it == ids.end()) {
-      if (prob_.size() > std::numeric_limits<ClassId>::max())  // (class ids 0 .. 65 535)
-        throw std::length_error("more distinct (P_o, w) pairs than a brick grid's class id holds");
-      it = ids.emplace(bits, static_cast<ClassId>(prob_.size())).first;
-      prob_.push_back(p);
-      weight_.push_back(w);
-      step_p_.push_back(0.0);
-      ent_.push_back(0.0);
-    }
-    last_bits = bits;
-    last_id = it->second;
-    return last_id;
-  };
-  const ClassId unknown = classOf(0.5, 1.0);  // space no scan reached (and voxels outside the tree)
-  entries_.assign(n, kUniform | unknown);
+  unknown_ = classOf(0.5, 1.0);  // space no scan reached (and voxels outside the tree)
+  entries_.assign(n, kUniform | unknown_);
 
-  const int depth = static_cast<int>(tree.getTreeDepth());
-  const std::int64_t half_range = std::int64_t{1} << (depth - 1);
-  using Cube = std::array<std::int64_t, 3>;
-  auto fill = [&](const Cube& c0, std::int64_t size, ClassId cls) {
+  auto emit = [&](const Cube& c0, std::int64_t size, double p, double w) {
+    const ClassId cls = classOf(p, w);
     if (size >= kSide) {  // whole bricks (octree cubes of 8 voxels or more are brick-aligned)
       std::int64_t b0[3], b1[3];
       for (int a = 0; a < 3; ++a) {
@@ -116,10 +153,11 @@ void BrickGrid::build(const octomap::OcTree& tree, const kernels::VoxelIndex& lo
         }
       return;
     }
-    // A cube smaller than a brick lies inside one brick, which then holds its voxels one by one.
+    // A cube smaller than a brick lies inside one brick, which then holds its voxels one by one (the
+    // voxels outside the range keep the class the brick had: unknown).
     std::uint32_t& e = entries_[brickOf(c0)];
     if (e & kUniform) {
-      const ClassId before = static_cast<ClassId>(e & 0xFFFFu);
+      const auto before = static_cast<ClassId>(e & 0xFFFFu);
       const std::size_t index = pool_.size() / kBrickVoxels;
       pool_.resize(pool_.size() + kBrickVoxels, before);
       e = static_cast<std::uint32_t>(index);
@@ -129,40 +167,9 @@ void BrickGrid::build(const octomap::OcTree& tree, const kernels::VoxelIndex& lo
       for (std::int64_t y = 0; y < size; ++y)
         for (std::int64_t x = 0; x < size; ++x) vox[voxelInBrick({c0[0] + x, c0[1] + y, c0[2] + z})] = cls;
   };
-  // The box scene's traversal (scene_build.cpp): known leaves with their probability, missing
-  // children as never observed (0.5), a cube holding a weighted voxel split down to single voxels.
-  struct Visit {
-    const octomap::OcTree& tree;
-    const kernels::VoxelIndex &lo, &hi;
-    const kernels::InformationWeights* weights;
-    decltype(classOf)& class_of;
-    decltype(fill)& pour;
-    std::size_t& leaves;
-    void operator()(const octomap::OcTreeNode* node, double p, const Cube& c0, std::int64_t size) const {
-      for (int a = 0; a < 3; ++a)
-        if (c0[a] > hi[a] || c0[a] + size <= lo[a]) return;  // outside the range
-      const std::int64_t h = size / 2;
-      auto child = [&](unsigned i) {
-        return Cube{c0[0] + ((i & 1) ? h : 0), c0[1] + ((i & 2) ? h : 0), c0[2] + ((i & 4) ? h : 0)};
-      };
-      if (node && tree.nodeHasChildren(node)) {
-        for (unsigned i = 0; i < 8; ++i)
-          (*this)(tree.nodeChildExists(node, i) ? tree.getNodeChild(node, i) : nullptr, 0.5, child(i), h);
-        return;
-      }
-      if (node) {
-        ++leaves;
-        p = node->getOccupancy();
-      }
-      if (weights && size > 1 && weights->anyIn(c0, size)) {
-        for (unsigned i = 0; i < 8; ++i) (*this)(nullptr, p, child(i), h);
-        return;
-      }
-      pour(c0, size, class_of(p, weights && size == 1 ? weights->at(c0) : 1.0));
-    }
-  };
-  const Visit visit{tree, lo, hi, weights, classOf, fill, leaves_};
-  visit(tree.getRoot(), 0.5, {-half_range, -half_range, -half_range}, 2 * half_range);
+  const std::int64_t half_range = std::int64_t{1} << (tree.getTreeDepth() - 1);
+  visitLeaves(tree, tree.getRoot(), 0.5, {-half_range, -half_range, -half_range}, 2 * half_range, weights, emit,
+              &leaves_);
 
   // A brick whose voxels all fell into one class (air seen free with different miss counts is one
   // class here) becomes a uniform entry; the pool keeps the others, in grid order.
@@ -171,9 +178,7 @@ void BrickGrid::build(const octomap::OcTree& tree, const kernels::VoxelIndex& lo
   for (std::uint32_t& e : entries_) {
     if (e & kUniform) continue;
     const ClassId* vox = pool_.data() + static_cast<std::size_t>(e) * kBrickVoxels;
-    bool uniform = true;
-    for (std::size_t i = 1; i < kBrickVoxels && uniform; ++i) uniform = vox[i] == vox[0];
-    if (uniform) {
+    if (std::all_of(vox + 1, vox + kBrickVoxels, [&](ClassId k) { return k == vox[0]; })) {
       e = kUniform | vox[0];
     } else {
       ++mixed;
@@ -192,6 +197,96 @@ void BrickGrid::build(const octomap::OcTree& tree, const kernels::VoxelIndex& lo
     std::vector<ClassId>().swap(pool_);
   }
   setParams(params);
+}
+
+std::size_t BrickGrid::update(const octomap::OcTree& tree, const MapChanges& changes,
+                              const kernels::GainParams& params) {
+  // One entry per brick, a hit anywhere in it counting for the brick.
+  std::vector<std::uint64_t> bricks = changes.bricks;
+  std::sort(bricks.begin(), bricks.end(), [](std::uint64_t a, std::uint64_t b) {
+    return (a & ~MapChanges::kHit) < (b & ~MapChanges::kHit) ||
+           ((a & ~MapChanges::kHit) == (b & ~MapChanges::kHit) && a > b);  // the hit first
+  });
+  const int depth = static_cast<int>(tree.getTreeDepth());
+  const std::int64_t half_range = std::int64_t{1} << (depth - 1);
+  const std::int64_t key_bricks = half_range >> kShift;  // a key's brick less the index's
+  std::array<ClassId, kBrickVoxels> local;
+  std::size_t poured = 0;
+  for (std::size_t i = 0; i < bricks.size(); ++i) {
+    const std::uint64_t id = bricks[i] & ~MapChanges::kHit;
+    if (i > 0 && (bricks[i - 1] & ~MapChanges::kHit) == id) continue;
+    const bool hit = (bricks[i] & MapChanges::kHit) != 0;
+    const Cube b{static_cast<std::int64_t>(id & 0x1fff) - key_bricks,
+                 static_cast<std::int64_t>((id >> 13) & 0x1fff) - key_bricks,
+                 static_cast<std::int64_t>((id >> 26) & 0x1fff) - key_bricks};
+    bool inside = true;
+    for (int a = 0; a < 3; ++a) inside = inside && b[a] >= base_[a] && b[a] < base_[a] + dims_[a];
+    if (!inside) continue;
+    const Cube lo{b[0] << kShift, b[1] << kShift, b[2] << kShift};
+    std::uint32_t& e = entries_[brickOf(lo)];
+    // Misses only lower P_o: a brick of observed free space that only missed stays one.
+    if (!hit && e == (kUniform | std::uint32_t{kFree})) continue;
+    ++poured;
+    // The brick as build() pours it: from the node that covers it (a leaf of 8 voxels or more, a
+    // missing child, or the node of exactly this brick), voxels outside the range left unknown.
+    const octomap::OcTreeNode* node = tree.getRoot();
+    Cube c0{-half_range, -half_range, -half_range};
+    std::int64_t size = 2 * half_range;
+    while (node && tree.nodeHasChildren(node) && size > kSide) {
+      const std::int64_t h = size / 2;
+      unsigned child = 0;
+      for (int a = 0; a < 3; ++a)
+        if (lo[a] >= c0[a] + h) {
+          child |= 1u << a;
+          c0[a] += h;
+        }
+      node = tree.nodeChildExists(node, child) ? tree.getNodeChild(node, child) : nullptr;
+      size = h;
+    }
+    ClassId uniform_class = kFree;
+    bool uniform = true;
+    if (size > kSide) {  // a leaf or an unobserved cube larger than the brick
+      uniform_class = classOf(node ? node->getOccupancy() : 0.5, 1.0);
+    } else {
+      local.fill(unknown_);
+      auto emit = [&](const Cube& v0, std::int64_t s, double p, double w) {
+        const ClassId cls = classOf(p, w);
+        for (std::int64_t z = 0; z < s; ++z)
+          for (std::int64_t y = 0; y < s; ++y)
+            for (std::int64_t x = 0; x < s; ++x) local[voxelInBrick({v0[0] + x, v0[1] + y, v0[2] + z})] = cls;
+      };
+      visitLeaves(tree, node, 0.5, lo, kSide, nullptr, emit, nullptr);
+      uniform_class = local[0];
+      uniform = std::all_of(local.begin() + 1, local.end(), [&](ClassId k) { return k == local[0]; });
+    }
+    if (uniform) {
+      if (!(e & kUniform)) free_slots_.push_back(e);
+      e = kUniform | uniform_class;
+      continue;
+    }
+    if (e & kUniform) {
+      if (!free_slots_.empty()) {
+        e = free_slots_.back();
+        free_slots_.pop_back();
+      } else {
+        e = static_cast<std::uint32_t>(mixedSlots());
+        if (narrow_.empty() && (prob_.size() > 256 || !pool_.empty())) {
+          pool_.resize(pool_.size() + kBrickVoxels);
+        } else {
+          narrow_.resize(narrow_.size() + kBrickVoxels);
+        }
+      }
+    }
+    const std::size_t at = static_cast<std::size_t>(e) * kBrickVoxels;
+    if (!pool_.empty()) {
+      std::copy(local.begin(), local.end(), pool_.begin() + static_cast<std::ptrdiff_t>(at));
+    } else {
+      std::transform(local.begin(), local.end(), narrow_.begin() + static_cast<std::ptrdiff_t>(at),
+                     [](ClassId k) { return static_cast<std::uint8_t>(k); });
+    }
+  }
+  setParams(params);
+  return poured;
 }
 
 std::int64_t BrickGrid::walk(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res, double t0,

@@ -18,9 +18,13 @@
 #include <octomap/OcTree.h>
 
 #include <cstddef>
+#include <array>
 #include <cstdint>
+#include <map>
+#include <utility>
 #include <vector>
 
+#include "vantage/engine/occupancy_map.hpp"
 #include "vantage/kernels/gain.hpp"
 #include "vantage/kernels/information_weights.hpp"
 #include "vantage/kernels/voxel_walk.hpp"
@@ -46,6 +50,11 @@ class BrickGrid {
   /// distinct (P_o, w) pairs than a class id holds, 65 535 (the caller falls back to the box scene).
   void build(const octomap::OcTree& tree, const kernels::VoxelIndex& lo, const kernels::VoxelIndex& hi,
              const kernels::GainParams& params, const kernels::InformationWeights* weights);
+  /// Pours again the bricks `changes` names (those that can have changed: a brick of observed free
+  /// space that only missed stays free), from the tree they were updated in. The grid is then the one
+  /// build() would make of the tree, up to where its bricks are stored. Returns the bricks poured.
+  /// Unweighted grids only (the caller rebuilds when weights are in use).
+  std::size_t update(const octomap::OcTree& tree, const MapChanges& changes, const kernels::GainParams& params);
   /// Recomputes the per-class information for another gain kind (OA <-> UV) on the same map.
   void setParams(const kernels::GainParams& params);
 
@@ -58,9 +67,7 @@ class BrickGrid {
                     kernels::RayGainAccumulator& acc) const noexcept;
 
   [[nodiscard]] std::size_t bricks() const noexcept { return entries_.size(); }
-  [[nodiscard]] std::size_t mixedBricks() const noexcept {
-    return (pool_.size() + narrow_.size()) / kBrickVoxels;
-  }
+  [[nodiscard]] std::size_t mixedBricks() const noexcept { return mixedSlots() - free_slots_.size(); }
   [[nodiscard]] std::size_t leaves() const noexcept { return leaves_; }
   [[nodiscard]] std::size_t classes() const noexcept { return step_p_.size(); }
   [[nodiscard]] std::size_t bytes() const noexcept {
@@ -71,6 +78,13 @@ class BrickGrid {
  private:
   static constexpr std::uint32_t kUniform = 0x80000000u;  // entry: uniform brick of class (entry & 0xFFFF)
 
+  using Cube = std::array<std::int64_t, 3>;
+  [[nodiscard]] std::size_t mixedSlots() const noexcept { return (pool_.size() + narrow_.size()) / kBrickVoxels; }
+  ClassId classOf(double p, double w);
+  template <class Emit>
+  void visitLeaves(const octomap::OcTree& tree, const octomap::OcTreeNode* node, double p, const Cube& c0,
+                   std::int64_t size, const kernels::InformationWeights* weights, Emit& emit,
+                   std::size_t* leaves) const;
   template <class Id>
   std::int64_t walkOver(const Id* pool, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res,
                         double t0, const kernels::VoxelIndex& first, const kernels::VoxelIndex& last,
@@ -89,6 +103,7 @@ class BrickGrid {
     return ((z >> 2) << 8 | (y >> 2) << 7 | (x >> 2) << 6) | ((z & 3) << 4 | (y & 3) << 2 | (x & 3));
   }
 
+  std::int64_t lo_[3] = {0, 0, 0}, hi_[3] = {-1, -1, -1};  // the voxel range (the ROI's), inclusive
   std::int64_t base_[3] = {0, 0, 0};  // brick index of the grid's first brick per axis
   std::int64_t dims_[3] = {0, 0, 0};  // bricks per axis
   std::vector<std::uint32_t> entries_;
@@ -97,6 +112,12 @@ class BrickGrid {
   // Per class: what the accumulator is given (SPEC §2's step probability and w·I(P_o)), and the
   // (P_o, w) it stands for.
   std::vector<double> step_p_, ent_, prob_, weight_;
+  std::map<std::pair<std::uint64_t, std::uint64_t>, ClassId> ids_;  // (P_o, w) bits -> class
+  std::pair<std::uint64_t, std::uint64_t> last_bits_{~0ull, ~0ull};
+  ClassId last_id_ = kFree;
+  ClassId unknown_ = kFree;  // the class of never-observed space
+  double unknown_low_ = 0.0;  // P_o below this is observed free (kFree)
+  std::vector<std::uint32_t> free_slots_;  // pool slots of bricks an update made uniform
   std::size_t leaves_ = 0;
 };
 

@@ -105,6 +105,7 @@ void Scorer::Impl::build(const OccupancyMap& map, const kernels::InformationWeig
   roi = options.roi ? options.roi : (map.roi() ? map.roi() : map.knownBounds());
   use_grid = false;
   grid_unavailable = false;
+  weighted = weights != nullptr;
   if (roi && wantsGrid(options, params)) {
     const VoxelIndex rlo = kernels::voxelOf(roi->min, res), rhi = kernels::voxelOf(roi->max, res);
     if (scoring::BrickGrid::fits(rlo, rhi)) {
@@ -307,6 +308,26 @@ void Scorer::Impl::build(const OccupancyMap& map, const kernels::InformationWeig
   stats.mixed_bricks = grid.mixedBricks();
   stats.scene_bytes = grid.bytes();
   stats.classes = use_grid ? grid.classes() - 1 : 0;
+  stats.incremental = false;
+  stats.poured_bricks = 0;
+  stats.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void Scorer::Impl::update(const OccupancyMap& map, const MapChanges& changes,
+                          const kernels::InformationWeights* weights) {
+  if (weights && weights->empty()) weights = nullptr;
+  const std::optional<Aabb> want = options.roi ? options.roi : (map.roi() ? map.roi() : map.knownBounds());
+  const bool same_roi = want && roi && want->min == roi->min && want->max == roi->max;
+  if (!has_map || !use_grid || weights || weighted || map.resolution() != res || !same_roi) {
+    build(map, weights);
+    return;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  stats.poured_bricks = grid.update(map.tree(), changes, params);
+  stats.incremental = true;
+  stats.mixed_bricks = grid.mixedBricks();
+  stats.scene_bytes = grid.bytes();
+  stats.classes = grid.classes() - 1;
   stats.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 

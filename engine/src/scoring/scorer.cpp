@@ -453,6 +453,11 @@ void Scorer::setMap(const OccupancyMap& map, const kernels::InformationWeights* 
   impl_->build(map, weights);
 }
 
+void Scorer::updateMap(const OccupancyMap& map, const MapChanges& changes,
+                       const kernels::InformationWeights* weights) {
+  impl_->update(map, changes, weights);
+}
+
 void Scorer::setTerrain(kernels::TerrainHeightfield terrain) {
   impl_->terrain = std::move(terrain);
 }

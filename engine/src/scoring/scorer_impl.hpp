@@ -203,7 +203,8 @@ struct Scorer::Impl {
   // The brick grid (ScoreKernel::Grid): when use_grid, it alone is the scene and the boxes are empty.
   scoring::BrickGrid grid;
   bool use_grid = false;
-  bool grid_unavailable = false;  // the last setMap() wanted the grid, but the ROI or the classes did not fit
+  bool grid_unavailable = false;
+  bool weighted = false;  // the scene was built with information weights  // the last setMap() wanted the grid, but the ROI or the classes did not fit
   RTCDevice device = nullptr;
   RTCScene scene = nullptr, solid_scene = nullptr;
   bool has_map = false;
@@ -241,6 +242,7 @@ struct Scorer::Impl {
   }
 
   void build(const OccupancyMap& map, const kernels::InformationWeights* weights);
+  void update(const OccupancyMap& map, const MapChanges& changes, const kernels::InformationWeights* weights);
   void scoreRange(const CandidateView* cands, std::size_t n, CandidateScore* out) const;
   void rayBlock(const CandidateView& c, std::size_t r0, std::size_t r1, double& gain,
                 std::size_t& voxels) const;

@@ -33,8 +33,10 @@ struct InsertOptions {
 /// With change detection enabled on the tree, keys are applied through OcTree::updateNode one by one.
 /// Throws vantage::InputError for a non-finite origin, point or void direction, a NaN max_range or a
 /// non-positive void_ray_range when clearing.
+/// With `changes`, the bricks of every key updated are appended to it (MapChanges).
 /// \note Threading guarantees: modifies map; no other access to map may overlap the call.
-void insertSweep(OccupancyMap& map, const Sweep& sweep, const InsertOptions& options = {});
+void insertSweep(OccupancyMap& map, const Sweep& sweep, const InsertOptions& options = {},
+                 MapChanges* changes = nullptr);
 
 /// Observes the robot's own volume as free space: one OctoMap miss (updateNode(key, false)) for every
 /// voxel whose centre lies in the vertical cylinder of `radius` about (x, y) between z0 and z1 and inside
@@ -42,8 +44,9 @@ void insertSweep(OccupancyMap& map, const Sweep& sweep, const InsertOptions& opt
 /// (SPEC §1: nothing under −55°), so without this a cone of never-observed space stays under every scan
 /// pose, and other candidates' rays see it as unknown frontier that no scan will ever resolve; the robot
 /// standing there is the observation that it is empty. Throws vantage::InputError for non-finite input,
-/// a negative radius or z1 < z0.
+/// a negative radius or z1 < z0. With `changes`, the bricks of the keys updated are appended to it.
 /// \note Threading guarantees: modifies map; no other access to map may overlap the call.
-void insertFreeCylinder(OccupancyMap& map, double x, double y, double z0, double z1, double radius);
+void insertFreeCylinder(OccupancyMap& map, double x, double y, double z0, double z1, double radius,
+                        MapChanges* changes = nullptr);
 
 }  // namespace vantage

@@ -5,9 +5,11 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "vantage/kernels/geometry.hpp"
 
@@ -29,6 +31,17 @@ struct SensorModel {
 /// Occupancy map over an octomap::OcTree. Unknown space is space without a node (P_o = 0.5).
 /// \note Threading guarantees: const member functions may run concurrently; anything that modifies
 /// the map (insertion, setRoi, load) must not overlap any other access.
+/// Where a map update touched the tree: the 8³-voxel bricks of OctoMap keys it updated (what
+/// insertSweep() and insertFreeCylinder() append when given one), so that Scorer::updateMap() rebuilds
+/// only those. A brick is (k0 >> 3) | (k1 >> 3) << 13 | (k2 >> 3) << 26 of any key in it, with bit 63
+/// set when a key of it was updated as occupied (a hit). Duplicates are allowed.
+struct MapChanges {
+  static constexpr std::uint64_t kHit = std::uint64_t{1} << 63;
+  std::vector<std::uint64_t> bricks;
+  void clear() noexcept { bricks.clear(); }
+  [[nodiscard]] bool empty() const noexcept { return bricks.empty(); }
+};
+
 class OccupancyMap {
  public:
   /// An empty map. Throws vantage::InputError for a non-positive or non-finite resolution.

@@ -128,6 +128,13 @@ class Scorer {
   /// w < 1 still in the unknown band ends the ray; the weights are copied into the scene and kept until
   /// the next setMap().
   void setMap(const OccupancyMap& map, const kernels::InformationWeights* weights = nullptr);
+  /// As setMap(), for a map that has changed since the last setMap() or updateMap() only where `changes`
+  /// says (the bricks insertSweep() and insertFreeCylinder() report): the grid kernel pours again only
+  /// those bricks, and the scores are then those setMap() would give, bit for bit. Falls back to
+  /// setMap() where that cannot be done in place: the box kernel, information weights (now or at the
+  /// last build), another ROI or resolution, or no scene yet.
+  void updateMap(const OccupancyMap& map, const MapChanges& changes,
+                 const kernels::InformationWeights* weights = nullptr);
   /// The terrain known to the robot (SPEC §2b, "The ground occludes"): every ray ends where it first
   /// passes below it. An empty field (the default) ends no ray. Kept until replaced.
   void setTerrain(kernels::TerrainHeightfield terrain);
@@ -152,14 +159,16 @@ class Scorer {
 
   /// Statistics of the current scene (for benchmarks and diagnostics).
   struct SceneStats {
-    std::size_t leaves = 0;      ///< octree leaves inside the ROI
+    std::size_t leaves = 0;      ///< octree leaves inside the ROI (at the last full build)
     std::size_t boxes = 0;       ///< homogeneous boxes after merging (box kernel)
     bool grid = false;           ///< the brick grid scores (ScoreKernel::Grid, or Automatic chose it)
     std::size_t bricks = 0;      ///< grid: 8³ bricks over the ROI
     std::size_t mixed_bricks = 0;  ///< grid: bricks holding more than one class, stored voxel by voxel
     std::size_t scene_bytes = 0;   ///< grid: memory of the bricks
     std::size_t classes = 0;       ///< grid: distinct (P_o, weight) pairs of the voxels that are not free
-    double build_seconds = 0.0;  ///< wall time of the last setMap()
+    bool incremental = false;      ///< the last scene change was updateMap() pouring only changed bricks
+    std::size_t poured_bricks = 0;  ///< incremental: the bricks it poured again
+    double build_seconds = 0.0;  ///< wall time of the last setMap() or updateMap()
   };
   [[nodiscard]] SceneStats sceneStats() const noexcept;
   /// The ROI in use (set by setMap()); nullopt before, or when the map is empty and has no ROI.
