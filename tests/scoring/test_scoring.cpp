@@ -483,6 +483,52 @@ TEST_CASE("a ray through uniform free space follows the geometric series", "[uni
   CHECK(relDiff(referenceScores(map, o, roi, {c})[0], expect / h) <= 1e-12);
 }
 
+// The grid kernel with the ground occluding (SPEC §2b): every ray is the reference's to the bit, the
+// rays the ground cuts short among them.
+TEST_CASE("grid kernel over rough terrain: every ray is the reference walk's bit for bit", "[property]") {
+  const double res = 0.05;
+  const int n = 32;
+  std::size_t clipped = 0, rays = 0;
+  for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+    const OccupancyMap map = randomMap(seed, n, res);
+    const Aabb roi{{0.0, 0.0, 0.0}, {n * res, n * res, n * res}};
+    const kernels::TerrainHeightfield terrain = roughTerrain(roi, 17 + seed);
+    std::mt19937 rng(seed * 37);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (double cutoff : {0.0, 1e-4}) {
+      ScoreOptions o = coarseOptions(4.0, 3.0);
+      o.model = GainModel::Transparent;
+      o.unknown_low = 0.45;
+      o.unknown_high = 0.55;
+      o.weight_near = 0.2;
+      o.weight_far = 0.9;
+      o.min_visibility = cutoff;
+      o.roi = roi;
+      o.kernel = ScoreKernel::Grid;
+      Scorer scorer(o);
+      scorer.setMap(map);
+      scorer.setTerrain(terrain);
+      const kernels::GainParams p = gainParams(o);
+      for (int i = 0; i < 4; ++i) {
+        const CandidateView c{Eigen::Vector3d(u(rng), u(rng), 0.4 + 0.6 * u(rng)) * (n * res), 6.283 * u(rng)};
+        const auto gains = scorer.rayGains(c);
+        const double cy = std::cos(c.yaw), sy = std::sin(c.yaw);
+        for (std::size_t r = 0; r < gains.size(); ++r) {
+          const Eigen::Vector3d d = kernels::worldDirection(scorer.pattern(), r, cy, sy);
+          const double ref = kernels::referenceRayGain(map.tree(), c.origin, d, o.rays.max_range, roi, p, &terrain).gain;
+          const double free = kernels::referenceRayGain(map.tree(), c.origin, d, o.rays.max_range, roi, p).gain;
+          clipped += ref != free;
+          ++rays;
+          INFO("seed " << seed << " cutoff " << cutoff << " candidate " << i << " ray " << r);
+          REQUIRE(gains[r] == ref);
+        }
+      }
+    }
+  }
+  CHECK(clipped > 500);  // hundreds of rays gain differently for the ground: the test is not vacuous
+  CHECK(rays > 50000);
+}
+
 TEST_CASE("production kernel matches the reference walk on random maps", "[property]") {
   const double res = 0.05;
   const int n = 32;
