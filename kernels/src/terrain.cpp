@@ -15,12 +15,13 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Visits the cells of the grid (origin g, cell s, n × m cells) that the xy projection of o + t·d
 // crosses for t in [ta, tb], in order, with the sub-interval of t spent in each; stops when visit
-// returns true and then returns true.
+// returns true and then returns true. inv = 1 / d per axis (infinite for a zero component): a step
+// costs an addition, not a division (this walk runs for every candidate ray).
 template <class Visit>
-bool walkCells(double ox, double oy, double dx, double dy, double gx, double gy, double s, int n, int m,
-               double ta, double tb, Visit&& visit) {
+bool walkCells(double ox, double oy, double dx, double dy, double invx, double invy, double gx, double gy,
+               double s, int n, int m, double ta, double tb, Visit&& visit) {
   double lo = ta, hi = tb;
-  const double o[2] = {ox, oy}, d[2] = {dx, dy}, g[2] = {gx, gy};
+  const double o[2] = {ox, oy}, d[2] = {dx, dy}, inv[2] = {invx, invy}, g[2] = {gx, gy};
   const int cells[2] = {n, m};
   for (int a = 0; a < 2; ++a) {
     const double g1 = g[a] + static_cast<double>(cells[a]) * s;
@@ -28,7 +29,7 @@ bool walkCells(double ox, double oy, double dx, double dy, double gx, double gy,
       if (o[a] < g[a] || o[a] >= g1) return false;
       continue;
     }
-    double t_in = (g[a] - o[a]) / d[a], t_out = (g1 - o[a]) / d[a];
+    double t_in = (g[a] - o[a]) * inv[a], t_out = (g1 - o[a]) * inv[a];
     if (t_in > t_out) std::swap(t_in, t_out);
     lo = std::max(lo, t_in);
     hi = std::min(hi, t_out);
@@ -36,30 +37,30 @@ bool walkCells(double ox, double oy, double dx, double dy, double gx, double gy,
   if (!(lo < hi)) return false;
   int c[2];
   int step[2];
+  double tn[2], dt[2];
   for (int a = 0; a < 2; ++a) {
     // The cell of the interval's midpoint-nudged start: a start on a cell face belongs to the cell the
     // ray heads into.
     const double p = o[a] + (lo + 1e-9 * (hi - lo)) * d[a];
     c[a] = std::clamp(static_cast<int>(std::floor((p - g[a]) / s)), 0, cells[a] - 1);
     step[a] = d[a] > 0.0 ? 1 : -1;
+    if (d[a] == 0.0) {
+      tn[a] = dt[a] = kInf;
+    } else {
+      const double face = g[a] + static_cast<double>(c[a] + (d[a] > 0.0 ? 1 : 0)) * s;
+      tn[a] = (face - o[a]) * inv[a];
+      dt[a] = s * std::abs(inv[a]);
+    }
   }
   double t = lo;
   while (true) {
-    double tn[2];
-    for (int a = 0; a < 2; ++a) {
-      if (d[a] == 0.0) {
-        tn[a] = kInf;
-        continue;
-      }
-      const double face = g[a] + static_cast<double>(c[a] + (d[a] > 0.0 ? 1 : 0)) * s;
-      tn[a] = std::max(t, (face - o[a]) / d[a]);
-    }
     const int axis = tn[0] <= tn[1] ? 0 : 1;
-    const double t_next = std::min(tn[axis], hi);
+    const double t_next = std::min(std::max(t, tn[axis]), hi);
     if (visit(c[0], c[1], t, t_next)) return true;
     if (t_next >= hi) return false;
     c[axis] += step[axis];
     if (c[axis] < 0 || c[axis] >= cells[axis]) return false;
+    tn[axis] += dt[axis];
     t = t_next;
   }
 }
@@ -113,13 +114,14 @@ double TerrainHeightfield::clip(const Eigen::Vector3d& o, const Eigen::Vector3d&
   };
   double hit = t1;
   const double block = cell_ * kBlock;
-  walkCells(o.x(), o.y(), d.x(), d.y(), x0_, y0_, block, bx_, by_, t0, t1,
+  const double invx = d.x() != 0.0 ? 1.0 / d.x() : kInf, invy = d.y() != 0.0 ? 1.0 / d.y() : kInf;
+  walkCells(o.x(), o.y(), d.x(), d.y(), invx, invy, x0_, y0_, block, bx_, by_, t0, t1,
             [&](int bi, int bj, double ua, double ub) {
               const double bmax = static_cast<double>(
                   block_max_[static_cast<std::size_t>(bj) * static_cast<std::size_t>(bx_) +
                              static_cast<std::size_t>(bi)]);
               if (std::min(o.z() + ua * d.z(), o.z() + ub * d.z()) >= bmax) return false;
-              return walkCells(o.x(), o.y(), d.x(), d.y(), x0_, y0_, cell_, nx_, ny_, ua, ub,
+              return walkCells(o.x(), o.y(), d.x(), d.y(), invx, invy, x0_, y0_, cell_, nx_, ny_, ua, ub,
                                [&](int i, int j, double va, double vb) {
                                  return below(static_cast<double>(height(i, j)), va, vb, hit);
                                });
