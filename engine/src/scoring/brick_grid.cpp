@@ -222,7 +222,7 @@ std::size_t BrickGrid::update(const octomap::OcTree& tree, const MapChanges& cha
     bool inside = true;
     for (int a = 0; a < 3; ++a) inside = inside && b[a] >= base_[a] && b[a] < base_[a] + dims_[a];
     if (!inside) continue;
-    const Cube lo{b[0] << kShift, b[1] << kShift, b[2] << kShift};
+    const Cube lo{b[0] * kSide, b[1] * kSide, b[2] * kSide};  // (a shift of a negative index is UB in C++17)
     std::uint32_t& e = entries_[brickOf(lo)];
     // Misses only lower P_o: a brick of observed free space that only missed stays one.
     if (!hit && e == (kUniform | std::uint32_t{kFree})) continue;
