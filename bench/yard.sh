@@ -100,7 +100,7 @@ done
 import json, statistics, sys
 out, repeat = sys.argv[1], int(sys.argv[2])
 maps = ("hallot", "hallbt", "yardbt")
-print("\nper map and run: leaves loaded, boxes, load s, build s, score s, rays, voxels/ray, ns/ray wall, CPU")
+print("\nper map and run: leaves loaded, kernel and its scene, load s, build s, score s, rays, voxels/ray, ns/ray wall, CPU")
 ratios = {("wall", "hallot"): [], ("wall", "hallbt"): [], ("cpu", "hallot"): [], ("cpu", "hallbt"): []}
 for k in range(1, repeat + 1):
     ns = {}
@@ -109,7 +109,10 @@ for k in range(1, repeat + 1):
             j = json.load(f)
         s = j["score"]
         ns[m] = {"wall": s["ns_per_ray"], "cpu": s["cpu_ns_per_ray"]}
-        print(f"  {m} run {k}: {j['map']['leaves']} leaves, {j['scene']['boxes']} boxes, "
+        sc = j["scene"]
+        scene = (f"grid of {sc['bricks']} bricks ({sc['mixed_bricks']} mixed, {sc['grid_bytes'] / 2**20:.0f} MiB)"
+                 if sc.get("kernel") == "grid" else f"{sc['boxes']} boxes")
+        print(f"  {m} run {k}: {j['map']['leaves']} leaves, {scene}, "
               f"{j['map']['load_seconds']:.1f} s, {j['scene']['build_seconds']:.1f} s, {s['seconds']:.1f} s, "
               f"{s['rays']} rays, {s['voxels_per_ray']:.1f} voxels/ray, {s['ns_per_ray']:.0f} ns/ray wall, "
               f"{s['cpu_ns_per_ray']:.0f} CPU")
