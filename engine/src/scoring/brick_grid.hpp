@@ -2,14 +2,15 @@
 // 8³ bricks of class ids, and the walk that integrates a ray over them.
 //
 // Under the transparent rule observed free space adds nothing and lets visibility through, so a ray
-// needs only to know, voxel by voxel, which class each non-free voxel has. The octree's leaves are
-// poured into a grid of bricks once per setMap(): a brick the octree holds as one cube (or whose
-// voxels all fall into one class, as a brick of air seen with different miss counts does under the
-// transparent rule) is one 32-bit entry; any other brick has 512 class ids of its own. The walk is
-// SPEC §2's Amanatides–Woo DDA step for step (kernels::nextAxis's rule, the face crossing cached per
-// axis so that a step costs one division) and feeds the shared accumulator one voxel at a time, as
-// the reference walk does, so its G_c equals the reference's bit for bit. What it saves is the
-// octree: a lookup is two array reads, and a ray crosses a brick of air without reading a voxel.
+// needs only to know, voxel by voxel, which class each non-free voxel has. setMap() pours the octree's
+// leaves into a grid of bricks, and updateMap() pours again only the bricks a scan touched: a brick
+// the octree holds as one cube (or whose voxels all fall into one class, as a brick of air seen with
+// different miss counts does under the transparent rule) is one 32-bit entry; any other brick has 512
+// class ids of its own. The walk is SPEC §2's Amanatides–Woo DDA step for step (kernels::nextAxis's
+// rule, the face crossings computed four ahead so that the divisions overlap) and feeds the shared
+// accumulator one voxel at a time, as the reference walk does, so each ray's gain equals the
+// reference's bit for bit. What it saves is the octree: a lookup is two array reads, and a ray
+// crosses a brick of air in one step.
 //
 // Not installed: only the files of engine/src/scoring include it.
 #pragma once
@@ -17,8 +18,8 @@
 #include <Eigen/Core>
 #include <octomap/OcTree.h>
 
-#include <cstddef>
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <utility>

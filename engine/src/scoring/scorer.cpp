@@ -1,5 +1,6 @@
-// Production information-gain kernel (SPEC §2): Embree over the octree's leaves. The scene, one box
-// per homogeneous run of leaves, is built in scene_build.cpp.
+// The Scorer and its box kernel (SPEC §2): Embree over the octree's leaves. The box scene, one box per
+// homogeneous run of leaves, is built in scene_build.cpp. The grid kernel (the default model's OA and
+// UV) walks the bricks of brick_grid.cpp; its per-ray loop, gridRayBlock(), is here beside rayBlock().
 //
 // Integration. A ray is the chain of boxes it crosses. Each box is one closed-form run of the
 // shared RayGainAccumulator: the number of voxels the segment crosses inside it is exact from the
