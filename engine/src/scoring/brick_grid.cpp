@@ -42,6 +42,7 @@ void BrickGrid::clear() {
   pool_.shrink_to_fit();
   narrow_.clear();
   narrow_.shrink_to_fit();
+  wide_ = false;
   step_p_.clear();
   ent_.clear();
   prob_.clear();
@@ -71,9 +72,10 @@ BrickGrid::ClassId BrickGrid::classOf(double p, double w) {
   if (it == ids_.end()) {
     if (prob_.size() > std::numeric_limits<ClassId>::max())  // (class ids 0 .. 65 535)
       throw std::length_error("more distinct (P_o, w) pairs than a brick grid's class id holds");
-    if (prob_.size() == 256 && !narrow_.empty()) {  // a byte no longer holds the ids
+    if (prob_.size() == 256 && !wide_) {  // a byte no longer holds the ids
       pool_.assign(narrow_.begin(), narrow_.end());
       std::vector<std::uint8_t>().swap(narrow_);
+      wide_ = true;
     }
     it = ids_.emplace(bits, static_cast<ClassId>(prob_.size())).first;
     prob_.push_back(p);
@@ -86,43 +88,14 @@ BrickGrid::ClassId BrickGrid::classOf(double p, double w) {
   return last_id_;
 }
 
-// The box scene's traversal (scene_build.cpp): known leaves with their probability, missing children
-// as never observed (0.5), a cube holding a weighted voxel split down to single voxels; emit(lo, size,
-// p, w) for each cube that meets the voxel range [lo_, hi_].
-template <class Emit>
-void BrickGrid::visitLeaves(const octomap::OcTree& tree, const octomap::OcTreeNode* node, double p, const Cube& c0,
-                            std::int64_t size, const kernels::InformationWeights* weights, Emit& emit,
-                            std::size_t* leaves) const {
-  for (int a = 0; a < 3; ++a)
-    if (c0[a] > hi_[a] || c0[a] + size <= lo_[a]) return;  // outside the range
-  const std::int64_t h = size / 2;
-  auto child = [&](unsigned i) {
-    return Cube{c0[0] + ((i & 1) ? h : 0), c0[1] + ((i & 2) ? h : 0), c0[2] + ((i & 4) ? h : 0)};
-  };
-  if (node && tree.nodeHasChildren(node)) {
-    for (unsigned i = 0; i < 8; ++i)
-      visitLeaves(tree, tree.nodeChildExists(node, i) ? tree.getNodeChild(node, i) : nullptr, 0.5, child(i), h,
-                  weights, emit, leaves);
-    return;
-  }
-  if (node) {
-    if (leaves) ++*leaves;
-    p = node->getOccupancy();
-  }
-  if (weights && size > 1 && weights->anyIn(c0, size)) {
-    for (unsigned i = 0; i < 8; ++i) visitLeaves(tree, nullptr, p, child(i), h, weights, emit, leaves);
-    return;
-  }
-  emit(c0, size, p, weights && size == 1 ? weights->at(c0) : 1.0);
-}
-
 void BrickGrid::build(const octomap::OcTree& tree, const kernels::VoxelIndex& lo, const kernels::VoxelIndex& hi,
                       const kernels::GainParams& params, const kernels::InformationWeights* weights) {
   clear();
+  lo_ = lo;
+  hi_ = hi;
+  wide_ = true;  // poured two bytes a voxel, narrowed below when the classes allow
   std::size_t n = 1;
   for (int a = 0; a < 3; ++a) {
-    lo_[a] = lo[a];
-    hi_[a] = hi[a];
     base_[a] = lo[a] >> kShift;
     dims_[a] = (hi[a] >> kShift) - base_[a] + 1;
     n *= static_cast<std::size_t>(dims_[a]);
@@ -167,9 +140,7 @@ void BrickGrid::build(const octomap::OcTree& tree, const kernels::VoxelIndex& lo
       for (std::int64_t y = 0; y < size; ++y)
         for (std::int64_t x = 0; x < size; ++x) vox[voxelInBrick({c0[0] + x, c0[1] + y, c0[2] + z})] = cls;
   };
-  const std::int64_t half_range = std::int64_t{1} << (tree.getTreeDepth() - 1);
-  visitLeaves(tree, tree.getRoot(), 0.5, {-half_range, -half_range, -half_range}, 2 * half_range, weights, emit,
-              &leaves_);
+  visitTreeLeaves(tree, lo_, hi_, weights, emit, &leaves_);
 
   // A brick whose voxels all fell into one class (air seen free with different miss counts is one
   // class here) becomes a uniform entry; the pool keeps the others, in grid order.
@@ -195,6 +166,7 @@ void BrickGrid::build(const octomap::OcTree& tree, const kernels::VoxelIndex& lo
   if (prob_.size() <= 256) {
     narrow_.assign(pool_.begin(), pool_.end());
     std::vector<ClassId>().swap(pool_);
+    wide_ = false;
   }
   setParams(params);
 }
@@ -255,7 +227,7 @@ std::size_t BrickGrid::update(const octomap::OcTree& tree, const MapChanges& cha
           for (std::int64_t y = 0; y < s; ++y)
             for (std::int64_t x = 0; x < s; ++x) local[voxelInBrick({v0[0] + x, v0[1] + y, v0[2] + z})] = cls;
       };
-      visitLeaves(tree, node, 0.5, lo, kSide, nullptr, emit, nullptr);
+      visitLeaves(tree, node, 0.5, lo, kSide, lo_, hi_, nullptr, emit, nullptr);
       uniform_class = local[0];
       uniform = std::all_of(local.begin() + 1, local.end(), [&](ClassId k) { return k == local[0]; });
     }
@@ -270,7 +242,7 @@ std::size_t BrickGrid::update(const octomap::OcTree& tree, const MapChanges& cha
         free_slots_.pop_back();
       } else {
         e = static_cast<std::uint32_t>(mixedSlots());
-        if (narrow_.empty() && (prob_.size() > 256 || !pool_.empty())) {
+        if (wide_) {
           pool_.resize(pool_.size() + kBrickVoxels);
         } else {
           narrow_.resize(narrow_.size() + kBrickVoxels);
@@ -278,7 +250,7 @@ std::size_t BrickGrid::update(const octomap::OcTree& tree, const MapChanges& cha
       }
     }
     const std::size_t at = static_cast<std::size_t>(e) * kBrickVoxels;
-    if (!pool_.empty()) {
+    if (wide_) {
       std::copy(local.begin(), local.end(), pool_.begin() + static_cast<std::ptrdiff_t>(at));
     } else {
       std::transform(local.begin(), local.end(), narrow_.begin() + static_cast<std::ptrdiff_t>(at),
@@ -292,8 +264,8 @@ std::size_t BrickGrid::update(const octomap::OcTree& tree, const MapChanges& cha
 std::int64_t BrickGrid::walk(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res, double t0,
                              const kernels::VoxelIndex& first, const kernels::VoxelIndex& last,
                              kernels::RayGainAccumulator& acc) const noexcept {
-  return narrow_.empty() && !pool_.empty() ? walkOver(pool_.data(), o, d, res, t0, first, last, acc)
-                                           : walkOver(narrow_.data(), o, d, res, t0, first, last, acc);
+  return wide_ ? walkOver(pool_.data(), o, d, res, t0, first, last, acc)
+               : walkOver(narrow_.data(), o, d, res, t0, first, last, acc);
 }
 
 template <class Id>

@@ -25,6 +25,7 @@
 #include <utility>
 #include <vector>
 
+#include "leaf_walk.hpp"
 #include "vantage/engine/occupancy_map.hpp"
 #include "vantage/kernels/gain.hpp"
 #include "vantage/kernels/information_weights.hpp"
@@ -79,13 +80,8 @@ class BrickGrid {
  private:
   static constexpr std::uint32_t kUniform = 0x80000000u;  // entry: uniform brick of class (entry & 0xFFFF)
 
-  using Cube = std::array<std::int64_t, 3>;
   [[nodiscard]] std::size_t mixedSlots() const noexcept { return (pool_.size() + narrow_.size()) / kBrickVoxels; }
   ClassId classOf(double p, double w);
-  template <class Emit>
-  void visitLeaves(const octomap::OcTree& tree, const octomap::OcTreeNode* node, double p, const Cube& c0,
-                   std::int64_t size, const kernels::InformationWeights* weights, Emit& emit,
-                   std::size_t* leaves) const;
   template <class Id>
   std::int64_t walkOver(const Id* pool, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res,
                         double t0, const kernels::VoxelIndex& first, const kernels::VoxelIndex& last,
@@ -104,12 +100,15 @@ class BrickGrid {
     return ((z >> 2) << 8 | (y >> 2) << 7 | (x >> 2) << 6) | ((z & 3) << 4 | (y & 3) << 2 | (x & 3));
   }
 
-  std::int64_t lo_[3] = {0, 0, 0}, hi_[3] = {-1, -1, -1};  // the voxel range (the ROI's), inclusive
+  kernels::VoxelIndex lo_{0, 0, 0}, hi_{-1, -1, -1};  // the voxel range (the ROI's), inclusive
   std::int64_t base_[3] = {0, 0, 0};  // brick index of the grid's first brick per axis
   std::int64_t dims_[3] = {0, 0, 0};  // bricks per axis
   std::vector<std::uint32_t> entries_;
-  std::vector<ClassId> pool_;         // kBrickVoxels class ids per mixed brick (more than 256 classes)
-  std::vector<std::uint8_t> narrow_;  // the same, a byte each (at most 256 classes; pool_ is then empty)
+  // The mixed bricks' voxels, kBrickVoxels class ids each: in pool_ (two bytes) when wide_, else in
+  // narrow_ (a byte; at most 256 classes); the other vector is empty.
+  std::vector<ClassId> pool_;
+  std::vector<std::uint8_t> narrow_;
+  bool wide_ = false;
   // Per class: what the accumulator is given (SPEC §2's step probability and w·I(P_o)), and the
   // (P_o, w) it stands for.
   std::vector<double> step_p_, ent_, prob_, weight_;

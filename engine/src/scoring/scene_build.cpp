@@ -133,8 +133,6 @@ void Scorer::Impl::build(const OccupancyMap& map, const kernels::InformationWeig
   if (roi && !use_grid) {
     const octomap::OcTree& tree = map.tree();
     const VoxelIndex rlo = kernels::voxelOf(roi->min, res), rhi = kernels::voxelOf(roi->max, res);
-    const int depth = static_cast<int>(tree.getTreeDepth());
-    const std::int64_t half_range = std::int64_t{1} << (depth - 1);
     // Under the transparent model a ray passes observed free space as if it were not there, and the
     // scene holds only the other boxes; for OA and UV no query needs the free ones either (the rear-
     // side gains do: a free voxel ends an unknown run, see solid_ids), so they are not built at all:
@@ -176,39 +174,13 @@ void Scorer::Impl::build(const OccupancyMap& map, const kernels::InformationWeig
       b.cls = last_class;
       built.push_back(b);
     };
-    // One pass over the tree: known leaves become boxes of their probability, and missing children
-    // (never observed) become unknown boxes (P_o = 0.5), so the boxes partition the ROI and every
-    // point of a ray lies in exactly one box. A cube holding a voxel with an information weight is
-    // split down to single voxels around it (`p` is then the probability the parts inherit).
-    std::function<void(const octomap::OcTreeNode*, double, std::array<std::int64_t, 3>, std::int64_t)> visit =
-        [&](const octomap::OcTreeNode* node, double p, std::array<std::int64_t, 3> lo, std::int64_t size) {
-          for (int a = 0; a < 3; ++a)
-            if (lo[a] > rhi[a] || lo[a] + size <= rlo[a]) return;  // outside the ROI
-          const std::int64_t h = size / 2;
-          auto child = [&](unsigned i) {
-            return std::array<std::int64_t, 3>{lo[0] + ((i & 1) ? h : 0), lo[1] + ((i & 2) ? h : 0),
-                                               lo[2] + ((i & 4) ? h : 0)};
-          };
-          if (node && tree.nodeHasChildren(node)) {
-            for (unsigned i = 0; i < 8; ++i)
-              visit(tree.nodeChildExists(node, i) ? tree.getNodeChild(node, i) : nullptr, 0.5, child(i), h);
-            return;
-          }
-          if (node) {
-            ++leaves;
-            p = node->getOccupancy();
-          }
-          if (weights && size > 1 && weights->anyIn(lo, size)) {
-            for (unsigned i = 0; i < 8; ++i) visit(nullptr, p, child(i), h);
-            return;
-          }
-          emit(lo, size, p, weights && size == 1 ? weights->at(lo) : 1.0);
-        };
-    visit(tree.getRoot(), 0.5, {-half_range, -half_range, -half_range}, 2 * half_range);
+    // Two passes over the tree's leaves in the ROI (leaf_walk.hpp): the cubes partition the ROI, so
+    // every point of a ray lies in exactly one box.
+    scoring::visitTreeLeaves(tree, rlo, rhi, weights, emit, &leaves);
     built.reserve(count);
     counting = false;
     leaves = 0;
-    visit(tree.getRoot(), 0.5, {-half_range, -half_range, -half_range}, 2 * half_range);
+    scoring::visitTreeLeaves(tree, rlo, rhi, weights, emit, &leaves);
     // Classes in the order of their bits, so that sorting by class sorts by (probability, weight) bits.
     std::vector<std::uint32_t> rank(classes.size());
     std::vector<std::pair<double, double>> values(classes.size());
