@@ -12,7 +12,8 @@ NbvSelector::NbvSelector(CostOptions costs, TerminationRule termination)
 
 NbvDecision NbvSelector::decide(const std::vector<Pose2>& candidates, const std::vector<double>& gains,
                                 const Pose2& robot, const std::vector<Pose2>& visited,
-                                const PointCloud& occupied, const std::vector<bool>* reachable) {
+                                const PointCloud& occupied, const std::vector<bool>* reachable,
+                                std::size_t turn_free_from) {
   if (gains.size() != candidates.size()) throw InputError("NbvSelector: one gain per candidate is required");
   if (reachable && reachable->size() != candidates.size())
     throw InputError("NbvSelector: one reachability flag per candidate is required");
@@ -34,7 +35,7 @@ NbvDecision NbvSelector::decide(const std::vector<Pose2>& candidates, const std:
     d.position_costs[k] =
         positionCost(near_visited.distance(c.x, c.y), near_object.distance(c.x, c.y), costs_);
     d.traversal_costs[k] =
-        traversalCost(reachable ? bool((*reachable)[k]) : true, isBehind(robot, c), costs_);
+        traversalCost(reachable ? bool((*reachable)[k]) : true, k < turn_free_from && isBehind(robot, c), costs_);
     d.utilities[k] = utility(gains[k], d.position_costs[k], d.traversal_costs[k]);
   }
   d.best = bestCandidate(d.utilities);

@@ -213,6 +213,45 @@ TEST_CASE("goals.reach walks on to the transit's goal and scans nearer it", "[in
                     [&](const Pose2& q) { return q.x == scanned.x && q.y == scanned.y; }));
 }
 
+TEST_CASE("goals.record_progress: every transit step beats the run's closest step to its goal", "[integration]") {
+  // Over an unbroken run of transits, a step towards goal g stands at least min_progress nearer g
+  // (round the ROI) than the decision's pose and than every earlier step of the run towards g; a
+  // decision that is not a transit ends the run.
+  MissionConfig c = smallConfig(14, 0);
+  const MissionResult r = runCar(c);
+  const vantage::Aabb roi = vantage::builtinScene("car").roi();
+  const double offset = c.mission.goals.near_offset, need = c.mission.goals.min_progress;
+  const auto around = [&](const Pose2& p, const Pose2& g) {
+    return vantage::distanceAroundRoi(roi, offset, {p.x, p.y}, {g.x, g.y});
+  };
+  std::vector<std::pair<Pose2, double>> run;  // (goal, closest step)
+  int transits = 0, repeated = 0;
+  for (const ScanRecord& s : r.scans) {
+    if (!s.transit) {
+      run.clear();
+      continue;
+    }
+    ++transits;
+    double from = around(s.pose, s.far_goal);
+    auto it = std::find_if(run.begin(), run.end(), [&](const auto& e) {
+      return e.first.x == s.far_goal.x && e.first.y == s.far_goal.y;
+    });
+    if (it != run.end()) {
+      ++repeated;
+      from = std::min(from, it->second);
+    }
+    const double reached = around(s.next, s.far_goal);
+    CHECK(reached <= from - need + 1e-9);
+    if (it == run.end())
+      run.emplace_back(s.far_goal, reached);
+    else
+      it->second = std::min(it->second, reached);
+  }
+  CHECK(transits >= 2);
+  CHECK(repeated >= 1);  // a run went on towards the same goal: the record was checked
+  CHECK(r.collisions == 0);
+}
+
 TEST_CASE("a mission is identical for 1 and 2 threads and for two missions in one process", "[determinism]") {
   std::string map1, map2, map1_again;
   const MissionResult a = runCar(smallConfig(3, 1), &map1);
@@ -243,11 +282,13 @@ TEST_CASE("a mission is identical for 1 and 2 threads and for two missions in on
   const auto df1 = describe(runCar(f1));
   CHECK(df1 == describe(runCar(f2)));
   CHECK(df1 != describe(a));
-  // Below 1 the rims are opaque too; 0 closes them.
-  f1.mission.surface_frontier.weight = f2.mission.surface_frontier.weight = 0.0;
-  const auto dz1 = describe(runCar(f1));
-  CHECK(dz1 == describe(runCar(f2)));
-  CHECK(dz1 != describe(a));
+  // Below 1 the rims are opaque too; 0 closes them (over three scans the car shows no rim that
+  // changes a decision, over five it does).
+  MissionConfig z1 = smallConfig(5, 1), z2 = smallConfig(5, 2);
+  z1.mission.surface_frontier.weight = z2.mission.surface_frontier.weight = 0.0;
+  const auto dz1 = describe(runCar(z1));
+  CHECK(dz1 == describe(runCar(z2)));
+  CHECK(dz1 != describe(runCar(smallConfig(5, 2))));
 }
 
 TEST_CASE("mission configuration: the printed defaults read back, keys override, unknown keys fail",
@@ -290,12 +331,13 @@ TEST_CASE("mission configuration: the printed defaults read back, keys override,
   CHECK(u.mission.unresolved.factor == 0.25);
   vantage::applyMissionConfig(vantage::io::ConfigTree::fromString(
                                   "ig:\n  surface_frontier:\n    weight: 8\n    min_height: 0.3\n"
-                                  "goals:\n  keep_advantage: 1.1\n",
+                                  "goals:\n  keep_advantage: 1.1\n  behind_cost: false\n",
                                   "f.yaml"),
                               u);
   CHECK(u.mission.surface_frontier.weight == 8.0);
   CHECK(u.mission.surface_frontier.min_height == 0.3);
   CHECK(u.mission.goals.keep_advantage == 1.1);
+  CHECK_FALSE(u.mission.goals.behind_cost);
 }
 
 TEST_CASE("docs/config.yaml is the printed default configuration", "[unit]") {
@@ -461,6 +503,54 @@ TEST_CASE("vantage experiments table1 writes the paper's table with its numbers 
     CHECK_THAT(table, Catch::Contains(row));
   CHECK_THAT(table, Catch::Contains("| 69.69 | 35.39 | 8 | 08:02 | 2.70 |"));  // the paper's car OA row
   CHECK(std::filesystem::is_regular_file(dir / "t" / "helicopter-rse-nbv" / "report.html"));
+}
+
+TEST_CASE("transit rule: two goals taking turns end the run of transits with goals.record_progress", "[unit]") {
+  // Goal W lies west, goal E east; the RRT offers candidates at x = -2, 0 and 2 whatever the pose, and
+  // which goal scores higher flips with each scan, as a heading or a scan on the way can flip it. From
+  // A (x = 2) the robot steps to B (x = -2) towards W; at B, W cannot be got closer to, so it steps
+  // back to A towards E; at A again, without records it would step to B towards W once more (and so
+  // on for the rest of the mission); with them neither goal can be got closer to than the run already
+  // came, and the decision takes the best candidate of its own window.
+  const std::vector<Pose2> poses{{-2.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {2.0, 0.0, 0.0}, {-20.0, 0.0, 0.0}, {20.0, 0.0, 0.0}};
+  const std::size_t n = 3, west = 3, east = 4;
+  const auto straight = [](const Pose2& p, const Eigen::Vector2d& g) { return std::hypot(p.x - g.x(), p.y - g.y()); };
+  const std::vector<double> west_first{10.0, 12.0, 11.0, 100.0, 90.0}, east_first{10.0, 12.0, 11.0, 90.0, 100.0};
+  const Pose2 a{2.0, 0.0, 0.0}, b{-2.0, 0.0, 0.0};
+  for (const bool records : {true, false}) {
+    INFO("record_progress " << records);
+    vantage::MissionOptions::Goals g;
+    g.record_progress = records;
+    vantage::TransitMemory memory;
+    const auto t1 = vantage::chooseTransit(poses, n, west_first, west, a, g, straight, memory);
+    REQUIRE(t1.goal == west);
+    CHECK(t1.step == 0u);  // x = -2, the candidate nearest W
+    const auto t2 = vantage::chooseTransit(poses, n, east_first, east, b, g, straight, memory);
+    REQUIRE(t2.goal == east);  // W (committed) has no candidate closer than B
+    CHECK(t2.step == 2u);
+    const auto t3 = vantage::chooseTransit(poses, n, west_first, west, a, g, straight, memory);
+    if (records) {
+      CHECK_FALSE(t3.goal.has_value());
+      CHECK(t3.step == 1u);  // the best candidate, 12
+      CHECK(memory.records.empty());  // the run of transits ended
+    } else {
+      CHECK(t3.goal == west);
+      CHECK(t3.step == 0u);
+    }
+  }
+  // A record does not stop real progress: at B, a candidate beyond it (x = -6) still qualifies.
+  vantage::MissionOptions::Goals g;
+  vantage::TransitMemory memory;
+  REQUIRE(vantage::chooseTransit(poses, n, west_first, west, a, g, straight, memory).step == 0u);
+  REQUIRE(memory.records.size() == 1);
+  CHECK(memory.records[0][2] == 18.0);
+  const std::vector<Pose2> wider{{-6.0, 0.0, 0.0}, {-2.0, 0.0, 0.0}, {2.0, 0.0, 0.0}, {-20.0, 0.0, 0.0}};
+  const std::vector<double> u{10.0, 10.0, 10.0, 100.0};
+  const auto on = vantage::chooseTransit(wider, 3, u, 3, b, g, straight, memory);
+  CHECK(on.goal == 3u);
+  CHECK(on.step == 0u);
+  CHECK(memory.records[0][2] == 14.0);
+  CHECK_THROWS_AS(vantage::chooseTransit(wider, 5, u, 3, a, g, straight, memory), vantage::InputError);
 }
 
 TEST_CASE("view goal rings lie on the grown ROI rectangle, evenly spaced, facing the centre", "[unit]") {

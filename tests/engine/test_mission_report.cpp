@@ -209,6 +209,7 @@ TEST_CASE("simulation checkpoint: JSON reads back bit for bit; anything else is 
   c.mission.committed_goal = Eigen::Vector2d(0.1, -6.9);
   c.mission.circle_next = 3;
   c.mission.unresolved = {{{-32768, 5, 32767}, 0.25}, {{1, 2, 3}, 0.0625}};
+  c.mission.transit_records = {{0.1, -6.9, 4.0000000000000009}, {-3.5, 2.0, 1e-3}};
   const std::string text = vantage::checkpointJson(c);
   const auto back = vantage::parseCheckpoint(text, "cp.json");
   CHECK(vantage::checkpointJson(back) == text);
@@ -220,6 +221,7 @@ TEST_CASE("simulation checkpoint: JSON reads back bit for bit; anything else is 
   CHECK(std::isnan(back.scans[1].coverage));
   CHECK(back.mission.committed_goal->y() == -6.9);
   CHECK(back.mission.unresolved == c.mission.unresolved);
+  CHECK(back.mission.transit_records == c.mission.transit_records);
   vantage::SimulationCheckpoint empty;
   empty.path = {{0, 0, 0}};
   CHECK_FALSE(vantage::parseCheckpoint(vantage::checkpointJson(empty), "empty.json").mission.first_best_utility);

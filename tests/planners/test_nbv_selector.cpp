@@ -91,6 +91,24 @@ TEST_CASE("NBV decision: costs, utilities, choice and termination by hand", "[un
   CHECK_THROWS_AS(selector.decide(far, std::vector<double>{1.0}, robot, visited, occupied), InputError);
 }
 
+TEST_CASE("NBV decision: candidates from turn_free_from on are not charged for lying behind", "[unit]") {
+  NbvSelector selector;
+  const Pose2 robot{0.0, 0.0, 0.0};  // facing +x
+  // Two RRT candidates (one behind), then two goals (one behind): only the RRT's is charged.
+  const std::vector<Pose2> poses{{3.0, 0.0, 0.0}, {-3.0, 0.0, 0.0}, {9.0, 0.0, 0.0}, {-9.0, 0.0, 0.0}};
+  const std::vector<double> gains{10.0, 10.0, 10.0, 12.0};
+  const auto charged = selector.decide(poses, gains, robot, {}, {});
+  CHECK(charged.traversal_costs == std::vector<double>{0.0, 0.3, 0.0, 0.3});
+  CHECK(charged.best == 0u);  // 12 x 0.7 < 10, and 0 and 2 tie
+  const auto free = selector.decide(poses, gains, robot, {}, {}, nullptr, 2);
+  CHECK(free.traversal_costs == std::vector<double>{0.0, 0.3, 0.0, 0.0});
+  CHECK(free.utilities[3] == Approx(12.0));
+  CHECK(free.best == 3u);
+  // Unreachable stays charged whatever the index.
+  const std::vector<bool> reachable{true, true, true, false};
+  CHECK(selector.decide(poses, gains, robot, {}, {}, &reachable, 2).utilities[3] == 0.0);
+}
+
 TEST_CASE("absolute termination and the default thresholds of Eq. 8", "[unit]") {
   NbvSelector selector(CostOptions{}, TerminationRule{5.0, 0.0});
   const Pose2 robot{0.0, 0.0, 0.0};

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <random>
@@ -110,6 +111,84 @@ double distanceAroundRoi(const Aabb& roi, double offset, const Eigen::Vector2d& 
   const double sa = place(a, oa), sb = place(b, ob);
   const double along = std::abs(sa - sb);
   return std::min(along, perimeter - along) + std::abs(oa - ob);
+}
+
+TransitChoice chooseTransit(const std::vector<Pose2>& poses, std::size_t n_candidates,
+                            const std::vector<double>& u, std::size_t best, const Pose2& robot,
+                            const MissionOptions::Goals& goals,
+                            const std::function<double(const Pose2&, const Eigen::Vector2d&)>& distance,
+                            TransitMemory& memory) {
+  if (n_candidates == 0 || n_candidates > poses.size() || u.size() != poses.size() || best >= poses.size())
+    throw InputError("chooseTransit: candidates, goals and utilities do not match");
+  TransitChoice c;
+  c.step = best;
+  if (best >= n_candidates) {
+    // The best view is a goal beyond the window. Walk towards it only when it beats the best RRT
+    // candidate by `advantage` and a step gets at least `min_progress` closer; otherwise drop it and
+    // look at the next goal. The step is the best RRT candidate among those that make `transit_share`
+    // of the largest progress (1: the candidate nearest the goal). Distance is the walk round the ROI
+    // (`around`; a straight line would lead into the wall between the robot and a goal on the far
+    // side), the last transit's goal is tried first (`commit`), so goals of near-equal utility on
+    // the far side do not alternate, and closer means closer than the run's closest step towards
+    // that goal (`record_progress`), so two goals cannot take turns. Each transit so brings the robot
+    // closer to one goal.
+    std::size_t best_local = 0;
+    for (std::size_t k = 1; k < n_candidates; ++k)
+      if (u[k] > u[best_local]) best_local = k;  // strict: lower index
+    std::vector<std::size_t> order;
+    for (std::size_t k = n_candidates; k < poses.size(); ++k) order.push_back(k);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return u[a] > u[b]; });
+    std::optional<std::size_t> kept;  // the last transit's goal, first when still offered
+    if (goals.commit && memory.committed_goal) {
+      const auto it = std::find_if(order.begin(), order.end(), [&](std::size_t k) {
+        return poses[k].x == memory.committed_goal->x() && poses[k].y == memory.committed_goal->y();
+      });
+      if (it != order.end()) {
+        kept = *it;
+        std::rotate(order.begin(), it, it + 1);
+      }
+    }
+    c.step = best_local;
+    for (const std::size_t k : order) {
+      const double advantage = kept == k ? goals.keep_advantage : goals.advantage;
+      if (!(u[k] > advantage * u[best_local])) continue;
+      const Eigen::Vector2d goal_xy(poses[k].x, poses[k].y);
+      double from = distance(robot, goal_xy);
+      if (goals.record_progress)
+        for (const auto& r : memory.records)
+          if (r[0] == goal_xy.x() && r[1] == goal_xy.y()) from = std::min(from, r[2]);
+      const auto progress = [&](std::size_t k2) { return from - distance(poses[k2], goal_xy); };
+      double most = -std::numeric_limits<double>::infinity();
+      for (std::size_t k2 = 0; k2 < n_candidates; ++k2) most = std::max(most, progress(k2));
+      if (most < goals.min_progress) continue;
+      const double need = std::max(goals.min_progress, goals.transit_share * most);
+      std::optional<std::size_t> step_to;
+      for (std::size_t k2 = 0; k2 < n_candidates; ++k2) {
+        if (progress(k2) < need) continue;
+        if (!step_to || u[k2] > u[*step_to]) step_to = k2;  // strict: lower index
+      }
+      if (!step_to) continue;
+      c.step = *step_to;
+      c.goal = k;
+      break;
+    }
+    memory.committed_goal.reset();
+    if (c.goal) memory.committed_goal = Eigen::Vector2d(poses[*c.goal].x, poses[*c.goal].y);
+  }
+  if (!c.goal) {
+    memory.records.clear();  // a view of the window's own ends the run of transits
+    return c;
+  }
+  const Eigen::Vector2d goal_xy(poses[*c.goal].x, poses[*c.goal].y);
+  const double reached = distance(poses[c.step], goal_xy);
+  const auto it = std::find_if(memory.records.begin(), memory.records.end(), [&](const std::array<double, 3>& r) {
+    return r[0] == goal_xy.x() && r[1] == goal_xy.y();
+  });
+  if (it == memory.records.end())
+    memory.records.push_back({goal_xy.x(), goal_xy.y(), reached});
+  else
+    (*it)[2] = std::min((*it)[2], reached);
+  return c;
 }
 
 PlannerKind parsePlannerKind(const std::string& name) {
@@ -243,7 +322,7 @@ struct Mission::Impl {
   int scans = 0;
   int circle_next = 0;
   int low_decisions = 0;  // consecutive decisions that met the termination rule
-  std::optional<Eigen::Vector2d> committed_goal;  // the last transit's goal (goals.commit)
+  TransitMemory transit_memory;  // goals.commit's goal and goals.record_progress's records
 };
 
 PointCloud Mission::Impl::objectVoxels(double ground_z) const {
@@ -410,67 +489,21 @@ Mission::Impl::Choice Mission::Impl::choose(const Pose2& pose, const planners::S
     const auto scores = scorer.score(views);
     for (std::size_t k = 0; k < scores.size(); ++k) gains[k] = scores[k].gain;
   }
-  c.decision = selector.decide(c.poses, gains, pose, visited, object);
+  c.decision = selector.decide(c.poses, gains, pose, visited, object, nullptr,
+                               options.goals.behind_cost ? c.poses.size() : candidates.size());
   c.chosen = c.decision.best.value_or(0);
   if (!nbv) {
     c.chosen = chooseBaseline(candidates);
     c.chosen_goal = c.chosen;
     return c;
   }
-  c.chosen_goal = c.chosen;
-  if (c.chosen >= candidates.size()) {
-    // The best view is a goal beyond the window. Walk towards it only when it beats the best RRT
-    // candidate by `advantage` and a step gets at least `min_progress` closer; otherwise drop it and
-    // look at the next goal. The step is the best RRT candidate among those that make `transit_share`
-    // of the largest progress (1: the candidate nearest the goal). Distance is the walk round the ROI
-    // (`around`; a straight line would lead into the wall between the robot and a goal on the far
-    // side), and the last transit's goal is tried first (`commit`), so goals of near-equal utility on
-    // the far side do not alternate. Each transit so brings the robot closer to one goal.
-    const auto& u = c.decision.utilities;
-    std::size_t best_local = 0;
-    for (std::size_t k = 1; k < candidates.size(); ++k)
-      if (u[k] > u[best_local]) best_local = k;  // strict: lower index
-    std::vector<std::size_t> order;
-    for (std::size_t k = candidates.size(); k < c.poses.size(); ++k) order.push_back(k);
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return u[a] > u[b]; });
-    std::optional<std::size_t> kept;  // the last transit's goal, first when still offered
-    if (options.goals.commit && committed_goal) {
-      const auto it = std::find_if(order.begin(), order.end(), [&](std::size_t k) {
-        return c.poses[k].x == committed_goal->x() && c.poses[k].y == committed_goal->y();
-      });
-      if (it != order.end()) {
-        kept = *it;
-        std::rotate(order.begin(), it, it + 1);
-      }
-    }
-    c.chosen = c.chosen_goal = best_local;
-    for (const std::size_t k : order) {
-      const double advantage = kept == k ? options.goals.keep_advantage : options.goals.advantage;
-      if (!(u[k] > advantage * u[best_local])) continue;
-      const Pose2& g = c.poses[k];
-      const Eigen::Vector2d goal_xy(g.x, g.y);
-      const auto distance = [&](const Pose2& p) { return distanceToGoal(p, goal_xy); };
-      const double from = distance(pose);
-      const auto progress = [&](std::size_t k2) { return from - distance(candidates.poses[k2]); };
-      double most = -std::numeric_limits<double>::infinity();
-      for (std::size_t k2 = 0; k2 < candidates.size(); ++k2) most = std::max(most, progress(k2));
-      if (most < options.goals.min_progress) continue;
-      const double need = std::max(options.goals.min_progress, options.goals.transit_share * most);
-      std::optional<std::size_t> step_to;
-      for (std::size_t k2 = 0; k2 < candidates.size(); ++k2) {
-        if (progress(k2) < need) continue;
-        if (!step_to || u[k2] > u[*step_to]) step_to = k2;  // strict: lower index
-      }
-      if (!step_to) continue;
-      c.chosen = *step_to;
-      c.chosen_goal = k;
-      c.transit = true;
-      c.far_goal = g;
-      break;
-    }
-    committed_goal.reset();
-    if (c.transit) committed_goal = Eigen::Vector2d(c.far_goal.x, c.far_goal.y);
-  }
+  const auto distance = [&](const Pose2& p, const Eigen::Vector2d& g) { return distanceToGoal(p, g); };
+  const TransitChoice t = chooseTransit(c.poses, candidates.size(), c.decision.utilities, c.chosen, pose,
+                                        options.goals, distance, transit_memory);
+  c.chosen = t.step;
+  c.chosen_goal = t.goal.value_or(t.step);
+  c.transit = t.goal.has_value();
+  if (c.transit) c.far_goal = c.poses[*t.goal];
   return c;
 }
 
@@ -709,7 +742,8 @@ MissionState Mission::state() const {
   MissionState s;
   s.first_best_utility = impl_->selector.firstBestUtility();
   s.low_decisions = impl_->low_decisions;
-  s.committed_goal = impl_->committed_goal;
+  s.committed_goal = impl_->transit_memory.committed_goal;
+  s.transit_records = impl_->transit_memory.records;
   s.circle_next = impl_->circle_next;
   s.unresolved = impl_->unresolved.entries();
   return s;
@@ -722,7 +756,8 @@ void Mission::restoreState(const MissionState& state) {
     if (!(w > 0.0) || !std::isfinite(w)) throw InputError("mission state: an information weight is not positive");
   impl_->selector.restoreFirstBestUtility(state.first_best_utility);
   impl_->low_decisions = state.low_decisions;
-  impl_->committed_goal = state.committed_goal;
+  impl_->transit_memory.committed_goal = state.committed_goal;
+  impl_->transit_memory.records = state.transit_records;
   impl_->circle_next = state.circle_next;
   impl_->unresolved.clear();
   for (const auto& [v, w] : state.unresolved) impl_->unresolved.scale(v, w);

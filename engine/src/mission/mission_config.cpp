@@ -191,6 +191,10 @@ Table makeTable(MissionConfig& c) {
   t.boolean("goals.around", m.goals.around,
             "progress to a goal counts the walk round the ROI; false: the straight-line distance");
   t.boolean("goals.commit", m.goals.commit, "keep the last transit's goal while it still qualifies");
+  t.boolean("goals.record_progress", m.goals.record_progress,
+            "a transit step must beat the closest step of the current run of transits towards its goal by min_progress");
+  t.boolean("goals.behind_cost", m.goals.behind_cost,
+            "charge a goal cost.behind when it lies behind the robot; false: goals are not charged for the heading");
   t.boolean("goals.scan_transits", m.goals.scan_transits,
             "scan at each transit step; false: walk on and decide again there, scanning where a view of the window wins");
   t.integer("goals.max_hops", m.goals.max_hops, "transit steps walked without a scan before one is scanned", 0);

@@ -129,6 +129,9 @@ std::string checkpointJson(const SimulationCheckpoint& c) {
                             ? json::array({c.mission.committed_goal->x(), c.mission.committed_goal->y()})
                             : json(nullptr);
   m["circle_next"] = c.mission.circle_next;
+  json records = json::array();
+  for (const auto& t : c.mission.transit_records) records.push_back(json::array({t[0], t[1], t[2]}));
+  m["transit_records"] = std::move(records);
   json weights = json::array();
   for (const auto& [v, w] : c.mission.unresolved) weights.push_back(json::array({v[0], v[1], v[2], w}));
   m["unresolved"] = std::move(weights);
@@ -208,6 +211,11 @@ SimulationCheckpoint parseCheckpoint(const std::string& text, const std::string&
     const auto v = r.reals(goal, 2, "committed_goal");
     c.mission.committed_goal = Eigen::Vector2d(v[0], v[1]);
   }
+  if (m.contains("transit_records"))  // absent from checkpoints written before goals.record_progress
+    for (const json& t : r.array(m, "transit_records")) {
+      const auto v = r.reals(t, 3, "transit_records");
+      c.mission.transit_records.push_back({v[0], v[1], v[2]});
+    }
   for (const json& w : r.array(m, "unresolved")) {
     if (!w.is_array() || w.size() != 4 || !w[0].is_number_integer() || !w[1].is_number_integer() ||
         !w[2].is_number_integer())

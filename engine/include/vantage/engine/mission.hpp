@@ -4,11 +4,13 @@
 // the path to it. It knows nothing about where sweeps come from (a real LiDAR or the simulator).
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vantage/engine/map_builder.hpp"
@@ -142,6 +144,18 @@ struct MissionOptions {
     /// than to whichever goal now scores best: goals of near-equal utility on the far side would
     /// otherwise alternate and the robot shuttle between their routes.
     bool commit = true;
+    /// `goals.record_progress`: over an unbroken run of transits, a step towards a goal must bring
+    /// the robot `min_progress` closer to it than the closest step of that run towards the same goal,
+    /// not only closer than where the robot stands. Two goals whose routes lead opposite ways round
+    /// the ROI (or one the robot cannot reach) otherwise take turns, and the robot walks to and fro
+    /// between two poses for the rest of the mission. With it every transit step sets a record, so a
+    /// run of transits ends. A view of the window's own (a decision that is not a transit) ends the run.
+    bool record_progress = true;
+    /// `goals.behind_cost`: charge a goal `cost.behind` when it lies behind the robot, as an RRT
+    /// candidate is. false: a goal is several steps away and its walk ends facing its own way; the
+    /// heading the last scan left the robot in says nothing about it, and charging it makes the goal
+    /// of a transit flip with the heading each scan happened to end in.
+    bool behind_cost = false;
     /// `goals.scan_transits`: scan at every transit step (the robot decides again only after a scan).
     /// false: a transit step is walked, not scanned; the robot decides again there on the same map
     /// (the window, candidates and goals round the step) and scans where a decision keeps a view of
@@ -182,6 +196,34 @@ struct MissionOptions {
 [[nodiscard]] double distanceAroundRoi(const Aabb& roi, double offset, const Eigen::Vector2d& a,
                                        const Eigen::Vector2d& b);
 
+/// What a run of transits carries from one decision to the next.
+struct TransitMemory {
+  std::optional<Eigen::Vector2d> committed_goal;  ///< the last transit's goal (goals.commit)
+  /// goals.record_progress: per goal of the current run of transits (x, y), the closest its steps came.
+  std::vector<std::array<double, 3>> records;
+};
+
+/// What a decision acts on: the RRT candidate to walk to and, for a transit, the goal it walks towards.
+struct TransitChoice {
+  std::size_t step = 0;
+  std::optional<std::size_t> goal;
+};
+
+/// The transit rule of MissionOptions::Goals. `poses` are the decision's `n_candidates` RRT candidates
+/// followed by its goals, `u` their utilities and `best` the index of the largest. When `best` is a
+/// candidate, the decision acts on it. When it is a goal, the goals are tried from the highest utility
+/// (the committed goal first): one qualifies when its utility exceeds `advantage` (`keep_advantage`
+/// for the committed one) times the best candidate's and a candidate stands `min_progress` closer to
+/// it by `distance` than the robot (and, with `record_progress`, than the run's closest step towards
+/// it); the step is then the best of the candidates making `transit_share` of the largest progress.
+/// No goal qualifying, the decision acts on the best candidate. `memory` is updated: a decision that
+/// is not a transit ends the run. Throws vantage::InputError when the sizes do not match.
+[[nodiscard]] TransitChoice chooseTransit(const std::vector<Pose2>& poses, std::size_t n_candidates,
+                                          const std::vector<double>& u, std::size_t best, const Pose2& robot,
+                                          const MissionOptions::Goals& goals,
+                                          const std::function<double(const Pose2&, const Eigen::Vector2d&)>& distance,
+                                          TransitMemory& memory);
+
 /// What the mission decided after a scan.
 struct MissionStep {
   enum class Outcome {
@@ -207,6 +249,8 @@ struct MissionState {
   std::optional<double> first_best_utility;      ///< the termination rule's reference (Eq. 10)
   int low_decisions = 0;                         ///< consecutive decisions that met the rule
   std::optional<Eigen::Vector2d> committed_goal;  ///< the last transit's goal (goals.commit)
+  /// goals.record_progress: per goal of the current run of transits (x, y), the closest its steps came.
+  std::vector<std::array<double, 3>> transit_records;
   int circle_next = 0;                           ///< circle baseline: waypoints taken
   /// ig.unresolved's information weights, in Morton order.
   std::vector<std::pair<kernels::VoxelIndex, double>> unresolved;

@@ -37,10 +37,13 @@ class NbvSelector {
   /// Decides among `candidates` with their `gains` (same length, else vantage::InputError). `visited`
   /// are the scan poses so far (the current one included), `occupied` the occupied voxel centres of the
   /// ROI map (only x, y are used). `reachable` (optional, same length) marks candidates a valid path
-  /// reaches; RRT nodes all are, which is the default.
+  /// reaches; RRT nodes all are, which is the default. Candidates from index `turn_free_from` on are
+  /// not charged `CostOptions::behind` (view goals several steps away, whose walk ends facing its own
+  /// way); by default every candidate is.
   [[nodiscard]] NbvDecision decide(const std::vector<Pose2>& candidates, const std::vector<double>& gains,
                                    const Pose2& robot, const std::vector<Pose2>& visited,
-                                   const PointCloud& occupied, const std::vector<bool>* reachable = nullptr);
+                                   const PointCloud& occupied, const std::vector<bool>* reachable = nullptr,
+                                   std::size_t turn_free_from = static_cast<std::size_t>(-1));
   /// Same, with the gains from `gain` (called once with all candidates).
   [[nodiscard]] NbvDecision decide(const std::vector<Pose2>& candidates, const GainFunction& gain,
                                    const Pose2& robot, const std::vector<Pose2>& visited,
