@@ -128,7 +128,7 @@ struct MissionOptions {
     /// `goals.keep_advantage`: the goal of the last transit (with `commit`) is kept while its utility
     /// exceeds this times the best RRT candidate's: a hysteresis below `advantage`, so a transit is not
     /// dropped half-way round the object when a scan on the way lowers the goal's utility a little
-    /// (for instance by turning the robot so that the goal lies behind it). `advantage`: none.
+    /// (with `behind_cost`, for instance, by turning the robot so that the goal lies behind it). `advantage`: none.
     double keep_advantage = 1.5;
     /// `goals.min_progress`, m: a transit must bring the robot at least this much closer to its goal.
     double min_progress = 1.0;
