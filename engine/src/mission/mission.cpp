@@ -120,8 +120,14 @@ TransitChoice chooseTransit(const std::vector<Pose2>& poses, std::size_t n_candi
                             TransitMemory& memory) {
   if (n_candidates == 0 || n_candidates > poses.size() || u.size() != poses.size() || best >= poses.size())
     throw InputError("chooseTransit: candidates, goals and utilities do not match");
+  // goals.record_progress: the run's closest step towards a goal, if the run has walked towards it.
+  const auto recordOf = [&](const Eigen::Vector2d& g) {
+    return std::find_if(memory.records.begin(), memory.records.end(),
+                        [&](const std::array<double, 3>& r) { return r[0] == g.x() && r[1] == g.y(); });
+  };
   TransitChoice c;
   c.step = best;
+  std::vector<double> progress(n_candidates);
   if (best >= n_candidates) {
     // The best view is a goal beyond the window. Walk towards it only when it beats the best RRT
     // candidate by `advantage` and a step gets at least `min_progress` closer; otherwise drop it and
@@ -154,17 +160,18 @@ TransitChoice chooseTransit(const std::vector<Pose2>& poses, std::size_t n_candi
       if (!(u[k] > advantage * u[best_local])) continue;
       const Eigen::Vector2d goal_xy(poses[k].x, poses[k].y);
       double from = distance(robot, goal_xy);
-      if (goals.record_progress)
-        for (const auto& r : memory.records)
-          if (r[0] == goal_xy.x() && r[1] == goal_xy.y()) from = std::min(from, r[2]);
-      const auto progress = [&](std::size_t k2) { return from - distance(poses[k2], goal_xy); };
+      if (const auto r = recordOf(goal_xy); goals.record_progress && r != memory.records.end())
+        from = std::min(from, (*r)[2]);
       double most = -std::numeric_limits<double>::infinity();
-      for (std::size_t k2 = 0; k2 < n_candidates; ++k2) most = std::max(most, progress(k2));
+      for (std::size_t k2 = 0; k2 < n_candidates; ++k2) {
+        progress[k2] = from - distance(poses[k2], goal_xy);
+        most = std::max(most, progress[k2]);
+      }
       if (most < goals.min_progress) continue;
       const double need = std::max(goals.min_progress, goals.transit_share * most);
       std::optional<std::size_t> step_to;
       for (std::size_t k2 = 0; k2 < n_candidates; ++k2) {
-        if (progress(k2) < need) continue;
+        if (progress[k2] < need) continue;
         if (!step_to || u[k2] > u[*step_to]) step_to = k2;  // strict: lower index
       }
       if (!step_to) continue;
@@ -181,9 +188,7 @@ TransitChoice chooseTransit(const std::vector<Pose2>& poses, std::size_t n_candi
   }
   const Eigen::Vector2d goal_xy(poses[*c.goal].x, poses[*c.goal].y);
   const double reached = distance(poses[c.step], goal_xy);
-  const auto it = std::find_if(memory.records.begin(), memory.records.end(), [&](const std::array<double, 3>& r) {
-    return r[0] == goal_xy.x() && r[1] == goal_xy.y();
-  });
+  const auto it = recordOf(goal_xy);
   if (it == memory.records.end())
     memory.records.push_back({goal_xy.x(), goal_xy.y(), reached});
   else
