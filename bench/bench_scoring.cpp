@@ -164,6 +164,7 @@ ScoreOptions optionsFor(GainKind kind) {
     o.model = GainModel::Paper;
     o.unknown_low = 0.2;
     o.unknown_high = 0.8;
+    o.endpoint_information = true;
   }
   o.weight_near = o.weight_far = 0.0;
   o.gain = kind;

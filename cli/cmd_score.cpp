@@ -113,6 +113,10 @@ Command addScoreCommand(CLI::App& root) {
                                                  io::formatShortest(ScoreOptions{}.weight_far)
                                            : std::string("off")) +
           "; 0,0 turns it off)");
+  app->add_option("--endpoint-information", s.endpoint_information,
+                  "Whether the occupied endpoint of a ray adds its information (ig.endpoint_information; "
+                  "SPEC section 2: true)")
+      ->default_str(s.endpoint_information ? "true" : "false");
   app->add_option("--roi", args->roi,
                   "Region of interest x0,y0,z0,x1,y1,z1 (default: the map's bounding box)");
   app->add_option("--step", s.step, "Angular step of the ray pattern in degrees (ig.angular_step_deg)")

@@ -24,7 +24,7 @@ map:
   max_range: -1  # insertion max range, m; < 0 unlimited (OctoMap default)
   clear_void_rays: true  # clear free space along rays with no return (SPEC §1 step 3)
   void_ray_range: 2e+01  # how far void rays clear, m
-  clear_through_roi: false  # returns beyond the ROI clear the ROI cells their rays cross (OctoMap's bounding-box limit ignores such rays)
+  clear_through_roi: true  # returns beyond the ROI clear the ROI cells their rays cross (OctoMap's bounding-box limit ignores such rays)
   clear_robot_volume: true  # observe the robot's own volume (footprint cylinder up to the sensor) as free after each scan
   robot_volume_floor: 0.1  # the robot volume starts this far above its ground, m
 
@@ -35,11 +35,11 @@ ig:
     near: 1  # frontier weight: ray gain x (clamp(r_f, near, far) / far)^2, m (SPEC §2b)
     far: 1e+01  # frontier weight's far range, m; <= 0 disables it
     dense: 0  # the weight grows as r^2 up to this range and as r beyond, m; <= 0: r^2 up to far
-  endpoint_information: true  # the occupied endpoint of a ray adds its information (SPEC §2); false: only the unknown space before the surface counts
+  endpoint_information: false  # the occupied endpoint of a ray adds its information (SPEC §2); false: only the unknown space before the surface counts
   kernel: auto  # scoring kernel: auto (the grid where it applies, else the boxes), boxes (Embree over merged leaves) or grid (8^3 voxel bricks; transparent model, oa or uv); the same gains within SPEC §2's exactness
   unknown_transmittance: 0  # transparent model: the visibility an unknown voxel lets through, in (0, 1); 0: 1 - P_o (SPEC §2b)
   ground_occludes: true  # candidate rays end below the known terrain (SPEC §2b)
-  ground_margin: 0.1  # how far below the known floor a ray is cut, m
+  ground_margin: 0  # how far below the known floor a ray is cut, m
   unresolved:
     factor: 1  # after each scan, unknown voxels its pose reached and left unknown weigh this x (SPEC §2b); 1: off
     min_visibility: 0.5  # a voxel counts as reached from this visibility up
@@ -106,7 +106,9 @@ termination:
   absolute: 0  # stop when U_best < this (Eq. 10); 0 disables
   relative: 0.2  # stop when U_best < this x the first U_best; 0 disables
   patience: 3  # the rule must hold on this many consecutive decisions
-  growth: 0  # a decision also meets the rule when its scan added fewer surface cells than this share of those found; 0 disables
+  growth: 0.01  # the growth rule: a decision's scan added fewer surface cells than this share of those found; 0 disables
+  combine: all  # all: every enabled rule (utility, growth) must hold on a decision; any: either one
+  transits: false  # a decision walking towards a view goal beyond the window can meet the rule; false: it never does
   cell: 0.2  # side of the surface cells the growth rule counts, m
 
 lidar:

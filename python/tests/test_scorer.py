@@ -55,8 +55,10 @@ def fixture_octree(fixture_map):
 CASES = [
     ({"step": 3.0}, ["--step", "3"]),
     (
-        {"gain": "rse", "model": "paper", "unknown_band": (0.2, 0.8), "frontier_weight": (0.0, 0.0), "step": 4.0},
-        ["--gain", "rse", "--model", "paper", "--unknown-band", "0.2,0.8", "--frontier-weight", "0,0", "--step", "4"],
+        {"gain": "rse", "model": "paper", "unknown_band": (0.2, 0.8), "frontier_weight": (0.0, 0.0),
+         "endpoint_information": True, "step": 4.0},
+        ["--gain", "rse", "--model", "paper", "--unknown-band", "0.2,0.8", "--frontier-weight", "0,0",
+         "--endpoint-information", "true", "--step", "4"],
     ),
     (
         {"gain": "uv", "roi": (-2.0, -10.0, -1.0, 15.0, 5.0, 6.0), "max_range": 12.5, "min_visibility": 0.0,
@@ -101,6 +103,7 @@ def test_defaults_are_the_programs(cli):
     assert float(default("--max-range")) == options["max_range"]
     assert float(default("--min-visibility")) == options["min_visibility"]
     assert int(default("--threads")) == options["threads"]
+    assert default("--endpoint-information") == str(options["endpoint_information"]).lower()
     band = re.search(r"ig\.unknown_low/high; default ([^,]+),([^)]+)\)", help_text)
     assert (float(band.group(1)), float(band.group(2))) == options["unknown_band"]
     weight = re.search(r"ig\.frontier_weight; default ([^,]+),([^;]+);", help_text)
@@ -152,6 +155,7 @@ def test_options_are_the_documented_defaults():
         "model": "transparent",
         "unknown_band": (0.45, 0.55),
         "frontier_weight": (1.0, 10.0),
+        "endpoint_information": False,
         "roi": None,
         "step": 1.0,
         "max_range": 20.0,

@@ -66,6 +66,7 @@ class Scorer:
         model: str = "transparent",
         unknown_band: Optional[Tuple[float, float]] = None,
         frontier_weight: Optional[Tuple[float, float]] = None,
+        endpoint_information: bool = False,
         roi: Optional[Sequence[float]] = None,
         step: float = 1.0,
         max_range: float = 20.0,

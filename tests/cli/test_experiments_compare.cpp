@@ -289,8 +289,10 @@ TEST_CASE("vantage experiments compare: configuration columns, and baselines wit
 TEST_CASE("vantage experiments compare runs the baselines at the NBV run's scans when it stops early",
           "[integration]") {
   const auto dir = vantage::test::scratchDir("cli-compare-early");
-  // A utility threshold no candidate reaches: NBV stops after its first scan, well inside --max-scans.
-  vantage::test::writeFile(dir / "stop.yaml", tinyConfig("", "termination:\n  absolute: 1e12\n  patience: 1\n"));
+  // A utility threshold no candidate reaches, the growth rule off: NBV stops after its first scan,
+  // well inside --max-scans.
+  vantage::test::writeFile(dir / "stop.yaml",
+                           tinyConfig("", "termination:\n  absolute: 1e12\n  patience: 1\n  growth: 0\n"));
   const fs::path crate = writeCrateScene(dir);
   const auto r = vantage::test::runCli("experiments compare --quiet --scenes " + quoted(crate) +
                                            " --seeds 1 --max-scans 3 --config " + quoted(dir / "stop.yaml") +

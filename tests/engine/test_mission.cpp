@@ -144,6 +144,7 @@ TEST_CASE("termination.growth ends a mission whose scans stop finding surface", 
   c.mission.termination = {0.0, 0.0};
   c.mission.termination_patience = 2;
   c.mission.termination_growth = 1.0;
+  c.mission.termination_transits = true;  // its transit decisions count too (it makes some)
   const MissionResult r = runCar(c);
   REQUIRE(r.scans.size() == 3);
   CHECK(r.terminated_by == "utility_threshold");
@@ -152,6 +153,54 @@ TEST_CASE("termination.growth ends a mission whose scans stop finding surface", 
   c.mission.termination_growth = 0.0;
   c.mission.max_scans = 4;
   CHECK(runCar(c).terminated_by == "scan_budget");
+}
+
+TEST_CASE("termination.combine: all needs every enabled rule, any one of them", "[integration]") {
+  // The growth rule holds from the second decision on (share 1); the utility rule never does (U_best
+  // below 1e-9 of the first). Any: the growth rule alone ends the mission after scan 3 (patience 2).
+  // All: the utility rule must hold too, so the mission runs to its budget.
+  MissionConfig c = smallConfig(4, 0);
+  c.mission.termination = {0.0, 1e-9};
+  c.mission.termination_patience = 2;
+  c.mission.termination_growth = 1.0;
+  c.mission.termination_transits = true;  // its transit decisions count too (it makes some)
+  c.mission.termination_combine = vantage::MissionOptions::Combine::kAny;
+  const MissionResult any = runCar(c);
+  CHECK(any.scans.size() == 3);
+  CHECK(any.terminated_by == "utility_threshold");
+  c.mission.termination_combine = vantage::MissionOptions::Combine::kAll;
+  const MissionResult all = runCar(c);
+  CHECK(all.scans.size() == 4);
+  CHECK(all.terminated_by == "scan_budget");
+  // All, with the utility rule holding on every decision after the first (U_best below 100 x the
+  // first): both hold, and the mission ends as with the growth rule alone.
+  c.mission.termination = {0.0, 100.0};
+  CHECK(runCar(c).scans.size() == 3);
+}
+
+TEST_CASE("termination.transits false: a walk towards a far view goal never ends the mission", "[integration]") {
+  // The mission without a termination rule, to find its first transit decision k.
+  MissionConfig base = smallConfig(8, 0);
+  base.mission.termination = {0.0, 0.0};
+  base.mission.termination_growth = 0.0;
+  const MissionResult a = runCar(base);
+  const auto first = std::find_if(a.scans.begin(), a.scans.end(), [](const ScanRecord& s) { return s.transit; });
+  REQUIRE(first != a.scans.end());
+  const std::size_t k = static_cast<std::size_t>(first - a.scans.begin());
+  // A utility rule every decision meets (U_best below 100 x the first), with the patience reached
+  // exactly on decision k: counting transits, the mission ends there; not counting them, it goes on.
+  MissionConfig c = base;
+  c.mission.termination = {0.0, 100.0};
+  c.mission.termination_patience = static_cast<int>(k) + 1;
+  c.mission.termination_transits = true;
+  const MissionResult stop = runCar(c);
+  CHECK(stop.scans.size() == k + 1);
+  CHECK(stop.terminated_by == "utility_threshold");
+  c.mission.termination_transits = false;
+  const MissionResult go = runCar(c);
+  REQUIRE(go.scans.size() > k + 1);
+  CHECK(go.scans[k].transit);
+  CHECK(describe(go.scans[k]) == describe(a.scans[k]));
 }
 
 TEST_CASE("goals.scan_transits false walks on from a transit step instead of scanning it", "[integration]") {
@@ -354,6 +403,8 @@ TEST_CASE("docs/paper_model.yaml selects SPEC §2 exactly, the default is the tr
   CHECK(c.mission.ig.model == vantage::GainModel::Transparent);
   CHECK(c.mission.ig.weight_far > 0.0);
   CHECK(c.mission.insert.clear_void_rays);
+  CHECK(c.mission.insert.clear_through_roi);
+  CHECK_FALSE(c.mission.ig.endpoint_information);
   CHECK(c.mission.ground_occludes);
   CHECK(c.mission.goals.enabled);
   vantage::applyMissionConfig(vantage::io::ConfigTree::fromFile(
@@ -364,9 +415,12 @@ TEST_CASE("docs/paper_model.yaml selects SPEC §2 exactly, the default is the tr
   CHECK(ig.unknown_low == 0.2);
   CHECK(ig.unknown_high == 0.8);
   CHECK(ig.weight_far == 0.0);
+  CHECK(ig.endpoint_information);
   CHECK_FALSE(c.mission.insert.clear_void_rays);
+  CHECK_FALSE(c.mission.insert.clear_through_roi);
   CHECK_FALSE(c.mission.ground_occludes);
   CHECK_FALSE(c.mission.goals.enabled);
+  CHECK(c.mission.termination_growth == 0.0);
 }
 
 TEST_CASE("Mission rejects bad options and input", "[unit]") {

@@ -215,6 +215,7 @@ ScoreOptions coarseOptions(double step, double range) {
   o.unknown_low = 0.2;
   o.unknown_high = 0.8;
   o.weight_near = o.weight_far = 0.0;
+  o.endpoint_information = true;  // SPEC §2
   o.rays.angular_step_deg = step;
   o.rays.max_range = range;
   o.threads = 2;

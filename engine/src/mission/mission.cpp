@@ -582,16 +582,22 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   Choice choice = choose(pose, candidates, ground_z);
   bool converged = false;
   if (nbv) {
-    // Eq. 10 on the utility of what the robot can act on.
+    // Eq. 10 on the utility of what the robot can act on, and the growth rule on what this scan
+    // found (less new surface than termination.growth of all found so far); termination.combine
+    // joins the enabled ones.
+    const bool utility_on = options.termination.absolute > 0.0 || options.termination.relative > 0.0;
+    const bool growth_on = options.termination_growth > 0.0;
     const auto first = selector.firstBestUtility();
-    converged = first && planners::TerminationRule(options.termination)
-                             .shouldStop(choice.decision.utilities[choice.chosen_goal], *first);
-  }
-  if (nbv && options.termination_growth > 0.0) {
-    // termination.growth: this scan found less new surface than that share of all found so far.
-    const bool stalled = static_cast<double>(rec.new_surface_cells) <
-                         options.termination_growth * static_cast<double>(rec.surface_cells);
-    converged = converged || stalled;
+    const bool low_utility = utility_on && first &&
+                             planners::TerminationRule(options.termination)
+                                 .shouldStop(choice.decision.utilities[choice.chosen_goal], *first);
+    const bool stalled = growth_on && static_cast<double>(rec.new_surface_cells) <
+                                          options.termination_growth * static_cast<double>(rec.surface_cells);
+    if (options.termination_combine == MissionOptions::Combine::kAny)
+      converged = low_utility || stalled;
+    else
+      converged = (utility_on || growth_on) && (low_utility || !utility_on) && (stalled || !growth_on);
+    if (choice.transit && !options.termination_transits) converged = false;
   }
   double t_nbv_s = secondsSince(t_nbv);
 

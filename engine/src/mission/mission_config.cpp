@@ -206,7 +206,18 @@ Table makeTable(MissionConfig& c) {
   t.integer("termination.patience", m.termination_patience,
             "the rule must hold on this many consecutive decisions", 1);
   t.real("termination.growth", m.termination_growth,
-         "a decision also meets the rule when its scan added fewer surface cells than this share of those found; 0 disables");
+         "the growth rule: a decision's scan added fewer surface cells than this share of those found; 0 disables");
+  t.choice<MissionOptions::Combine>(
+      "termination.combine", m.termination_combine,
+      "all: every enabled rule (utility, growth) must hold on a decision; any: either one",
+      [](const std::string& s) {
+        if (s == "all") return MissionOptions::Combine::kAll;
+        if (s == "any") return MissionOptions::Combine::kAny;
+        throw InputError("termination.combine must be all or any, got '" + s + "'");
+      },
+      [](MissionOptions::Combine k) { return std::string(k == MissionOptions::Combine::kAll ? "all" : "any"); });
+  t.boolean("termination.transits", m.termination_transits,
+            "a decision walking towards a view goal beyond the window can meet the rule; false: it never does");
   t.real("termination.cell", m.termination_cell, "side of the surface cells the growth rule counts, m");
 
   LidarOptions& l = c.lidar;

@@ -37,6 +37,7 @@ ScoreOptions toScoreOptions(const ScoreSettings& s) {
     std::tie(options.unknown_low, options.unknown_high) = checkedPair(*s.unknown_band, "--unknown-band");
   if (s.frontier_weight)
     std::tie(options.weight_near, options.weight_far) = checkedPair(*s.frontier_weight, "--frontier-weight");
+  options.endpoint_information = s.endpoint_information;
   if (!std::isfinite(s.step) || s.step <= 0.0)
     throw InputError("--step must be a positive number of degrees");
   if (!std::isfinite(s.max_range) || s.max_range <= 0.0)

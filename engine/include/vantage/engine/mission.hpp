@@ -70,14 +70,19 @@ struct MissionOptions {
   /// `map.*` (SPEC §1 step 3), with void rays clearing free space up to the candidates' ray length
   /// (SPEC §2b: the paper's "future version"; 20 m = `ig.max_range`): sky seen through the ROI is free,
   /// so the transparent model stops paying for the air above an object.
-  InsertOptions insert = {-1.0, true, 20.0};
+  /// Returns beyond the ROI clear the ROI cells their rays cross (`map.clear_through_roi`): OctoMap's
+  /// bounding-box limit drops such a return whole, so the ground hits round the object, most of a
+  /// sweep, never cleared the ROI's low margin and every later view paid for it again.
+  InsertOptions insert = {-1.0, true, 20.0, true};
   ScoreOptions ig;  ///< `ig.*` (SPEC §2)
   /// `ig.ground_occludes` (SPEC §2b): candidate rays end where they pass below the terrain the robot
   /// knows (its elevation map's floor), so the ROI's slab under the ground adds nothing.
   bool ground_occludes = true;
-  /// `ig.ground_margin`, m: how far below the known floor a ray must pass to be cut. 0.10 m = two map
-  /// voxels: the ground's own occupied voxels (3 cm range noise) still end the rays that reach them.
-  double ground_margin = 0.10;
+  /// `ig.ground_margin`, m: how far below the known floor a ray must pass to be cut. 0, the default, is
+  /// SPEC §2b's rule (a ray ends where it passes below the known terrain): with a margin, a ray aimed
+  /// at a patch of ground no return has marked occupied crosses the margin's never-observed voxels
+  /// (1.04 nats for two voxels) that no scan can resolve.
+  double ground_margin = 0.0;
   /// `ig.unresolved.*` (SPEC §2b, "unresolved voxels"): after each scan, the voxels of the unknown band
   /// that the scan's own pose, scored as a candidate on the rays the rolling sweep samples
   /// (kernels::rollScanCovers), reaches with visibility >= `min_visibility` and that the scan left
@@ -176,9 +181,20 @@ struct MissionOptions {
   /// then 0.20–0.34 while coverage rose to 86 %), so a single low decision does not end the mission.
   planners::TerminationRule termination{0.0, 0.20};
   int termination_patience = 3;  ///< `termination.patience`: consecutive decisions below the threshold
-  /// `termination.growth`: a decision also meets the rule when its scan added fewer surface cells
+  /// `termination.growth`: the growth rule holds on a decision when its scan added fewer surface cells
   /// (ScanRecord::new_surface_cells) than this share of those found so far; 0 disables.
-  double termination_growth = 0.0;
+  double termination_growth = 0.01;
+  /// `termination.combine`: how the utility rule (Eq. 10) and the growth rule make a decision meet the
+  /// termination rule. All (the default): every enabled rule must hold, so a mission ends where the
+  /// model predicts little *and* the scans find little; a stall the model still values, or a
+  /// prediction fallen low while scans still find surface, goes on. Any: either rule. With no rule
+  /// enabled a mission never ends before its budget.
+  enum class Combine { kAll, kAny } termination_combine = Combine::kAll;
+  /// `termination.transits`: whether a decision that walks towards a view goal beyond the window can
+  /// meet the termination rule. false (the default): it never does. A transit is the planner finding
+  /// more to see elsewhere, and the scans on the way, by design, find little: with them counted the
+  /// SUV's seed 5 ended after 9 scans at 62.8 %, half-way round to its unseen side.
+  bool termination_transits = false;
   double termination_cell = 0.2;  ///< `termination.cell`: side of the surface cells, m
   double walk_speed = 0.5;       ///< `time.walk_speed`, m/s (SPEC §4)
   double scan_duration = 20.0;   ///< `time.scan_duration`, s per scan action (SPEC §4)

@@ -20,6 +20,7 @@ struct ScoreSettings {
   std::string model = kernels::gainModelName(ScoreOptions{}.model);  ///< --model: paper or transparent
   std::optional<std::pair<double, double>> unknown_band;             ///< --unknown-band low,high
   std::optional<std::pair<double, double>> frontier_weight;  ///< --frontier-weight near,far (0,0: off)
+  bool endpoint_information = ScoreOptions{}.endpoint_information;  ///< --endpoint-information
   std::optional<Aabb> roi;                                   ///< --roi; default: the map's
   double step = ScoreOptions{}.rays.angular_step_deg;        ///< --step, degrees
   double max_range = ScoreOptions{}.rays.max_range;          ///< --max-range, m

@@ -62,9 +62,13 @@ struct ScoreOptions {
   /// 8.6 cm at 2.5 m, twice the coverage tolerance, so a farther surface is only partly covered by one
   /// sweep. 0: r² up to far.
   double weight_dense = 0.0;
-  /// `ig.endpoint_information`: the occupied endpoint of a ray adds its information (SPEC §2). false:
-  /// only the unknown space before the surface counts (kernels::GainParams::endpoint_information).
-  bool endpoint_information = true;
+  /// `ig.endpoint_information`: the occupied endpoint of a ray adds its information, V·H(P_o) (SPEC §2,
+  /// true). false, the product's: only the unknown space before the surface counts
+  /// (kernels::GainParams::endpoint_information). A surface hit once (P_o = 0.7) pays 0.61 nats on every
+  /// later ray that reaches it, and a far candidate sees most of the seen surface at full frontier
+  /// weight, so with it the views drift away from the object re-observing what the map shows
+  /// (docs/RESULTS.md, "Only unknown space pays").
+  bool endpoint_information = false;
   /// `ig.unknown_transmittance`: the visibility an unknown voxel lets through under the transparent
   /// model, instead of 1 − P_o; 0: 1 − P_o (kernels::GainParams::unknown_transmittance).
   double unknown_transmittance = 0.0;
