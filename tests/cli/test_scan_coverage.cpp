@@ -99,6 +99,37 @@ TEST_CASE("vantage scan writes a car sweep, its processed sweep and map, and cov
   CHECK(k["ground_truth"].get<std::size_t>() > 10000);
   CHECK(k["coverage"].get<double>() ==
         Approx(static_cast<double>(k["observed"].get<std::size_t>()) / k["ground_truth"].get<double>()));
+  CHECK_FALSE(k.contains("facing"));
+
+  // Split by the way the surface faces, and what was missed written out: one side of the car is seen.
+  const auto missed = dir / "missed.ply";
+  const auto cf = runCli("coverage --scene car --json --by-facing --missed \"" + missed.string() +
+                             "\" --cloud \"" + (dir / "processed.ply").string() + "\"",
+                         "coverage-car-facing");
+  INFO(cf.err);
+  REQUIRE(cf.status == 0);
+  const auto f = nlohmann::json::parse(cf.out);
+  CHECK(f["coverage"].get<double>() == cp);
+  std::size_t gt = 0, seen = 0;
+  for (const char* name : {"+x", "-x", "+y", "-y", "+z", "-z"}) {
+    INFO(name);
+    REQUIRE(f["facing"].contains(name));
+    gt += f["facing"][name]["ground_truth"].get<std::size_t>();
+    seen += f["facing"][name]["observed"].get<std::size_t>();
+  }
+  CHECK(gt == k["ground_truth"].get<std::size_t>());
+  CHECK(seen == k["observed"].get<std::size_t>());
+  // The robot stood at y = -4.9: the car's -y side is seen far better than its +y side.
+  CHECK(f["facing"]["-y"]["coverage"].get<double>() > 0.5);
+  CHECK(f["facing"]["-y"]["coverage"].get<double>() > 3.0 * f["facing"]["+y"]["coverage"].get<double>());
+  CHECK(vantage::io::readPointCloud(missed.string()).size() ==
+        k["ground_truth"].get<std::size_t>() - k["observed"].get<std::size_t>());
+  const auto text = runCli("coverage --scene car --by-facing --cloud \"" + (dir / "processed.ply").string() + "\"",
+                           "coverage-car-facing-text");
+  REQUIRE(text.status == 0);
+  CHECK(std::stod(text.out) == cp);  // the first line stays c_p
+  CHECK(std::count(text.out.begin(), text.out.end(), '\n') == 7);
+  CHECK(text.out.find("\n-y ") != std::string::npos);
 }
 
 TEST_CASE("vantage scan and coverage reject bad input in one line with status 2", "[integration]") {
@@ -120,6 +151,8 @@ TEST_CASE("vantage scan and coverage reject bad input in one line with status 2"
            "coverage --scene car --cloud \"" + (dir / "missing.ply").string() + "\"",
            "coverage --scene car --cloud \"" + (dir / "empty.ply").string() + "\"",
            "coverage --scene car",
+           "coverage --scene car --cloud \"" + (dir / "ok.txt").string() + "\" --missed \"" +
+               (dir / "missed.xyz").string() + "\"",
        })
     checkOneLineError(args, "scan-bad");
   CHECK_FALSE(std::filesystem::exists(dir / "out"));  // nothing written before the input was checked

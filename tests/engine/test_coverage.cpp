@@ -1,6 +1,10 @@
 // Coverage c_p against known answers: the samples themselves (100 %), an independent sampling of
 // the same mesh (~100 %), the cloud shifted off the surface by 10 cm (0 %), half the object (~50 %).
 #include <catch2/catch.hpp>
+#include <Eigen/Geometry>
+
+#include <string>
+#include <vector>
 
 #include "vantage/engine/coverage.hpp"
 #include "vantage/kernels/error.hpp"
@@ -94,4 +98,63 @@ TEST_CASE("incremental coverage accumulates sweeps and equals the one-off value"
   eval.reset();
   CHECK(eval.coverage() == 0.0);
   CHECK_THROWS_AS(CoverageEvaluator(TriangleMesh{}), vantage::InputError);
+}
+
+TEST_CASE("coverage by facing: a cloud on one face of a box observes that face and no other", "[unit]") {
+  const TriangleMesh box = unitBox();  // outward normals
+  std::vector<std::uint32_t> tri;
+  const PointCloud with = vantage::sampleSurface(box, 0.02, 5, 2, &tri);
+  CHECK(with == vantage::sampleSurface(box, 0.02, 5, 1));  // the same samples with or without indices
+  REQUIRE(tri.size() == with.size());
+  for (std::size_t i = 0; i < with.size(); i += 97) {  // each sample lies on its own triangle's plane
+    const auto& t = box.triangles[tri[i]];
+    const Eigen::Vector3f a = box.vertices[static_cast<std::size_t>(t[0])];
+    const Eigen::Vector3f n =
+        (box.vertices[static_cast<std::size_t>(t[1])] - a).cross(box.vertices[static_cast<std::size_t>(t[2])] - a);
+    CHECK(std::abs(n.normalized().dot(with[i] - a)) < 1e-5f);
+  }
+
+  CoverageEvaluator eval(box);
+  for (std::size_t i = 0; i < eval.groundTruthCount(); ++i) {
+    const auto& p = eval.groundTruth()[i];
+    // A sample well inside a face faces out of the box along that face's axis.
+    if (p.x() > 0.999f && p.y() > 0.1f && p.y() < 0.9f && p.z() > 0.1f && p.z() < 0.9f)
+      CHECK(eval.facing(i) == vantage::Facing::kPosX);
+    if (p.z() < 0.001f && p.x() > 0.1f && p.x() < 0.9f && p.y() > 0.1f && p.y() < 0.9f)
+      CHECK(eval.facing(i) == vantage::Facing::kNegZ);
+  }
+  PointCloud face;  // points on the +x face only, inset from its edges by more than the radius
+  for (float y = 0.05f; y <= 0.95f; y += 0.02f)
+    for (float z = 0.05f; z <= 0.95f; z += 0.02f) face.push_back({1.0f, y, z});
+  eval.addPoints(face);
+  const auto by = eval.coverageByFacing();
+  std::size_t gt = 0, seen = 0;
+  for (std::size_t k = 0; k < vantage::kFacings; ++k) {
+    INFO(vantage::facingName(static_cast<vantage::Facing>(k)));
+    gt += by[k].ground_truth;
+    seen += by[k].observed;
+    CHECK(static_cast<double>(by[k].ground_truth) == Approx(1.0 / 0.0004).epsilon(0.03));  // 1 m² each
+    if (k == static_cast<std::size_t>(vantage::Facing::kPosX)) {
+      CHECK(static_cast<double>(by[k].observed) / static_cast<double>(by[k].ground_truth) ==
+            Approx((0.9 + 2 * 0.043) * (0.9 + 2 * 0.043)).margin(0.02));
+    } else {
+      CHECK(by[k].observed == 0);
+    }
+  }
+  CHECK(gt == eval.groundTruthCount());
+  CHECK(seen == eval.observedCount());
+  CHECK(std::string(vantage::facingName(vantage::Facing::kNegY)) == "-y");
+
+  // What was missed is every sample the cloud does not observe, and only those.
+  const PointCloud missed = eval.unobserved();
+  CHECK(missed.size() == eval.groundTruthCount() - eval.observedCount());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < eval.groundTruthCount(); ++i)
+    if (!eval.observed(i)) {
+      REQUIRE(k < missed.size());
+      CHECK(missed[k++] == eval.groundTruth()[i]);
+    }
+  CHECK(eval.coverage(missed) < 1.0);
+  CHECK_THROWS_AS(eval.observed(eval.groundTruthCount()), vantage::InputError);
+  CHECK_THROWS_AS(eval.facing(eval.groundTruthCount()), vantage::InputError);
 }

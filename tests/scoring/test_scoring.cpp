@@ -955,11 +955,13 @@ TEST_CASE("terrain clip equals a dense march on random height fields", "[propert
                             1.6 + u(rng));
     const Eigen::Vector3d d = Eigen::Vector3d(u(rng) - 0.5, u(rng) - 0.5, -0.6 * u(rng) + 0.1).normalized();
     const double t1 = 15.0;
-    const double got = t.clip(o, d, 0.0, t1);
+    // Half the segments start on the way (a ray entering the ROI), some of them already below.
+    const double t0 = trial % 2 == 0 ? 0.0 : 3.0 * u(rng);
+    const double got = t.clip(o, d, t0, t1);
     // Dense march: the first sample below the cell under it, refined to the crossing.
     double expect = t1;
     const double dt = 1e-4;
-    for (double s = 0.0; s <= t1; s += dt) {
+    for (double s = t0; s <= t1; s += dt) {
       const Eigen::Vector3d p = o + s * d;
       const int i = static_cast<int>(std::floor((p.x() + 1.0) / cell));
       const int j = static_cast<int>(std::floor((p.y() + 2.0) / cell));

@@ -4,6 +4,7 @@
 #include <tbb/blocked_range.h>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <nanoflann.hpp>
@@ -66,7 +67,8 @@ Eigen::Vector3d vertex(const TriangleMesh& m, int i) {
 
 }  // namespace
 
-PointCloud sampleSurface(const TriangleMesh& mesh, double spacing, std::uint64_t seed, int threads) {
+PointCloud sampleSurface(const TriangleMesh& mesh, double spacing, std::uint64_t seed, int threads,
+                         std::vector<std::uint32_t>* triangles) {
   if (!std::isfinite(spacing) || spacing <= 0)
     throw InputError("surface sampling spacing must be a positive number of metres");
   for (const auto& t : mesh.triangles)
@@ -112,7 +114,18 @@ PointCloud sampleSurface(const TriangleMesh& mesh, double spacing, std::uint64_t
                         }
                       });
   });
+  if (triangles) {
+    triangles->resize(out.size());
+    for (std::size_t t = 0; t < n_tri; ++t)
+      std::fill(triangles->begin() + static_cast<std::ptrdiff_t>(offset[t]),
+                triangles->begin() + static_cast<std::ptrdiff_t>(offset[t + 1]), static_cast<std::uint32_t>(t));
+  }
   return out;
+}
+
+const char* facingName(Facing f) noexcept {
+  static constexpr const char* kNames[kFacings] = {"+x", "-x", "+y", "-y", "+z", "-z"};
+  return kNames[static_cast<std::size_t>(f)];
 }
 
 struct CoverageEvaluator::Impl {
@@ -121,6 +134,7 @@ struct CoverageEvaluator::Impl {
   CloudAdaptor adaptor{&samples};
   std::unique_ptr<KdTree> tree;
   std::vector<std::atomic<std::uint8_t>> observed;
+  std::vector<Facing> facing;  // per sample
 
   /// Marks into marks the samples within the radius of any cloud point.
   void mark(const PointCloud& cloud, std::atomic<std::uint8_t>* marks) const {
@@ -147,8 +161,21 @@ CoverageEvaluator::CoverageEvaluator(const TriangleMesh& object, const CoverageO
   if (!std::isfinite(options.radius) || options.radius <= 0)
     throw InputError("coverage: radius must be a positive number of metres");
   impl_->options = options;
-  impl_->samples = sampleSurface(object, options.sample_spacing, options.seed, options.threads);
+  std::vector<std::uint32_t> triangle;
+  impl_->samples = sampleSurface(object, options.sample_spacing, options.seed, options.threads, &triangle);
   if (impl_->samples.empty()) throw InputError("coverage: the object mesh has no area to sample");
+  std::vector<Facing> per_triangle(object.triangles.size());
+  for (std::size_t t = 0; t < object.triangles.size(); ++t) {
+    const auto& tri = object.triangles[t];
+    const Eigen::Vector3d a = vertex(object, tri[0]);
+    const Eigen::Vector3d n = (vertex(object, tri[1]) - a).cross(vertex(object, tri[2]) - a);
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (std::abs(n[k]) > std::abs(n[axis])) axis = k;
+    per_triangle[t] = static_cast<Facing>(2 * axis + (n[axis] < 0.0 ? 1 : 0));
+  }
+  impl_->facing.resize(triangle.size());
+  for (std::size_t i = 0; i < triangle.size(); ++i) impl_->facing[i] = per_triangle[triangle[i]];
   impl_->adaptor.pts = &impl_->samples;
   impl_->tree = std::make_unique<KdTree>(3, impl_->adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   impl_->tree->buildIndex();
@@ -186,6 +213,33 @@ std::size_t CoverageEvaluator::groundTruthCount() const {
 }
 const PointCloud& CoverageEvaluator::groundTruth() const {
   return impl_->samples;
+}
+
+bool CoverageEvaluator::observed(std::size_t i) const {
+  if (i >= impl_->samples.size()) throw InputError("coverage: no ground-truth sample " + std::to_string(i));
+  return impl_->observed[i].load(std::memory_order_relaxed) != 0;
+}
+
+PointCloud CoverageEvaluator::unobserved() const {
+  PointCloud out;
+  for (std::size_t i = 0; i < impl_->samples.size(); ++i)
+    if (impl_->observed[i].load(std::memory_order_relaxed) == 0) out.push_back(impl_->samples[i]);
+  return out;
+}
+
+Facing CoverageEvaluator::facing(std::size_t i) const {
+  if (i >= impl_->samples.size()) throw InputError("coverage: no ground-truth sample " + std::to_string(i));
+  return impl_->facing[i];
+}
+
+std::array<FacingCoverage, kFacings> CoverageEvaluator::coverageByFacing() const {
+  std::array<FacingCoverage, kFacings> out{};
+  for (std::size_t i = 0; i < impl_->samples.size(); ++i) {
+    auto& f = out[static_cast<std::size_t>(impl_->facing[i])];
+    ++f.ground_truth;
+    f.observed += impl_->observed[i].load(std::memory_order_relaxed);
+  }
+  return out;
 }
 
 void CoverageEvaluator::reset() {

@@ -3,9 +3,11 @@
 // point per 2 cm x 2 cm); a sample counts as observed when a cloud point lies within 4.3 cm of it.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "vantage/kernels/geometry.hpp"
 
@@ -23,8 +25,22 @@ struct CoverageOptions {
 /// more with probability frac(A_t / s²), placed uniformly (square-root barycentric rule), all drawn
 /// from a stream seeded by (seed, t) — so the samples do not depend on the thread count.
 /// Throws vantage::InputError for a non-positive spacing or a mesh with out-of-range indices.
+/// With `triangles`, it receives the index of the triangle each sample lies on (the same samples).
 [[nodiscard]] PointCloud sampleSurface(const TriangleMesh& mesh, double spacing, std::uint64_t seed = 0,
-                                       int threads = 0);
+                                       int threads = 0, std::vector<std::uint32_t>* triangles = nullptr);
+
+/// Which way a piece of surface faces: the axis of the largest component of its triangle's normal
+/// (right-hand rule over the vertex order, ties to the lower axis) and that component's sign.
+enum class Facing : std::uint8_t { kPosX, kNegX, kPosY, kNegY, kPosZ, kNegZ };
+inline constexpr std::size_t kFacings = 6;
+/// "+x", "-x", "+y", "-y", "+z", "-z".
+[[nodiscard]] const char* facingName(Facing f) noexcept;
+
+/// Ground-truth samples and observed ones among the surface facing one way.
+struct FacingCoverage {
+  std::size_t ground_truth = 0;
+  std::size_t observed = 0;
+};
 
 /// c_p = N_O / N_GT over a fixed ground-truth sampling, with a k-d tree (nanoflann) over the samples.
 /// Use coverage(cloud) for a one-off cloud, or addPoints() sweep by sweep during a mission: each
@@ -48,6 +64,15 @@ class CoverageEvaluator {
   [[nodiscard]] std::size_t observedCount() const;
   [[nodiscard]] std::size_t groundTruthCount() const;
   [[nodiscard]] const PointCloud& groundTruth() const;
+  /// Whether ground-truth sample i (groundTruth() order) is observed by what was added.
+  [[nodiscard]] bool observed(std::size_t i) const;
+  /// The ground-truth samples no added point observes: what the cloud missed.
+  [[nodiscard]] PointCloud unobserved() const;
+  /// Which way ground-truth sample i faces.
+  [[nodiscard]] Facing facing(std::size_t i) const;
+  /// The accumulated coverage split by the way the surface faces (index: Facing's value); the
+  /// ground-truth and observed counts sum to groundTruthCount() and observedCount().
+  [[nodiscard]] std::array<FacingCoverage, kFacings> coverageByFacing() const;
   /// Forgets the added points.
   void reset();
 
