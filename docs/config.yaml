@@ -40,6 +40,7 @@ ig:
   unknown_transmittance: 0  # transparent model: the visibility an unknown voxel lets through, in (0, 1); 0: 1 - P_o (SPEC §2b)
   ground_occludes: true  # candidate rays end below the known terrain (SPEC §2b)
   ground_margin: 0  # how far below the known floor a ray is cut, m
+  ground_beyond_roi: false  # the occluding terrain also covers the elevation window beyond the ROI, as the heights seen there: walls outside the ROI hide what is behind them
   unresolved:
     factor: 1  # after each scan, unknown voxels its pose reached and left unknown weigh this x (SPEC §2b); 1: off
     min_visibility: 0.5  # a voxel counts as reached from this visibility up
@@ -95,6 +96,8 @@ goals:
   transit_share: 1  # a transit steps to the best candidate making this share of the largest progress; 1: the nearest
   min_progress: 1  # a transit brings the robot this much closer to its goal, m
   around: true  # progress to a goal counts the walk round the ROI; false: the straight-line distance
+  geodesic: false  # progress to a goal counts the walk over the ground seen so far (unseen ground walkable); goals it walls in are not scored; overrides goals.around
+  walk_cell: 0.25  # goals.geodesic: the walk map's cell, m
   commit: true  # keep the last transit's goal while it still qualifies
   record_progress: true  # a transit step must beat the closest step of the current run of transits towards its goal by min_progress
   behind_cost: false  # charge a goal cost.behind when it lies behind the robot; false: goals are not charged for the heading

@@ -78,6 +78,7 @@ target_link_libraries(vantage_engine PRIVATE nanoflann::nanoflann)
 target_sources(vantage_engine PRIVATE
   src/mission/mission.cpp
   src/mission/terrain_occlusion.cpp
+  src/mission/walk_map.cpp
   src/mission/mission_config.cpp
   src/mission/mission_report.cpp
   src/mission/simulation.cpp

@@ -62,6 +62,7 @@ target_sources(vantage_tests PRIVATE
   engine/test_mission_report.cpp
   engine/test_path_safety.cpp
   engine/test_mission.cpp
+  engine/test_walk_map.cpp
   cli/test_experiments_compare.cpp
   engine/test_first_decision.cpp)
 

@@ -103,7 +103,7 @@ std::vector<VoxelIndex> unresolvedVoxels(const octomap::OcTree& tree, const RayP
       double t0 = 0.0, t1 = 0.0;
       if (!clipSegment(origin, d, range, roi, t0, t1)) continue;
       if (terrain) {
-        t1 = terrain->clip(origin, d, t0, t1);
+        t1 = terrain->clip(origin, d, 0.0, t1);
         if (!(t0 < t1)) continue;
       }
       VoxelIndex first, last;

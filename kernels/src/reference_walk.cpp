@@ -31,7 +31,7 @@ WalkResult referenceRayGain(const octomap::OcTree& tree, const Eigen::Vector3d& 
   double t0 = 0.0, t1 = 0.0;
   if (!clipSegment(origin, direction, max_range, roi, t0, t1)) return out;
   if (terrain) {
-    t1 = terrain->clip(origin, direction, t0, t1);
+    t1 = terrain->clip(origin, direction, 0.0, t1);
     if (!(t0 < t1)) return out;
   }
   const double res = tree.getResolution();

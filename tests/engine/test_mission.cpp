@@ -338,6 +338,15 @@ TEST_CASE("a mission is identical for 1 and 2 threads and for two missions in on
   const auto dz1 = describe(runCar(z1));
   CHECK(dz1 == describe(runCar(z2)));
   CHECK(dz1 != describe(runCar(smallConfig(5, 2))));
+
+  // Walks over the walk map (goals.geodesic) and the terrain beyond the ROI (ig.ground_beyond_roi):
+  // the walk map is kept scan after scan, the same for any thread count.
+  MissionConfig g1 = smallConfig(5, 1), g2 = smallConfig(5, 2);
+  g1.mission.goals.geodesic = g2.mission.goals.geodesic = true;
+  g1.mission.ground_beyond_roi = g2.mission.ground_beyond_roi = true;
+  const auto dg1 = describe(runCar(g1));
+  CHECK(dg1 == describe(runCar(g2)));
+  CHECK(dg1 != describe(runCar(smallConfig(5, 2))));
 }
 
 TEST_CASE("mission configuration: the printed defaults read back, keys override, unknown keys fail",

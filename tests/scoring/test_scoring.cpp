@@ -489,11 +489,15 @@ TEST_CASE("a ray through uniform free space follows the geometric series", "[uni
 TEST_CASE("grid kernel over rough terrain: every ray is the reference walk's bit for bit", "[property]") {
   const double res = 0.05;
   const int n = 32;
-  std::size_t clipped = 0, rays = 0;
+  std::size_t clipped = 0, rays = 0, outside = 0;
   for (std::uint32_t seed = 1; seed <= 4; ++seed) {
     const OccupancyMap map = randomMap(seed, n, res);
     const Aabb roi{{0.0, 0.0, 0.0}, {n * res, n * res, n * res}};
-    const kernels::TerrainHeightfield terrain = roughTerrain(roi, 17 + seed);
+    // The terrain reaches half the ROI's side beyond it (ig.ground_beyond_roi): rays from the
+    // candidates outside the ROI can end on it before they enter the ROI.
+    const double m = 0.5 * n * res;
+    const kernels::TerrainHeightfield terrain =
+        roughTerrain(Aabb{{-m, -m, 0.0}, {n * res + m, n * res + m, n * res}}, 17 + seed);
     std::mt19937 rng(seed * 37);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     for (double cutoff : {0.0, 1e-4}) {
@@ -510,8 +514,12 @@ TEST_CASE("grid kernel over rough terrain: every ray is the reference walk's bit
       scorer.setMap(map);
       scorer.setTerrain(terrain);
       const kernels::GainParams p = gainParams(o);
-      for (int i = 0; i < 4; ++i) {
-        const CandidateView c{Eigen::Vector3d(u(rng), u(rng), 0.4 + 0.6 * u(rng)) * (n * res), 6.283 * u(rng)};
+      for (int i = 0; i < 8; ++i) {
+        // Four candidates inside the ROI, four in the ring beyond it (rejection-sampled).
+        Eigen::Vector3d xy(u(rng), u(rng), 0.4 + 0.6 * u(rng));
+        while (i >= 4 && xy.x() >= 0.0 && xy.x() <= 1.0 && xy.y() >= 0.0 && xy.y() <= 1.0)
+          xy = Eigen::Vector3d(2.0 * u(rng) - 0.5, 2.0 * u(rng) - 0.5, xy.z());
+        const CandidateView c{xy * (n * res), 6.283 * u(rng)};
         const auto gains = scorer.rayGains(c);
         const double cy = std::cos(c.yaw), sy = std::sin(c.yaw);
         for (std::size_t r = 0; r < gains.size(); ++r) {
@@ -519,6 +527,10 @@ TEST_CASE("grid kernel over rough terrain: every ray is the reference walk's bit
           const double ref = kernels::referenceRayGain(map.tree(), c.origin, d, o.rays.max_range, roi, p, &terrain).gain;
           const double free = kernels::referenceRayGain(map.tree(), c.origin, d, o.rays.max_range, roi, p).gain;
           clipped += ref != free;
+          double t0 = 0.0, t1 = 0.0;
+          if (kernels::clipSegment(c.origin, d, o.rays.max_range, roi, t0, t1) && t0 > 0.0 &&
+              terrain.clip(c.origin, d, 0.0, t1) <= t0)
+            ++outside;  // ends on the terrain before it reaches the ROI
           ++rays;
           INFO("seed " << seed << " cutoff " << cutoff << " candidate " << i << " ray " << r);
           REQUIRE(gains[r] == ref);
@@ -527,6 +539,7 @@ TEST_CASE("grid kernel over rough terrain: every ray is the reference walk's bit
     }
   }
   CHECK(clipped > 500);  // hundreds of rays gain differently for the ground: the test is not vacuous
+  CHECK(outside > 100);  // and some of them end outside the ROI
   CHECK(rays > 50000);
 }
 
@@ -1005,6 +1018,29 @@ TEST_CASE("terrain from the elevation map: the known floor, the nearest floor wh
   CHECK(t.height(t.nx() - 1, 0) == Approx(0.2).margin(1e-6));
   CHECK(terrainFromElevation(planners::ElevationMap(eo), roi, 0.1).empty());
   CHECK_THROWS_AS(terrainFromElevation(elevation, roi, -1.0), InputError);
+
+  // beyond_roi: the field also covers the window (12 m round the origin); outside the ROI the height
+  // of what was seen there (a wall's top, not its foot) and kNoTerrain elsewhere, the fill kept inside
+  // the ROI.
+  PointCloud far;
+  for (int k = 0; k < 2; ++k) far.emplace_back(-3.95, 0.05, 0.5);  // a patch of ground 3 m west of the ROI
+  for (double z = 0.3; z < 2.3; z += 0.05) far.emplace_back(-4.95, 0.05, z);  // a wall 4 m west of it
+  elevation.insert(far);
+  const auto b = terrainFromElevation(elevation, roi, 0.1, true);
+  REQUIRE(b.nx() > t.nx());
+  REQUIRE(b.ny() > t.ny());
+  const auto at = [&](double x, double y) {
+    return b.height(static_cast<int>(std::floor((x - b.x0()) / b.cell())), static_cast<int>(std::floor((y - b.y0()) / b.cell())));
+  };
+  CHECK(at(-3.95, 0.05) == Approx(0.4).margin(1e-6));  // seen beyond the ROI
+  // A wall beyond the ROI: its height by the elevation map's rule (up to `clearance`, 0.9 m, above its
+  // floor of 0.3: what a low sensor's rays meet), minus the margin; not its floor.
+  CHECK(at(-4.95, 0.05) > 0.3f + 0.7f - 0.1f);
+  CHECK(at(-2.5, 0.05) == kNoTerrain);                 // unseen beyond the ROI: not filled
+  CHECK(at(1.55, 0.05) == Approx(0.2).margin(0.05 + 1e-6));  // unseen inside the ROI: filled as before
+  for (int j = 0; j < t.ny(); ++j)  // over the ROI, the same field
+    for (int i = 0; i < t.nx(); ++i)
+      CHECK(at(t.x0() + (i + 0.5) * t.cell(), t.y0() + (j + 0.5) * t.cell()) == t.height(i, j));
 }
 
 TEST_CASE("paper model scores are pinned", "[unit]") {

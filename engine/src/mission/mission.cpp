@@ -7,12 +7,14 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <random>
 
 #include "vantage/engine/parallel.hpp"
 #include "vantage/engine/terrain_occlusion.hpp"
+#include "vantage/engine/walk_map.hpp"
 #include "vantage/kernels/error.hpp"
 #include "vantage/planners/nbv_selector.hpp"
 
@@ -249,6 +251,8 @@ struct Mission::Impl {
     if (o.goals.enabled && !(o.goals.transit_share >= 0.0 && o.goals.transit_share <= 1.0))
       throw InputError("goals: transit_share must lie in [0, 1]");
     if (o.goals.max_hops < 0) throw InputError("goals.max_hops must be >= 0");
+    if (o.goals.geodesic && !(o.goals.walk_cell >= 0.05 && o.goals.walk_cell <= 5.0))
+      throw InputError("goals.walk_cell must lie in [0.05, 5] m");
     if (o.body_check && (!(o.body_floor_gap >= 0.0) || !(o.body_height > o.body_floor_gap)))
       throw InputError("traversability.body_height must exceed traversability.body_floor_gap >= 0");
     if (!(o.ground_margin >= 0.0) || !std::isfinite(o.ground_margin))
@@ -270,6 +274,13 @@ struct Mission::Impl {
     if (o.planner == PlannerKind::kCircle && o.circle_scans < 1)
       throw InputError("mission.circle.scans must be >= 1");
     map.setRoi(roi);
+    if (o.goals.enabled && o.goals.geodesic) {
+      // The walk map covers the goal rings and a margin beyond the outer one (a walk round a wall
+      // that reaches past the ring); poses beyond it are measured from its edge.
+      const double reach = std::max(o.goals.near_offset, o.goals.far_offset) + 6.0;
+      walk = WalkMap(Eigen::Vector2d(roi.min.x() - reach, roi.min.y() - reach),
+                     Eigen::Vector2d(roi.max.x() + reach, roi.max.y() + reach), o.goals.walk_cell);
+    }
   }
 
   static planners::ElevationMapOptions withThreads(planners::ElevationMapOptions e, int threads) {
@@ -302,7 +313,8 @@ struct Mission::Impl {
   Choice choose(const Pose2& pose, const planners::ScanCandidates& candidates, double ground_z);
   /// Whether (x, y) lies on ground the traversability window has seen.
   bool onSeenGround(double x, double y) const;
-  /// How far p is from a goal: walked round the ROI (goals.around) or in a straight line.
+  /// How far p is from a goal: walked over the walk map (goals.geodesic), round the ROI (goals.around)
+  /// or in a straight line.
   double distanceToGoal(const Pose2& p, const Eigen::Vector2d& goal) const;
   PointCloud objectVoxels(double ground_z) const;
   void addSurfaceCells(const PointCloud& points);
@@ -328,6 +340,9 @@ struct Mission::Impl {
   int circle_next = 0;
   int low_decisions = 0;  // consecutive decisions that met the termination rule
   TransitMemory transit_memory;  // goals.commit's goal and goals.record_progress's records
+  WalkMap walk;  // goals.geodesic: where the robot has seen it can walk, and where it cannot
+  /// goals.geodesic: walk distances from each goal asked for since the walk map last changed.
+  mutable std::vector<std::pair<Eigen::Vector2d, std::vector<double>>> goal_fields;
 };
 
 PointCloud Mission::Impl::objectVoxels(double ground_z) const {
@@ -439,6 +454,10 @@ void Mission::Impl::rebuildTraversability() {
   } else {
     traversability.emplace(elevation, trav_options);
   }
+  if (!walk.empty()) {
+    walk.update(*traversability);
+    goal_fields.clear();
+  }
 }
 
 void Mission::Impl::updateTerrain(const Sweep& sweep, const Pose2& pose) {
@@ -466,6 +485,14 @@ bool Mission::Impl::onSeenGround(double x, double y) const {
 }
 
 double Mission::Impl::distanceToGoal(const Pose2& p, const Eigen::Vector2d& goal) const {
+  if (!walk.empty()) {
+    auto it = std::find_if(goal_fields.begin(), goal_fields.end(), [&](const auto& f) { return f.first == goal; });
+    if (it == goal_fields.end()) {
+      goal_fields.emplace_back(goal, walk.distancesFrom(goal));
+      it = std::prev(goal_fields.end());
+    }
+    return walk.distanceIn(it->second, {p.x, p.y});
+  }
   return options.goals.around ? distanceAroundRoi(roi, options.goals.near_offset, {p.x, p.y}, goal)
                               : std::hypot(p.x - goal.x(), p.y - goal.y());
 }
@@ -475,12 +502,16 @@ Mission::Impl::Choice Mission::Impl::choose(const Pose2& pose, const planners::S
   Choice c;
   const bool nbv = options.planner == PlannerKind::kNbv;
   c.poses = candidates.poses;  // the RRT's candidates, then the goals beyond the window
+  std::vector<double> from_robot;  // goals.geodesic: walks from the robot
+  if (nbv && options.goals.enabled && !walk.empty()) from_robot = walk.distancesFrom({pose.x, pose.y});
   if (nbv && options.goals.enabled)
     for (const Pose2& g : viewGoalRings(roi, options.goals)) {
       // Only goals beyond what the RRT covers: outside the window or on ground it has not seen. Inside,
       // the RRT's candidates are the reachable views; a goal there would only replace a real view by the
       // candidate nearest a point.
       if (onSeenGround(g.x, g.y)) continue;
+      // goals.geodesic: nor one the walk map shows no way to (walled in by what the robot has seen).
+      if (!walk.empty() && !(walk.distanceIn(from_robot, {g.x, g.y}) < WalkMap::kUnreachable)) continue;
       c.poses.push_back(g);
     }
   std::vector<double> gains(c.poses.size(), 0.0);
@@ -544,7 +575,7 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   const bool nbv = options.planner == PlannerKind::kNbv;
   std::optional<kernels::TerrainHeightfield> terrain;
   if (nbv) {
-    if (options.ground_occludes) terrain = terrainFromElevation(elevation, roi, options.ground_margin);
+    if (options.ground_occludes) terrain = terrainFromElevation(elevation, roi, options.ground_margin, options.ground_beyond_roi);
     if (options.unresolved.factor < 1.0) {
       // What this scan should have resolved, seen as the candidate it was, and did not (SPEC §2b). Only
       // the directions the rolling sweep samples: what it cannot look at, it has not failed to see.
@@ -656,7 +687,7 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
     const auto t_hop = std::chrono::steady_clock::now();
     elevation.recenter(at.x, at.y);
     rebuildTraversability();
-    if (options.ground_occludes) scorer.setTerrain(terrainFromElevation(elevation, roi, options.ground_margin));
+    if (options.ground_occludes) scorer.setTerrain(terrainFromElevation(elevation, roi, options.ground_margin, options.ground_beyond_roi));
     root = plannableRoot(at);
     auto next = planners::growCandidates(
         *traversability, root, options.planning,

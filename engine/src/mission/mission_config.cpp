@@ -119,6 +119,9 @@ Table makeTable(MissionConfig& c) {
          "transparent model: the visibility an unknown voxel lets through, in (0, 1); 0: 1 - P_o (SPEC §2b)");
   t.boolean("ig.ground_occludes", m.ground_occludes, "candidate rays end below the known terrain (SPEC §2b)");
   t.real("ig.ground_margin", m.ground_margin, "how far below the known floor a ray is cut, m");
+  t.boolean("ig.ground_beyond_roi", m.ground_beyond_roi,
+            "the occluding terrain also covers the elevation window beyond the ROI, as the heights seen there: "
+            "walls outside the ROI hide what is behind them");
   t.real("ig.unresolved.factor", m.unresolved.factor,
          "after each scan, unknown voxels its pose reached and left unknown weigh this x (SPEC §2b); 1: off");
   t.real("ig.unresolved.min_visibility", m.unresolved.min_visibility,
@@ -190,6 +193,10 @@ Table makeTable(MissionConfig& c) {
          "a transit brings the robot this much closer to its goal, m");
   t.boolean("goals.around", m.goals.around,
             "progress to a goal counts the walk round the ROI; false: the straight-line distance");
+  t.boolean("goals.geodesic", m.goals.geodesic,
+            "progress to a goal counts the walk over the ground seen so far (unseen ground walkable); goals "
+            "it walls in are not scored; overrides goals.around");
+  t.real("goals.walk_cell", m.goals.walk_cell, "goals.geodesic: the walk map's cell, m");
   t.boolean("goals.commit", m.goals.commit, "keep the last transit's goal while it still qualifies");
   t.boolean("goals.record_progress", m.goals.record_progress,
             "a transit step must beat the closest step of the current run of transits towards its goal by min_progress");

@@ -1,6 +1,7 @@
 // Height field of the known floor over the ROI (SPEC §2b).
 #include "vantage/engine/terrain_occlusion.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <deque>
@@ -14,15 +15,28 @@
 namespace vantage {
 
 kernels::TerrainHeightfield terrainFromElevation(const planners::ElevationMap& elevation, const Aabb& roi,
-                                                 double margin) {
+                                                 double margin, bool beyond_roi) {
   if (!roi.valid()) throw InputError("terrain: the ROI must be a finite box");
   if (!(margin >= 0.0) || !std::isfinite(margin)) throw InputError("terrain: the margin must be >= 0");
   const double cell = elevation.cell();
-  // The lattice cells that cover the ROI's xy extent.
-  const auto i0 = static_cast<std::int64_t>(std::floor(roi.min.x() / cell));
-  const auto j0 = static_cast<std::int64_t>(std::floor(roi.min.y() / cell));
-  const auto i1 = static_cast<std::int64_t>(std::floor(roi.max.x() / cell));
-  const auto j1 = static_cast<std::int64_t>(std::floor(roi.max.y() / cell));
+  // The lattice cells that cover the ROI's xy extent (ri0..rj1) and, beyond_roi, the window's too.
+  const auto ri0 = static_cast<std::int64_t>(std::floor(roi.min.x() / cell));
+  const auto rj0 = static_cast<std::int64_t>(std::floor(roi.min.y() / cell));
+  const auto ri1 = static_cast<std::int64_t>(std::floor(roi.max.x() / cell));
+  const auto rj1 = static_cast<std::int64_t>(std::floor(roi.max.y() / cell));
+  auto i0 = ri0, j0 = rj0, i1 = ri1, j1 = rj1;
+  if (beyond_roi && elevation.size() > 0) {
+    const Eigen::Vector2d lo = elevation.cellCentre(0, 0),
+                          hi = elevation.cellCentre(elevation.size() - 1, elevation.size() - 1);
+    i0 = std::min(i0, static_cast<std::int64_t>(std::floor(lo.x() / cell)));
+    j0 = std::min(j0, static_cast<std::int64_t>(std::floor(lo.y() / cell)));
+    i1 = std::max(i1, static_cast<std::int64_t>(std::floor(hi.x() / cell)));
+    j1 = std::max(j1, static_cast<std::int64_t>(std::floor(hi.y() / cell)));
+  }
+  const auto in_roi = [&](int i, int j) {
+    const std::int64_t a = i0 + i, b = j0 + j;
+    return a >= ri0 && a <= ri1 && b >= rj0 && b <= rj1;
+  };
   const std::int64_t nx64 = i1 - i0 + 1, ny64 = j1 - j0 + 1;
   if (nx64 * ny64 > (std::int64_t{1} << 28)) throw InputError("terrain: the ROI is too large for its cell");
   const int nx = static_cast<int>(nx64), ny = static_cast<int>(ny64);
@@ -33,14 +47,20 @@ kernels::TerrainHeightfield terrainFromElevation(const planners::ElevationMap& e
     for (int i = 0; i < nx; ++i) {
       const double x = (static_cast<double>(i0 + i) + 0.5) * cell,
                    y = (static_cast<double>(j0 + j) + 0.5) * cell;
+      const std::size_t k =
+          static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i);
+      if (!in_roi(i, j)) {
+        // Beyond the ROI the occupancy map holds nothing, so the field stands for what the window saw
+        // there: the top of the column (a wall, a parked car), not its floor. No fill from or into it.
+        if (const auto top = elevation.height(x, y)) h[k] = static_cast<float>(*top - margin);
+        continue;
+      }
       if (const auto f = elevation.floorHeight(x, y)) {
-        const std::size_t k =
-            static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i);
         h[k] = static_cast<float>(*f - margin);
         queue.push_back(k);
       }
     }
-  if (queue.empty()) return {};
+  if (queue.empty() && std::all_of(h.begin(), h.end(), [](float v) { return std::isnan(v); })) return {};
   while (!queue.empty()) {
     const std::size_t k = queue.front();
     queue.pop_front();
@@ -52,11 +72,13 @@ kernels::TerrainHeightfield terrainFromElevation(const planners::ElevationMap& e
       if (a < 0 || b < 0 || a >= nx || b >= ny) continue;
       const std::size_t m =
           static_cast<std::size_t>(b) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(a);
-      if (!std::isnan(h[m])) continue;
+      if (!std::isnan(h[m]) || !in_roi(a, b)) continue;
       h[m] = h[k];
       queue.push_back(m);
     }
   }
+  for (auto& v : h)  // beyond the ROI, ground the window has not seen: no terrain
+    if (std::isnan(v)) v = kNoTerrain;
   return kernels::TerrainHeightfield(static_cast<double>(i0) * cell, static_cast<double>(j0) * cell, cell, nx,
                                      ny, std::move(h));
 }

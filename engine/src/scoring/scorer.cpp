@@ -166,7 +166,7 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
       const Eigen::Vector3d d = kernels::worldDirection(pattern, g0 + i, cy, sy);
       double t0, t1;
       if (!kernels::clipSegment(c.origin, d, range, *roi, t0, t1)) continue;
-      t1 = terrain.clip(c.origin, d, t0, t1);  // SPEC §2b: the ground occludes (no-op without terrain)
+      t1 = terrain.clip(c.origin, d, 0.0, t1);  // SPEC §2b: the ground occludes (no-op without terrain)
       if (!(t0 < t1)) continue;
       L.live = true;
       L.t_start = t0;
@@ -365,7 +365,7 @@ void Scorer::Impl::gridRayBlock(const CandidateView& c, std::size_t r0, std::siz
     const Eigen::Vector3d d = kernels::worldDirection(pattern, r, cy, sy);
     double t0, t1;
     if (!kernels::clipSegment(c.origin, d, range, *roi, t0, t1)) continue;
-    t1 = terrain.clip(c.origin, d, t0, t1);  // SPEC §2b: the ground occludes (no-op without terrain)
+    t1 = terrain.clip(c.origin, d, 0.0, t1);  // SPEC §2b: the ground occludes (no-op without terrain)
     if (!(t0 < t1)) continue;
     VoxelIndex first, last;
     kernels::segmentEndVoxels(c.origin, d, t0, t1, res, first, last);

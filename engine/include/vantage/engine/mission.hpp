@@ -83,6 +83,10 @@ struct MissionOptions {
   /// at a patch of ground no return has marked occupied crosses the margin's never-observed voxels
   /// (1.04 nats for two voxels) that no scan can resolve.
   double ground_margin = 0.0;
+  /// `ig.ground_beyond_roi`: the terrain that ends rays also covers the elevation window beyond the
+  /// ROI, as the heights seen there (terrainFromElevation's `beyond_roi`): walls the window has seen
+  /// outside the ROI hide what lies behind them. false: only the ROI's floor.
+  bool ground_beyond_roi = false;
   /// `ig.unresolved.*` (SPEC §2b, "unresolved voxels"): after each scan, the voxels of the unknown band
   /// that the scan's own pose, scored as a candidate on the rays the rolling sweep samples
   /// (kernels::rollScanCovers), reaches with visibility >= `min_visibility` and that the scan left
@@ -145,6 +149,13 @@ struct MissionOptions {
     /// ring's rectangle, plus the distance off it), not in a straight line, which would lead the
     /// robot into the wall between it and a goal on the far side. false: straight-line distance.
     bool around = true;
+    /// `goals.geodesic`: progress towards a goal counts the walk over a map of where the robot has
+    /// seen it can walk (WalkMap: the traversability windows of every scan, kept beyond the window;
+    /// ground never seen counts as walkable), and a goal that map shows no walk to is not scored.
+    /// Overrides `around`: the walk round the ROI's ring runs through whatever stands on the ring (the
+    /// building behind a facade), where this walk goes round what has been seen of it.
+    bool geodesic = false;
+    double walk_cell = 0.25;  ///< `goals.walk_cell`, m: the walk map's cell
     /// `goals.commit`: keep walking to the goal of the last transit while it still qualifies, rather
     /// than to whichever goal now scores best: goals of near-equal utility on the far side would
     /// otherwise alternate and the robot shuttle between their routes.

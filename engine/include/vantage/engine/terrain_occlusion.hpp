@@ -18,9 +18,19 @@ namespace vantage {
 /// that of the nearest known cell (4-connected breadth-first fill from every known cell at once, in
 /// row-major order, so ties are resolved the same way on every run). `margin` (m, >= 0) lets a ray reach
 /// the occupied ground voxels it ends on normally: only rays passing more than `margin` below the known
-/// floor are cut. Empty when no cell of the ROI is known.
+/// floor are cut. Empty when no cell of the ROI is known (nor, with `beyond_roi`, of the window).
+///
+/// `beyond_roi` (`ig.ground_beyond_roi`): the field also covers the elevation window where it reaches
+/// beyond the ROI, with the height of each column seen there (ElevationMap::height: the top of a wall,
+/// not its foot) and no terrain (kNoTerrain) where nothing was seen; the ROI's cells are filled only
+/// from the ROI's, so over the ROI the field is the one without it. The occupancy map holds only the
+/// ROI, so without it a wall outside the ROI (the back of the building a facade belongs to) hides
+/// nothing from a candidate standing behind it, and its rays cross the wall into the ROI.
 [[nodiscard]] kernels::TerrainHeightfield terrainFromElevation(const planners::ElevationMap& elevation,
-                                                               const Aabb& roi, double margin);
+                                                               const Aabb& roi, double margin,
+                                                               bool beyond_roi = false);
+/// The height of a cell with no terrain: below anything a ray passes.
+inline constexpr float kNoTerrain = -1e30f;
 
 /// The body check of the terrain (planners::TraversabilityMap's `obstructed` mask) over the elevation
 /// map's current window: a window cell is obstructed when its column inside the ROI, from `floor_gap`
