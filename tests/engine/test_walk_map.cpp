@@ -65,9 +65,9 @@ TEST_CASE("walk map: a seen wall is walked round, and a closed one walls the goa
       free += s == WalkMap::State::kFree;
       unknown += s == WalkMap::State::kUnknown;
     }
-  CHECK(blocked > 8);    // the wall's 2 m, at 0.25 m cells
-  CHECK(free > 100);     // the open ground round it
-  CHECK(unknown > 1000);  // beyond the 4 m window: never seen
+  CHECK(blocked > 8);                                     // the wall's 2 m, at 0.25 m cells
+  CHECK(free > 100);                                      // the open ground round it
+  CHECK(unknown > 1000);                                  // beyond the 4 m window: never seen
   CHECK(walk.state(24, 24) == WalkMap::State::kBlocked);  // the cell of (0.1, 0.1): the wall
   CHECK(walk.state(4, 24) == WalkMap::State::kUnknown);   // (-4.9, 0.1): beyond the window
   const double round = walk.distanceIn(walk.distancesFrom({-1.0, 0.0}), {1.0, 0.0});
@@ -91,7 +91,8 @@ TEST_CASE("walk map: a seen wall is walked round, and a closed one walls the goa
   CHECK(closed.distanceIn(closed.distancesFrom({0.0, 0.0}), {-2.75, 0.0}) < WalkMap::kUnreachable);
 }
 
-TEST_CASE("walk map: what a window shows stays when the window moves on, and a new look overwrites it", "[unit]") {
+TEST_CASE("walk map: what a window shows stays when the window moves on, and a new look overwrites it",
+          "[unit]") {
   WalkMap walk({-10.0, -3.0}, {10.0, 3.0}, 0.25);
   walk.update(window(0.0, 0.0, -1.0, 1.0));
   const auto states = walk.states();

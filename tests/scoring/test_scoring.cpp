@@ -1030,7 +1030,8 @@ TEST_CASE("terrain from the elevation map: the known floor, the nearest floor wh
   REQUIRE(b.nx() > t.nx());
   REQUIRE(b.ny() > t.ny());
   const auto at = [&](double x, double y) {
-    return b.height(static_cast<int>(std::floor((x - b.x0()) / b.cell())), static_cast<int>(std::floor((y - b.y0()) / b.cell())));
+    return b.height(static_cast<int>(std::floor((x - b.x0()) / b.cell())),
+                    static_cast<int>(std::floor((y - b.y0()) / b.cell())));
   };
   CHECK(at(-3.95, 0.05) == Approx(0.4).margin(1e-6));  // seen beyond the ROI
   // A wall beyond the ROI: its height by the elevation map's rule (up to `clearance`, 0.9 m, above its

@@ -486,7 +486,8 @@ bool Mission::Impl::onSeenGround(double x, double y) const {
 
 double Mission::Impl::distanceToGoal(const Pose2& p, const Eigen::Vector2d& goal) const {
   if (!walk.empty()) {
-    auto it = std::find_if(goal_fields.begin(), goal_fields.end(), [&](const auto& f) { return f.first == goal; });
+    auto it = std::find_if(goal_fields.begin(), goal_fields.end(),
+                           [&](const auto& f) { return f.first == goal; });
     if (it == goal_fields.end()) {
       goal_fields.emplace_back(goal, walk.distancesFrom(goal));
       it = std::prev(goal_fields.end());
@@ -575,7 +576,8 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   const bool nbv = options.planner == PlannerKind::kNbv;
   std::optional<kernels::TerrainHeightfield> terrain;
   if (nbv) {
-    if (options.ground_occludes) terrain = terrainFromElevation(elevation, roi, options.ground_margin, options.ground_beyond_roi);
+    if (options.ground_occludes)
+      terrain = terrainFromElevation(elevation, roi, options.ground_margin, options.ground_beyond_roi);
     if (options.unresolved.factor < 1.0) {
       // What this scan should have resolved, seen as the candidate it was, and did not (SPEC §2b). Only
       // the directions the rolling sweep samples: what it cannot look at, it has not failed to see.
@@ -687,7 +689,9 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
     const auto t_hop = std::chrono::steady_clock::now();
     elevation.recenter(at.x, at.y);
     rebuildTraversability();
-    if (options.ground_occludes) scorer.setTerrain(terrainFromElevation(elevation, roi, options.ground_margin, options.ground_beyond_roi));
+    if (options.ground_occludes)
+      scorer.setTerrain(
+          terrainFromElevation(elevation, roi, options.ground_margin, options.ground_beyond_roi));
     root = plannableRoot(at);
     auto next = planners::growCandidates(
         *traversability, root, options.planning,

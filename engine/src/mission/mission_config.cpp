@@ -120,8 +120,8 @@ Table makeTable(MissionConfig& c) {
   t.boolean("ig.ground_occludes", m.ground_occludes, "candidate rays end below the known terrain (SPEC §2b)");
   t.real("ig.ground_margin", m.ground_margin, "how far below the known floor a ray is cut, m");
   t.boolean("ig.ground_beyond_roi", m.ground_beyond_roi,
-            "the occluding terrain also covers the elevation window beyond the ROI, as the heights seen there: "
-            "walls outside the ROI hide what is behind them");
+            "the occluding terrain also covers the elevation window beyond the ROI, as the heights seen "
+            "there: walls outside the ROI hide what is behind them");
   t.real("ig.unresolved.factor", m.unresolved.factor,
          "after each scan, unknown voxels its pose reached and left unknown weigh this x (SPEC §2b); 1: off");
   t.real("ig.unresolved.min_visibility", m.unresolved.min_visibility,

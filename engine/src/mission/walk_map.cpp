@@ -13,7 +13,8 @@
 
 namespace vantage {
 
-WalkMap::WalkMap(const Eigen::Vector2d& min, const Eigen::Vector2d& max, double cell) : min_(min), cell_(cell) {
+WalkMap::WalkMap(const Eigen::Vector2d& min, const Eigen::Vector2d& max, double cell)
+    : min_(min), cell_(cell) {
   if (!min.allFinite() || !max.allFinite() || !(max.x() > min.x()) || !(max.y() > min.y()))
     throw InputError("walk map: the region must be a finite box with min < max");
   if (!(cell > 0.0) || !std::isfinite(cell)) throw InputError("walk map: the cell must be > 0");
@@ -27,7 +28,8 @@ WalkMap::WalkMap(const Eigen::Vector2d& min, const Eigen::Vector2d& max, double 
 
 void WalkMap::update(const planners::TraversabilityMap& window, double blocked_share) {
   if (empty()) return;
-  if (!(blocked_share > 0.0 && blocked_share <= 1.0)) throw InputError("walk map: blocked_share must lie in (0, 1]");
+  if (!(blocked_share > 0.0 && blocked_share <= 1.0))
+    throw InputError("walk map: blocked_share must lie in (0, 1]");
   // Per grid cell: known window cells and unsafe ones among them, over the cells the window overlaps.
   const Eigen::Vector2d lo = window.windowMin();
   const int s = window.size();
@@ -47,16 +49,19 @@ void WalkMap::update(const planners::TraversabilityMap& window, double blocked_s
       const int gi = static_cast<int>(std::floor((x - min_.x()) / cell_)) - gi0,
                 gj = static_cast<int>(std::floor((y - min_.y()) / cell_)) - gj0;
       if (gi < 0 || gj < 0 || gi >= w || gj >= h) continue;
-      const std::size_t k = static_cast<std::size_t>(gj) * static_cast<std::size_t>(w) + static_cast<std::size_t>(gi);
+      const std::size_t k =
+          static_cast<std::size_t>(gj) * static_cast<std::size_t>(w) + static_cast<std::size_t>(gi);
       ++known[k];
       if (!window.safe(i, j)) ++unsafe[k];
     }
   for (int gj = 0; gj < h; ++gj)
     for (int gi = 0; gi < w; ++gi) {
-      const std::size_t k = static_cast<std::size_t>(gj) * static_cast<std::size_t>(w) + static_cast<std::size_t>(gi);
+      const std::size_t k =
+          static_cast<std::size_t>(gj) * static_cast<std::size_t>(w) + static_cast<std::size_t>(gi);
       if (known[k] == 0) continue;
       const bool blocked = static_cast<double>(unsafe[k]) >= blocked_share * static_cast<double>(known[k]);
-      state_[static_cast<std::size_t>(gj0 + gj) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(gi0 + gi)] =
+      state_[static_cast<std::size_t>(gj0 + gj) * static_cast<std::size_t>(nx_) +
+             static_cast<std::size_t>(gi0 + gi)] =
           static_cast<std::uint8_t>(blocked ? State::kBlocked : State::kFree);
     }
 }
@@ -78,7 +83,9 @@ std::vector<double> WalkMap::distancesFrom(const Eigen::Vector2d& p) const {
   const auto at = [&](int i, int j) {
     return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i);
   };
-  const auto blocked = [&](int i, int j) { return state_[at(i, j)] == static_cast<std::uint8_t>(State::kBlocked); };
+  const auto blocked = [&](int i, int j) {
+    return state_[at(i, j)] == static_cast<std::uint8_t>(State::kBlocked);
+  };
   // Dijkstra; ties broken by the cell index, so the field is the same on every run.
   using Item = std::pair<double, std::size_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
@@ -89,7 +96,8 @@ std::vector<double> WalkMap::distancesFrom(const Eigen::Vector2d& p) const {
     const auto [dk, k] = queue.top();
     queue.pop();
     if (dk > d[k]) continue;
-    const int i = static_cast<int>(k % static_cast<std::size_t>(nx_)), j = static_cast<int>(k / static_cast<std::size_t>(nx_));
+    const int i = static_cast<int>(k % static_cast<std::size_t>(nx_)),
+              j = static_cast<int>(k / static_cast<std::size_t>(nx_));
     for (int dj = -1; dj <= 1; ++dj)
       for (int di = -1; di <= 1; ++di) {
         if (di == 0 && dj == 0) continue;
@@ -99,7 +107,8 @@ std::vector<double> WalkMap::distancesFrom(const Eigen::Vector2d& p) const {
         // there, and a coarse cell that also holds the foot of a wall must not wall it in.
         const bool near_p = std::max(std::abs(a - i0), std::abs(b - j0)) <= kStance;
         if (!near_p && blocked(a, b)) continue;
-        if (!near_p && di != 0 && dj != 0 && blocked(i + di, j) && blocked(i, j + dj)) continue;  // no corner cut
+        if (!near_p && di != 0 && dj != 0 && blocked(i + di, j) && blocked(i, j + dj))
+          continue;  // no corner cut
         const double nd = dk + (di != 0 && dj != 0 ? diagonal : cell_);
         const std::size_t m = at(a, b);
         if (nd < d[m]) {
@@ -116,14 +125,16 @@ double WalkMap::distanceIn(const std::vector<double>& field, const Eigen::Vector
   int i = 0, j = 0;
   double outside = 0.0;
   clampedCell(q, i, j, outside);
-  const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i);
+  const std::size_t k =
+      static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i);
   if (field[k] < kUnreachable) return field[k] + outside;
   double best = kUnreachable;
   for (int dj = -kStance; dj <= kStance; ++dj)
     for (int di = -kStance; di <= kStance; ++di) {
       const int a = i + di, b = j + dj;
       if (a < 0 || b < 0 || a >= nx_ || b >= ny_) continue;
-      const double v = field[static_cast<std::size_t>(b) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(a)];
+      const double v =
+          field[static_cast<std::size_t>(b) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(a)];
       best = std::min(best, v + cell_ * std::hypot(static_cast<double>(di), static_cast<double>(dj)));
     }
   return best + outside;
@@ -132,7 +143,8 @@ double WalkMap::distanceIn(const std::vector<double>& field, const Eigen::Vector
 void WalkMap::restore(const std::vector<std::uint8_t>& states) {
   if (states.size() != state_.size()) throw InputError("walk map: the states do not match the grid");
   for (const auto s : states)
-    if (s > static_cast<std::uint8_t>(State::kBlocked)) throw InputError("walk map: a state is not unknown, free or blocked");
+    if (s > static_cast<std::uint8_t>(State::kBlocked))
+      throw InputError("walk map: a state is not unknown, free or blocked");
   state_ = states;
 }
 

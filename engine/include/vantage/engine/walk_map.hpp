@@ -50,8 +50,8 @@ class WalkMap {
   [[nodiscard]] double cell() const noexcept { return cell_; }
   [[nodiscard]] Eigen::Vector2d min() const noexcept { return min_; }
   [[nodiscard]] State state(int i, int j) const noexcept {
-    return static_cast<State>(state_[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) +
-                                     static_cast<std::size_t>(i)]);
+    return static_cast<State>(
+        state_[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i)]);
   }
   /// The states, row-major (for checkpoints); restore() takes them back.
   [[nodiscard]] const std::vector<std::uint8_t>& states() const noexcept { return state_; }
