@@ -40,7 +40,7 @@ ig:
   unknown_transmittance: 0  # transparent model: the visibility an unknown voxel lets through, in (0, 1); 0: 1 - P_o (SPEC §2b)
   ground_occludes: true  # candidate rays end below the known terrain (SPEC §2b)
   ground_margin: 0  # how far below the known floor a ray is cut, m
-  ground_beyond_roi: false  # the occluding terrain also covers the elevation window beyond the ROI, as the heights seen there: walls outside the ROI hide what is behind them
+  ground_beyond_roi: true  # the occluding terrain also covers the elevation window beyond the ROI, as the heights seen there: walls outside the ROI hide what is behind them
   unresolved:
     factor: 1  # after each scan, unknown voxels its pose reached and left unknown weigh this x (SPEC §2b); 1: off
     min_visibility: 0.5  # a voxel counts as reached from this visibility up

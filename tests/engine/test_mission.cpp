@@ -339,11 +339,11 @@ TEST_CASE("a mission is identical for 1 and 2 threads and for two missions in on
   CHECK(dz1 == describe(runCar(z2)));
   CHECK(dz1 != describe(runCar(smallConfig(5, 2))));
 
-  // Walks over the walk map (goals.geodesic) and the terrain beyond the ROI (ig.ground_beyond_roi):
-  // the walk map is kept scan after scan, the same for any thread count.
+  // Walks over the walk map (goals.geodesic), with the terrain beyond the ROI (ig.ground_beyond_roi,
+  // the default): the walk map is kept scan after scan, the same for any thread count.
   MissionConfig g1 = smallConfig(5, 1), g2 = smallConfig(5, 2);
   g1.mission.goals.geodesic = g2.mission.goals.geodesic = true;
-  g1.mission.ground_beyond_roi = g2.mission.ground_beyond_roi = true;
+  REQUIRE(g1.mission.ground_beyond_roi);
   const auto dg1 = describe(runCar(g1));
   CHECK(dg1 == describe(runCar(g2)));
   CHECK(dg1 != describe(runCar(smallConfig(5, 2))));
@@ -415,6 +415,7 @@ TEST_CASE("docs/paper_model.yaml selects SPEC §2 exactly, the default is the tr
   CHECK(c.mission.insert.clear_through_roi);
   CHECK_FALSE(c.mission.ig.endpoint_information);
   CHECK(c.mission.ground_occludes);
+  CHECK(c.mission.ground_beyond_roi);
   CHECK(c.mission.goals.enabled);
   vantage::applyMissionConfig(vantage::io::ConfigTree::fromFile(
                                   (vantage::test::dataDir() / ".." / ".." / "docs" / "paper_model.yaml").string()),

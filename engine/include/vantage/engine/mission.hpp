@@ -85,8 +85,10 @@ struct MissionOptions {
   double ground_margin = 0.0;
   /// `ig.ground_beyond_roi`: the terrain that ends rays also covers the elevation window beyond the
   /// ROI, as the heights seen there (terrainFromElevation's `beyond_roi`): walls the window has seen
-  /// outside the ROI hide what lies behind them. false: only the ROI's floor.
-  bool ground_beyond_roi = false;
+  /// outside the ROI hide what lies behind them. false: only the ROI's floor. On by default: on the
+  /// facade a candidate behind the building no longer sees through its back wall (docs/RESULTS.md),
+  /// and on every other built-in scene the missions of seeds 1-5 are the same as without it.
+  bool ground_beyond_roi = true;
   /// `ig.unresolved.*` (SPEC §2b, "unresolved voxels"): after each scan, the voxels of the unknown band
   /// that the scan's own pose, scored as a candidate on the rays the rolling sweep samples
   /// (kernels::rollScanCovers), reaches with visibility >= `min_visibility` and that the scan left
