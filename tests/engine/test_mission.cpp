@@ -135,6 +135,7 @@ TEST_CASE("a short mission on the car raises coverage, walks valid paths and end
   for (const auto& q : r.path) CHECK_FALSE((std::abs(q.x) < 2.25 + 0.45 && std::abs(q.y) < 0.9 + 0.45));
   CHECK(r.t_all_s >= r.distance_m / 0.5 + 4 * 20.0);
   CHECK(r.rays_per_candidate == 36 * 120);  // 3°: 36 whole steps in 110° × 120 azimuths
+  CHECK(r.frontier_far_m == Approx(0.5 * r.roi.size().norm() + 1.0));  // ig.frontier_weight.fit_roi
 }
 
 TEST_CASE("termination.growth ends a mission whose scans stop finding surface", "[integration]") {
@@ -433,6 +434,43 @@ TEST_CASE("docs/paper_model.yaml selects SPEC §2 exactly, the default is the tr
   CHECK(c.mission.termination_growth == 0.0);
 }
 
+TEST_CASE("ig.frontier_weight.fit_roi: the far range is at most the ROI's radius plus the margin", "[unit]") {
+  vantage::MissionOptions o;
+  CHECK(o.frontier_fit_roi);  // the default
+  o.frontier_fit_roi = false;
+  o.threads = 3;
+  const vantage::Aabb car{{-3.25, -1.9, 0.0}, {3.25, 1.9, 3.5}};  // 6.5 x 3.8 x 3.5 m: radius 4.15 m
+  const vantage::Aabb hall{{-20, -10, 0}, {20, 10, 16}};
+  const double r = 0.5 * std::sqrt(6.5 * 6.5 + 3.8 * 3.8 + 3.5 * 3.5);
+  // Off: the options as configured, with the mission's threads.
+  vantage::ScoreOptions s = vantage::missionScoreOptions(o, car);
+  CHECK(s.weight_far == o.ig.weight_far);
+  CHECK(s.weight_near == o.ig.weight_near);
+  CHECK(s.threads == 3);
+  o.frontier_fit_roi = true;
+  s = vantage::missionScoreOptions(o, car);
+  CHECK(s.weight_far == Approx(r + 1.0).epsilon(1e-12));
+  CHECK(s.weight_near == o.ig.weight_near);
+  o.frontier_fit_margin = 0.0;
+  CHECK(vantage::missionScoreOptions(o, car).weight_far == Approx(r).epsilon(1e-12));
+  // An ROI larger than the far range leaves it as it is, bit for bit.
+  CHECK(vantage::missionScoreOptions(o, hall).weight_far == o.ig.weight_far);
+  // The near range never exceeds the far one; a disabled weight stays disabled.
+  const vantage::Aabb tiny{{0, 0, 0}, {0.2, 0.2, 0.2}};
+  s = vantage::missionScoreOptions(o, tiny);
+  CHECK(s.weight_far < o.ig.weight_near);
+  CHECK(s.weight_near == s.weight_far);
+  o.ig.weight_far = 0.0;
+  CHECK(vantage::missionScoreOptions(o, car).weight_far == 0.0);
+  // The key reads from the configuration.
+  MissionConfig c;
+  vantage::applyMissionConfig(vantage::io::ConfigTree::fromString(
+                                  "ig:\n  frontier_weight:\n    fit_roi: true\n    fit_margin: 0.5\n", "w.yaml"),
+                              c);
+  CHECK(c.mission.frontier_fit_roi);
+  CHECK(c.mission.frontier_fit_margin == 0.5);
+}
+
 TEST_CASE("Mission rejects bad options and input", "[unit]") {
   const vantage::Aabb roi{{-1, -1, -1}, {1, 1, 1}};
   vantage::MissionOptions o;
@@ -457,6 +495,9 @@ TEST_CASE("Mission rejects bad options and input", "[unit]") {
   vantage::MissionOptions h;
   h.goals.max_hops = -1;
   CHECK_THROWS_AS(vantage::Mission(h, roi), vantage::InputError);
+  vantage::MissionOptions w;
+  w.frontier_fit_margin = -1.0;
+  CHECK_THROWS_AS(vantage::Mission(w, roi), vantage::InputError);
   vantage::Mission m(vantage::MissionOptions{}, roi);
   vantage::Sweep sweep;
   sweep.origin = {0, 0, 0.7};

@@ -40,6 +40,7 @@ MissionResult sample() {
   r.coverage = 0.6;
   r.terminated_by = "utility_threshold";
   r.rays_per_candidate = 39600;
+  r.frontier_far_m = 4.5;
   r.candidates = 150;
   r.terrain.nx = 4;
   r.terrain.ny = 3;
@@ -113,6 +114,7 @@ TEST_CASE("mission report writes every file with the result's numbers", "[unit]"
   CHECK(j["coverage"] == 0.6);
   CHECK(j["terminated_by"] == "utility_threshold");
   CHECK(j["rays_per_candidate"] == 39600);
+  CHECK(j["frontier_far_m"] == 4.5);
   CHECK(j["coverage_per_scan"].size() == 3);
   const std::string csv = test::readFile(dir / "scans.csv");
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 4);  // header + 3 scans

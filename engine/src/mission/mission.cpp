@@ -233,13 +233,23 @@ std::string outcomeName(MissionStep::Outcome outcome) {
   return "?";
 }
 
+ScoreOptions missionScoreOptions(const MissionOptions& o, const Aabb& roi) {
+  ScoreOptions s = o.ig;
+  s.threads = o.threads;
+  if (o.frontier_fit_roi && s.weight_far > 0.0 && roi.valid()) {
+    s.weight_far = std::min(s.weight_far, 0.5 * roi.size().norm() + o.frontier_fit_margin);
+    s.weight_near = std::min(s.weight_near, s.weight_far);
+  }
+  return s;
+}
+
 struct Mission::Impl {
   Impl(const MissionOptions& o, const Aabb& r)
       : options(o),
         roi(r),
         arena(o.threads),
         map(o.map_resolution),
-        scorer(withThreads(o)),
+        scorer(missionScoreOptions(o, r)),
         elevation(withThreads(o.elevation, o.threads)),
         selector(o.cost, o.termination) {
     if (!roi.valid()) throw InputError("mission ROI must be a finite box with min <= max");
@@ -255,6 +265,8 @@ struct Mission::Impl {
       throw InputError("goals.walk_cell must lie in [0.05, 5] m");
     if (o.body_check && (!(o.body_floor_gap >= 0.0) || !(o.body_height > o.body_floor_gap)))
       throw InputError("traversability.body_height must exceed traversability.body_floor_gap >= 0");
+    if (!(o.frontier_fit_margin >= 0.0) || !std::isfinite(o.frontier_fit_margin))
+      throw InputError("ig.frontier_weight.fit_margin must be a finite number >= 0");
     if (!(o.ground_margin >= 0.0) || !std::isfinite(o.ground_margin))
       throw InputError("ig.ground_margin must be >= 0");
     if (!(o.unresolved.factor > 0.0 && o.unresolved.factor <= 1.0))
@@ -286,12 +298,6 @@ struct Mission::Impl {
   static planners::ElevationMapOptions withThreads(planners::ElevationMapOptions e, int threads) {
     e.threads = threads;  // the store is identical for any count
     return e;
-  }
-
-  static ScoreOptions withThreads(const MissionOptions& o) {
-    ScoreOptions s = o.ig;
-    s.threads = o.threads;
-    return s;
   }
 
   MissionStep addScan(const Sweep& sweep, const Pose2& pose);
@@ -823,6 +829,9 @@ const std::vector<Pose2>& Mission::visited() const noexcept {
 }
 const MissionOptions& Mission::options() const noexcept {
   return impl_->options;
+}
+const ScoreOptions& Mission::scoreOptions() const noexcept {
+  return impl_->scorer.options();
 }
 std::size_t Mission::raysPerCandidate() const noexcept {
   return kernels::RayPattern(impl_->options.ig.rays).size();

@@ -107,6 +107,11 @@ Table makeTable(MissionConfig& c) {
   t.real("ig.frontier_weight.far", m.ig.weight_far, "frontier weight's far range, m; <= 0 disables it");
   t.real("ig.frontier_weight.dense", m.ig.weight_dense,
          "the weight grows as r^2 up to this range and as r beyond, m; <= 0: r^2 up to far");
+  t.boolean("ig.frontier_weight.fit_roi", m.frontier_fit_roi,
+            "the far range is at most the ROI's bounding-sphere radius + fit_margin: a view farther from the "
+            "object than its size sees no more of it, only more thinly");
+  t.real("ig.frontier_weight.fit_margin", m.frontier_fit_margin,
+         "frontier_weight.fit_roi: metres added to the ROI's bounding-sphere radius");
   t.boolean("ig.endpoint_information", m.ig.endpoint_information,
             "the occupied endpoint of a ray adds its information (SPEC §2); false: only the unknown space "
             "before the surface counts");

@@ -296,6 +296,7 @@ std::string missionMetricsJson(const MissionResult& r) {
   j["min_clearance_m"] = r.min_clearance_m;
   j["path_states"] = r.path_states;
   j["rays_per_candidate"] = r.rays_per_candidate;
+  j["frontier_far_m"] = r.frontier_far_m;
   j["candidates"] = r.candidates;
   j["t_all_s"] = r.t_all_s;
   j["t_compute_s"] = r.t_compute_s;

@@ -73,6 +73,7 @@ const MissionResult& SimulatedMission::run(const ScanCallback& on_scan, const Ch
   r.roi = s.scene.roi();
   r.object = s.scene.object();
   r.rays_per_candidate = s.mission.raysPerCandidate();
+  r.frontier_far_m = s.mission.scoreOptions().weight_far;
   r.candidates = o.planning.candidates;
 
   Pose2 pose = s.scene.startPose();

@@ -89,6 +89,17 @@ struct MissionOptions {
   /// facade a candidate behind the building no longer sees through its back wall (docs/RESULTS.md),
   /// and on every other built-in scene the missions of seeds 1-5 are the same as without it.
   bool ground_beyond_roi = true;
+  /// `ig.frontier_weight.fit_roi` / `.fit_margin`: the frontier weight's far range (`ig.frontier_weight.far`)
+  /// is at most the radius of the ROI's bounding sphere plus `fit_margin` metres. The weight says a ray at
+  /// range r stands for r²·Ω of surface, so a farther view of the same unknown space is worth more, up to
+  /// the range where one sweep stops covering a surface densely (10 m). A view farther from the object than
+  /// the object's own size sees no more of it, only more thinly and at more grazing angles, and never the
+  /// undersides a nearer view looks up at: on a car-sized ROI the weight then drew the views 6–17 m away
+  /// where a circle at 3 m covers more (docs/RESULTS.md). On by default: it lifts the car, the SUV and the
+  /// helicopter and leaves every larger built-in scene as it was (their ROI's radius + 1 m exceeds 10 m).
+  /// false: the far range alone.
+  bool frontier_fit_roi = true;
+  double frontier_fit_margin = 1.0;  ///< `ig.frontier_weight.fit_margin`, m, >= 0
   /// `ig.unresolved.*` (SPEC §2b, "unresolved voxels"): after each scan, the voxels of the unknown band
   /// that the scan's own pose, scored as a candidate on the rays the rolling sweep samples
   /// (kernels::rollScanCovers), reaches with visibility >= `min_visibility` and that the scan left
@@ -213,6 +224,11 @@ struct MissionOptions {
   double scan_duration = 20.0;   ///< `time.scan_duration`, s per scan action (SPEC §4)
 };
 
+/// The scorer options a mission over `roi` scores with: `options.ig` with `options.threads`, and with
+/// `ig.frontier_weight.fit_roi` the far range at most the radius of the ROI's bounding sphere (half its
+/// diagonal) plus `fit_margin`, the near range at most the far one.
+[[nodiscard]] ScoreOptions missionScoreOptions(const MissionOptions& options, const Aabb& roi);
+
 /// The view goals of one decision (MissionOptions::Goals): the ROI's xy rectangle grown by each ring's
 /// offset, sampled evenly along its perimeter (at least `spacing` apart, `max` goals in all) from its
 /// lower-left corner anticlockwise, each goal facing the ROI's centre. The mission keeps those outside
@@ -320,6 +336,8 @@ class Mission {
   [[nodiscard]] TerrainLayer terrainLayer() const;
   [[nodiscard]] const MissionOptions& options() const noexcept;
   [[nodiscard]] std::size_t raysPerCandidate() const noexcept;
+  /// The options the mission's scorer scores with (missionScoreOptions of its options and ROI).
+  [[nodiscard]] const ScoreOptions& scoreOptions() const noexcept;
 
  private:
   struct Impl;

@@ -75,6 +75,7 @@ struct MissionResult {
   double t_nbv_s = 0.0;       ///< mean per decision
   double t_planning_s = 0.0;  ///< mean per decision, whole planning step
   std::size_t rays_per_candidate = 0;
+  double frontier_far_m = 0.0;  ///< the frontier weight's far range scored with (missionScoreOptions)
   std::size_t candidates = 0;                    ///< candidates per decision (configured N)
   std::vector<CandidateRecord> last_candidates;  ///< of the last decision
   TerrainLayer terrain;                          ///< final elevation/traversability
