@@ -103,9 +103,9 @@ goals:
   commit: true  # keep the last transit's goal while it still qualifies
   record_progress: true  # a transit step must beat the closest step of the current run of transits towards its goal by min_progress
   behind_cost: false  # charge a goal cost.behind when it lies behind the robot; false: goals are not charged for the heading
-  scan_transits: true  # scan at each transit step; false: walk on and decide again there, scanning where a view of the window wins
+  scan_transits: false  # scan at each transit step; false: walk on and decide again there, scanning where a view of the window wins
   max_hops: 6  # transit steps walked without a scan before one is scanned
-  reach: false  # with scan_transits false: walk on to the goal without deciding again, scan at the candidate nearest it
+  reach: true  # with scan_transits false: walk on to the goal without deciding again, scan at the candidate nearest it
 
 termination:
   absolute: 0  # stop when U_best < this (Eq. 10); 0 disables

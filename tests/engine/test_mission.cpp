@@ -209,6 +209,8 @@ TEST_CASE("goals.scan_transits false walks on from a transit step instead of sca
   // transit decision the two are the same mission; there the walk passes the step the other scans
   // at and goes on, and its scan is taken elsewhere, at the end of a longer walk.
   MissionConfig scan = smallConfig(8, 0);
+  scan.mission.goals.scan_transits = true;
+  scan.mission.goals.reach = false;
   MissionConfig walk = scan;
   walk.mission.goals.scan_transits = false;
   MissionResult a, b;
@@ -237,6 +239,7 @@ TEST_CASE("goals.reach walks on to the transit's goal and scans nearer it", "[in
   // transit was decided at.
   MissionConfig walk = smallConfig(8, 0);
   walk.mission.goals.scan_transits = false;
+  walk.mission.goals.reach = false;
   MissionConfig reach = walk;
   reach.mission.goals.reach = true;
   MissionResult a, b;
@@ -464,9 +467,8 @@ TEST_CASE("ig.frontier_weight.fit_roi: the far range is at most the ROI's radius
   CHECK(vantage::missionScoreOptions(o, car).weight_far == 0.0);
   // The key reads from the configuration.
   MissionConfig c;
-  vantage::applyMissionConfig(vantage::io::ConfigTree::fromString(
-                                  "ig:\n  frontier_weight:\n    fit_roi: true\n    fit_margin: 0.5\n", "w.yaml"),
-                              c);
+  const char* yaml = "ig:\n  frontier_weight:\n    fit_roi: true\n    fit_margin: 0.5\n";
+  vantage::applyMissionConfig(vantage::io::ConfigTree::fromString(yaml, "w.yaml"), c);
   CHECK(c.mission.frontier_fit_roi);
   CHECK(c.mission.frontier_fit_margin == 0.5);
 }

@@ -189,15 +189,18 @@ struct MissionOptions {
     /// false: a transit step is walked, not scanned; the robot decides again there on the same map
     /// (the window, candidates and goals round the step) and scans where a decision keeps a view of
     /// its own window, or at the step after `max_hops` such steps. A scan taken on the way mostly sees
-    /// what the scans before it saw.
-    bool scan_transits = true;
+    /// what the scans before it saw. false by default, with `reach` (docs/RESULTS.md, "Walks to far
+    /// views, scanned at the goal").
+    bool scan_transits = false;
     int max_hops = 6;  ///< `goals.max_hops`: transit steps walked without a scan, at most
     /// `goals.reach` (with `scan_transits` false): after the first step the robot does not decide
     /// again on the way; it steps to the candidate nearest the goal (round the ROI) until the goal
     /// stands on ground its window has seen, and scans at the candidate nearest the goal. Each step
     /// then costs a tree of candidates, not a scoring. Where no candidate brings it min_progress
-    /// closer (the seen ground ends short of the goal), it scans where it stands.
-    bool reach = false;
+    /// closer (the seen ground ends short of the goal), it scans where it stands. On by default: the
+    /// scans on the way to a far view were the small objects' last loss, and on the facade the walks
+    /// reach the views beyond its ends that the scanned steps never did.
+    bool reach = true;
   } goals;
   /// `termination.*` (Eq. 10). Relative form so one value serves objects of every size: stop when U_best
   /// falls below 20 % of the first decision's on `patience` consecutive decisions. Under the default
