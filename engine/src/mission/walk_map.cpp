@@ -60,9 +60,7 @@ void WalkMap::update(const planners::TraversabilityMap& window, double blocked_s
           static_cast<std::size_t>(gj) * static_cast<std::size_t>(w) + static_cast<std::size_t>(gi);
       if (known[k] == 0) continue;
       const bool blocked = static_cast<double>(unsafe[k]) >= blocked_share * static_cast<double>(known[k]);
-      state_[static_cast<std::size_t>(gj0 + gj) * static_cast<std::size_t>(nx_) +
-             static_cast<std::size_t>(gi0 + gi)] =
-          static_cast<std::uint8_t>(blocked ? State::kBlocked : State::kFree);
+      state_[index(gi0 + gi, gj0 + gj)] = static_cast<std::uint8_t>(blocked ? State::kBlocked : State::kFree);
     }
 }
 
@@ -80,17 +78,14 @@ std::vector<double> WalkMap::distancesFrom(const Eigen::Vector2d& p) const {
   int i0 = 0, j0 = 0;
   double outside = 0.0;
   clampedCell(p, i0, j0, outside);
-  const auto at = [&](int i, int j) {
-    return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i);
-  };
   const auto blocked = [&](int i, int j) {
-    return state_[at(i, j)] == static_cast<std::uint8_t>(State::kBlocked);
+    return state_[index(i, j)] == static_cast<std::uint8_t>(State::kBlocked);
   };
   // Dijkstra; ties broken by the cell index, so the field is the same on every run.
   using Item = std::pair<double, std::size_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-  d[at(i0, j0)] = outside;
-  queue.push({outside, at(i0, j0)});
+  d[index(i0, j0)] = outside;
+  queue.push({outside, index(i0, j0)});
   const double diagonal = cell_ * std::sqrt(2.0);
   while (!queue.empty()) {
     const auto [dk, k] = queue.top();
@@ -110,7 +105,7 @@ std::vector<double> WalkMap::distancesFrom(const Eigen::Vector2d& p) const {
         if (!near_p && di != 0 && dj != 0 && blocked(i + di, j) && blocked(i, j + dj))
           continue;  // no corner cut
         const double nd = dk + (di != 0 && dj != 0 ? diagonal : cell_);
-        const std::size_t m = at(a, b);
+        const std::size_t m = index(a, b);
         if (nd < d[m]) {
           d[m] = nd;
           queue.push({nd, m});
@@ -125,16 +120,14 @@ double WalkMap::distanceIn(const std::vector<double>& field, const Eigen::Vector
   int i = 0, j = 0;
   double outside = 0.0;
   clampedCell(q, i, j, outside);
-  const std::size_t k =
-      static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i);
+  const std::size_t k = index(i, j);
   if (field[k] < kUnreachable) return field[k] + outside;
   double best = kUnreachable;
   for (int dj = -kStance; dj <= kStance; ++dj)
     for (int di = -kStance; di <= kStance; ++di) {
       const int a = i + di, b = j + dj;
       if (a < 0 || b < 0 || a >= nx_ || b >= ny_) continue;
-      const double v =
-          field[static_cast<std::size_t>(b) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(a)];
+      const double v = field[index(a, b)];
       best = std::min(best, v + cell_ * std::hypot(static_cast<double>(di), static_cast<double>(dj)));
     }
   return best + outside;

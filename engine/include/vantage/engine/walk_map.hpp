@@ -49,16 +49,17 @@ class WalkMap {
   [[nodiscard]] int ny() const noexcept { return ny_; }
   [[nodiscard]] double cell() const noexcept { return cell_; }
   [[nodiscard]] Eigen::Vector2d min() const noexcept { return min_; }
-  [[nodiscard]] State state(int i, int j) const noexcept {
-    return static_cast<State>(
-        state_[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i)]);
-  }
+  [[nodiscard]] State state(int i, int j) const noexcept { return static_cast<State>(state_[index(i, j)]); }
   /// The states, row-major (for checkpoints); restore() takes them back.
   [[nodiscard]] const std::vector<std::uint8_t>& states() const noexcept { return state_; }
   /// Throws vantage::InputError unless `states` has nx() × ny() entries, each a State.
   void restore(const std::vector<std::uint8_t>& states);
 
  private:
+  /// Row-major index of cell (i, j), in the states and in a field from distancesFrom().
+  [[nodiscard]] std::size_t index(int i, int j) const noexcept {
+    return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i);
+  }
   /// The cell holding p, clamped into the grid; `outside` is the straight line from p to that cell's
   /// nearest point (0 inside).
   void clampedCell(const Eigen::Vector2d& p, int& i, int& j, double& outside) const noexcept;
