@@ -505,12 +505,17 @@ BENCHMARK(BM_Transparent_BoxesSceneBuild)
 // The built-in facade mapped as a mission maps it: VLP-16 roll sweeps from the start pose and from
 // poses along the front, processed and inserted with void rays clearing 20 m and the robot's own
 // volume observed free; `before` holds the first scans, `after` one more, and `changes` what that
-// scan's insertions report. Candidates: 150 on the ground in front.
+// scan's insertions report. Candidates: 150 on the ground in front. For a decision (BM_FacadeDecision):
+// the terrain a mission scores with after the last scan (the elevation map of every sweep and stance
+// disc, centred on the last pose; ig.ground_beyond_roi) and 150 candidates on the ground in front
+// inside that window, where the RRT puts them.
 struct FacadeUpdate {
   OccupancyMap before{0.05}, after{0.05};
   MapChanges changes;
   Aabb roi;
   std::vector<CandidateView> candidates;
+  kernels::TerrainHeightfield terrain;
+  std::vector<CandidateView> window_candidates;
 };
 
 const FacadeUpdate& facadeUpdate() {
@@ -529,11 +534,15 @@ const FacadeUpdate& facadeUpdate() {
     const Pose2 start = facade.startPose();
     const std::vector<Pose2> poses = {start, {start.x - 6.0, start.y - 1.0, 1.2}, {start.x + 6.0, start.y - 1.0, 1.9},
                                       {start.x + 11.0, start.y + 0.5, 2.4}};
+    planners::ElevationMap elevation;
     auto scan = [&](OccupancyMap& map, std::size_t k, MapChanges* changes) {
       Sweep sweep = lidar.simulate(poses[k], 1, k);
       sweep.points = processSweep(sweep.points, po);
       insertSweep(map, sweep, io, changes);
       const double ground = sweep.origin.z() - LidarOptions{}.mount_height;
+      elevation.insert(sweep.points);
+      elevation.addGroundDisc(poses[k].x, poses[k].y, ground, 0.8);
+      elevation.recenter(poses[k].x, poses[k].y);
       insertFreeCylinder(map, sweep.origin.x(), sweep.origin.y(), ground + 0.1, sweep.origin.z() + 0.05, 0.4,
                          changes);
     };
@@ -545,6 +554,13 @@ const FacadeUpdate& facadeUpdate() {
     while (out.candidates.size() < kCandidates) {
       const double x = out.roi.min.x() + (out.roi.max.x() - out.roi.min.x()) * u(rng), y = start.y - 3.0 * u(rng);
       out.candidates.push_back({Eigen::Vector3d(x, y, facade.groundHeight(x, y) + 0.7), 6.283185307179586 * u(rng)});
+    }
+    out.terrain = terrainFromElevation(elevation, out.roi, 0.0, true);
+    const Pose2 last = poses.back();
+    while (out.window_candidates.size() < kCandidates) {
+      const double x = last.x - 5.5 + 11.0 * u(rng), y = start.y - 3.0 * u(rng);
+      out.window_candidates.push_back(
+          {Eigen::Vector3d(x, y, facade.groundHeight(x, y) + 0.7), 6.283185307179586 * u(rng)});
     }
     return out;
   }();
@@ -601,6 +617,104 @@ void BM_FacadeUpdate_Full(benchmark::State& state) {
 BENCHMARK(BM_FacadeUpdate_Full)
     ->ArgNames({"threads", "boxes"})
     ->ArgsProduct({{2}, {0, 1}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// One decision's scoring on the facade after four scans (the scene already built): 150 candidates of
+// the window, the default model as a mission scores it, with the ground occluding (`terrain:1`, as
+// in a mission) and without it (`terrain:0`: the baseline, in the same run, that gives the ground
+// clip's share of a decision).
+void BM_FacadeDecision(benchmark::State& state) {
+  const FacadeUpdate& f = facadeUpdate();
+  const ScoreOptions o = facadeOptions(static_cast<int>(state.range(0)), ScoreKernel::Automatic);
+  const bool terrain = state.range(1) != 0;
+  Scorer s(o);
+  s.setMap(f.after);
+  if (terrain) s.setTerrain(f.terrain);
+  std::vector<CandidateScore> out = s.score(f.window_candidates);
+  {  // checked against the reference walk (every 12th candidate) before timing
+    const kernels::RayPattern pattern;
+    const kernels::GainParams params = vantage::gainParams(o);
+    for (std::size_t i = 0; i < f.window_candidates.size(); i += kSubsetStride) {
+      const CandidateView& c = f.window_candidates[i];
+      const double ref = kernels::referenceCandidateGain(f.after.tree(), pattern, c.origin, c.yaw, f.roi,
+                                                         params, terrain ? &f.terrain : nullptr)
+                             .gain;
+      if (std::abs(out[i].gain - ref) > 1e-9 * std::max(std::abs(ref), 1e-300)) {
+        std::fprintf(stderr, "facade decision candidate %zu: %.17g vs reference %.17g\n", i, out[i].gain,
+                     ref);
+        std::abort();
+      }
+    }
+  }
+  for (auto _ : state) {
+    out = s.score(f.window_candidates);
+    benchmark::DoNotOptimize(out.data());
+  }
+  double gain = 0.0;
+  std::size_t voxels = 0;
+  for (const auto& c : out) {
+    gain += c.gain;
+    voxels += c.voxels;
+  }
+  state.counters["gain"] = gain;
+  setCounters(state, f.window_candidates.size(), voxels);
+}
+BENCHMARK(BM_FacadeDecision)
+    ->ArgNames({"threads", "terrain"})
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// The ground clip alone (SPEC §2b) on the same decision: every ray of the 150 window candidates that
+// enters the ROI, clipped at the facade's terrain on one thread; `horizon:1` skips the rays each
+// candidate's TerrainHorizon clears and begins the others' walks where it allows (its build
+// included), as the Scorer does; `horizon:0`, every ray clipped from its origin, is the baseline.
+// Checked first: the same segment ends, bit for bit, either way.
+void BM_FacadeGroundClip(benchmark::State& state) {
+  const FacadeUpdate& f = facadeUpdate();
+  const kernels::RayPattern pattern;
+  const bool use_horizon = state.range(0) != 0;
+  const double range = pattern.options().max_range;
+  auto run = [&](bool with_horizon, std::vector<double>* ends) {
+    double sum = 0.0;
+    std::size_t k = 0;
+    for (const CandidateView& c : f.window_candidates) {
+      const kernels::TerrainHorizon horizon =
+          with_horizon ? f.terrain.horizon(c.origin, range) : kernels::TerrainHorizon();
+      const double cy = std::cos(c.yaw), sy = std::sin(c.yaw);
+      for (std::size_t r = 0; r < pattern.size(); ++r) {
+        const Eigen::Vector3d d = kernels::worldDirection(pattern, r, cy, sy);
+        double t0, t1;
+        if (!kernels::clipSegment(c.origin, d, range, f.roi, t0, t1)) continue;
+        const double end = !with_horizon       ? f.terrain.clip(c.origin, d, 0.0, t1)
+                           : horizon.clears(d) ? t1
+                                               : f.terrain.clip(c.origin, d, 0.0, t1, horizon.aboveUntil(d));
+        if (ends) {
+          if (k >= ends->size())
+            ends->push_back(end);
+          else if ((*ends)[k] != end) {
+            std::fprintf(stderr, "ground clip with the horizon differs at ray %zu\n", k);
+            std::abort();
+          }
+        }
+        ++k;
+        sum += end;
+      }
+    }
+    return sum;
+  };
+  {
+    static std::vector<double> truth;  // every ray clipped
+    if (truth.empty()) run(false, &truth);
+    run(use_horizon, &truth);
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(run(use_horizon, nullptr));
+}
+BENCHMARK(BM_FacadeGroundClip)
+    ->ArgName("horizon")
+    ->Arg(0)
+    ->Arg(1)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 

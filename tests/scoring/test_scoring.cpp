@@ -955,6 +955,41 @@ TEST_CASE("terrain clip ends a ray where it first passes below the height field"
   CHECK_THROWS_AS(kernels::TerrainHeightfield(0, 0, 0.1, 1, 1, {std::nanf("")}), InputError);
 }
 
+namespace {
+
+// The clip by brute force: the first sample, 0.1 mm apart, below the cell under it (t1 when none).
+double marchClip(const std::vector<float>& h, double x0, double y0, double cell, int nx, int ny,
+                 const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t0, double t1) {
+  for (double s = t0; s <= t1; s += 1e-4) {
+    const Eigen::Vector3d p = o + s * d;
+    const int i = static_cast<int>(std::floor((p.x() - x0) / cell));
+    const int j = static_cast<int>(std::floor((p.y() - y0) / cell));
+    if (i < 0 || j < 0 || i >= nx || j >= ny) continue;
+    if (p.z() < h[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i)])
+      return s;
+  }
+  return t1;
+}
+
+// An elevation window's kind of field: ground rough by up to `rough` m and `walls` walls a few cells
+// thick, up to `length` cells long and 1-4 m tall, in x and in y by turns.
+std::vector<float> wallField(std::mt19937& rng, int nx, int ny, double rough, int walls, int length) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<float> h(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
+  for (auto& v : h) v = static_cast<float>(rough * u(rng));
+  for (int w = 0; w < walls; ++w) {
+    const int i0 = static_cast<int>(u(rng) * nx), j0 = static_cast<int>(u(rng) * ny);
+    const int wi = 2 + static_cast<int>(u(rng) * length), wj = 2 + static_cast<int>(u(rng) * 6);
+    const float top = static_cast<float>(1.0 + 3.0 * u(rng));
+    for (int j = j0; j < std::min(ny, j0 + (w % 2 ? wi : wj)); ++j)
+      for (int i = i0; i < std::min(nx, i0 + (w % 2 ? wj : wi)); ++i)
+        h[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i)] = top;
+  }
+  return h;
+}
+
+}  // namespace
+
 TEST_CASE("terrain clip equals a dense march on random height fields", "[property]") {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -971,22 +1006,91 @@ TEST_CASE("terrain clip equals a dense march on random height fields", "[propert
     // Half the segments start on the way (a ray entering the ROI), some of them already below.
     const double t0 = trial % 2 == 0 ? 0.0 : 3.0 * u(rng);
     const double got = t.clip(o, d, t0, t1);
-    // Dense march: the first sample below the cell under it, refined to the crossing.
-    double expect = t1;
-    const double dt = 1e-4;
-    for (double s = t0; s <= t1; s += dt) {
-      const Eigen::Vector3d p = o + s * d;
-      const int i = static_cast<int>(std::floor((p.x() + 1.0) / cell));
-      const int j = static_cast<int>(std::floor((p.y() + 2.0) / cell));
-      if (i < 0 || j < 0 || i >= nx || j >= ny) continue;
-      if (p.z() < h[static_cast<std::size_t>(j * nx + i)]) {
-        expect = s;
-        break;
-      }
-    }
+    const double expect = marchClip(h, -1.0, -2.0, cell, nx, ny, o, d, t0, t1);
     INFO("trial " << trial << " got " << got << " march " << expect);
     CHECK(std::abs(got - expect) <= 2e-4);
   }
+}
+
+TEST_CASE("terrain clip equals a dense march on window-sized fields with walls", "[property]") {
+  // Fields of 100-700 cells a side (12.5-87 blocks of 8 cells): low rough ground with a few walls, so
+  // that most blocks are passed over and some are walked down to their cells. Segments start on block
+  // faces too (origins on the lattice), where the walk of a block's cells begins.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 80; ++trial) {
+    const int nx = 100 + static_cast<int>(u(rng) * 600), ny = 100 + static_cast<int>(u(rng) * 600);
+    const double cell = trial % 3 == 0 ? 0.05 : 0.02 + 0.04 * u(rng);
+    const std::vector<float> h = wallField(rng, nx, ny, 0.05, 3, 60);
+    const double x0 = -0.5 * nx * cell, y0 = -0.5 * ny * cell;
+    const kernels::TerrainHeightfield t(x0, y0, cell, nx, ny, h);
+    Eigen::Vector3d o(x0 + u(rng) * nx * cell, y0 + u(rng) * ny * cell, 0.7 + u(rng));
+    if (trial % 4 == 1) o.x() = x0 + 64.0 * cell * std::floor(u(rng) * nx / 64.0);  // on a block face
+    if (trial % 4 == 2) o.y() = y0 + 8.0 * cell * std::floor(u(rng) * ny / 8.0);
+    const double az = 6.283185307179586 * u(rng);
+    const double el = trial % 5 == 0 ? 0.0 : -0.3 + 0.5 * u(rng);  // level, down to the ground, or up
+    const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+    const double t1 = 20.0, t0 = trial % 2 == 0 ? 0.0 : 2.0 * u(rng);
+    const double got = t.clip(o, d, t0, t1);
+    const double expect = marchClip(h, x0, y0, cell, nx, ny, o, d, t0, t1);
+    INFO("trial " << trial << " got " << got << " march " << expect);
+    CHECK(std::abs(got - expect) <= 2e-4);
+  }
+}
+
+TEST_CASE("terrain horizon: cleared rays are never clipped, a later start changes no clip", "[property]") {
+  // Window-sized fields (low rough ground, walls of 1-4 m), origins on and off the field, rays in every
+  // direction of the candidate band: the horizon's two answers must be borne out by the clip itself.
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::size_t cleared = 0, rising = 0, started_later = 0, falling = 0, cut = 0;
+  for (int field = 0; field < 12; ++field) {
+    const int nx = 60 + static_cast<int>(u(rng) * 300), ny = 60 + static_cast<int>(u(rng) * 300);
+    const double cell = 0.05;
+    const std::vector<float> h = wallField(rng, nx, ny, 0.04, 4, 80);
+    const double x0 = -0.5 * nx * cell, y0 = -0.5 * ny * cell;
+    const kernels::TerrainHeightfield t(x0, y0, cell, nx, ny, h);
+    for (int origin = 0; origin < 6; ++origin) {
+      Eigen::Vector3d o(x0 + (1.4 * u(rng) - 0.2) * nx * cell, y0 + (1.4 * u(rng) - 0.2) * ny * cell,
+                        0.7 + 0.5 * u(rng));
+      if (origin == 0) o.head<2>() = Eigen::Vector2d(x0 + 8 * cell * 5, y0 + 8 * cell * 3);  // a block corner
+      const double range = 20.0;
+      const kernels::TerrainHorizon hz = t.horizon(o, range);
+      for (int r = 0; r < 400; ++r) {
+        const double az = r % 50 == 0 ? 0.0 : 6.283185307179586 * u(rng);  // +x itself: the sector seam
+        const double el = (-55.0 + 110.0 * u(rng)) * 3.141592653589793 / 180.0;
+        Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+        const double t1 = range * (0.2 + 0.8 * u(rng));
+        const double full = t.clip(o, d, 0.0, t1);
+        cut += full < t1;
+        if (d.z() > 0.0) ++rising;
+        if (hz.clears(d)) {
+          ++cleared;
+          INFO("field " << field << " origin " << origin << " ray " << r);
+          CHECK(full == t1);
+          continue;
+        }
+        const double from = hz.aboveUntil(d);
+        CHECK(from >= 0.0);
+        if (d.z() < 0.0) ++falling;
+        if (from > 0.0) ++started_later;
+        INFO("field " << field << " origin " << origin << " ray " << r << " from " << from << " full "
+                      << full);
+        CHECK(t.clip(o, d, 0.0, t1, from) == full);  // bit for bit
+        CHECK((from <= full || full == t1));
+      }
+    }
+  }
+  // Not vacuous: the horizon clears most rising rays and starts most falling ones later, and the
+  // terrain does cut rays.
+  CHECK(cleared > rising / 2);
+  CHECK(started_later > falling / 2);
+  CHECK(cut > 1000);
+  CHECK(kernels::TerrainHorizon().clears(Eigen::Vector3d(1, 0, 0)) == false);
+  CHECK(kernels::TerrainHorizon().aboveUntil(Eigen::Vector3d(1, 0, -0.1).normalized()) == 0.0);
+  CHECK(kernels::TerrainHeightfield()
+            .horizon(Eigen::Vector3d(0, 0, 1), 20.0)
+            .clears(Eigen::Vector3d(1, 0, -0.5)));
 }
 
 TEST_CASE("terrain from the elevation map: the known floor, the nearest floor where unseen", "[unit]") {

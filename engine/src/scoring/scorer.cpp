@@ -120,8 +120,8 @@ void Scorer::Impl::query8(QueryContext& ctx, const int* valid) const {
   rtcIntersect8(valid, scene, &ctx.base, &rh);
 }
 
-void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t r1, double& gain,
-                            std::size_t& voxels) const {
+void Scorer::Impl::rayBlock(const CandidateView& c, const kernels::TerrainHorizon* horizon, std::size_t r0,
+                            std::size_t r1, double& gain, std::size_t& voxels) const {
   const double cy = std::cos(c.yaw), sy = std::sin(c.yaw);
   const double range = pattern.options().max_range;
   const double delta = kernels::kFaceNudge * res;
@@ -166,7 +166,7 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
       const Eigen::Vector3d d = kernels::worldDirection(pattern, g0 + i, cy, sy);
       double t0, t1;
       if (!kernels::clipSegment(c.origin, d, range, *roi, t0, t1)) continue;
-      t1 = terrain.clip(c.origin, d, 0.0, t1);  // SPEC §2b: the ground occludes (no-op without terrain)
+      t1 = groundEnd(c, horizon, d, t1);
       if (!(t0 < t1)) continue;
       L.live = true;
       L.t_start = t0;
@@ -355,8 +355,8 @@ void Scorer::Impl::rayBlock(const CandidateView& c, std::size_t r0, std::size_t 
 
 // The grid kernel: per ray, SPEC §2's clipped segment and end voxels (as the reference walk takes
 // them), then the DDA over the bricks (BrickGrid::walk).
-void Scorer::Impl::gridRayBlock(const CandidateView& c, std::size_t r0, std::size_t r1, double& gain,
-                                std::size_t& voxels) const {
+void Scorer::Impl::gridRayBlock(const CandidateView& c, const kernels::TerrainHorizon* horizon,
+                                std::size_t r0, std::size_t r1, double& gain, std::size_t& voxels) const {
   const double cy = std::cos(c.yaw), sy = std::sin(c.yaw);
   const double range = pattern.options().max_range;
   double total = 0.0;
@@ -365,7 +365,7 @@ void Scorer::Impl::gridRayBlock(const CandidateView& c, std::size_t r0, std::siz
     const Eigen::Vector3d d = kernels::worldDirection(pattern, r, cy, sy);
     double t0, t1;
     if (!kernels::clipSegment(c.origin, d, range, *roi, t0, t1)) continue;
-    t1 = terrain.clip(c.origin, d, 0.0, t1);  // SPEC §2b: the ground occludes (no-op without terrain)
+    t1 = groundEnd(c, horizon, d, t1);
     if (!(t0 < t1)) continue;
     VoxelIndex first, last;
     kernels::segmentEndVoxels(c.origin, d, t0, t1, res, first, last);
@@ -385,6 +385,17 @@ void Scorer::Impl::scoreRange(const CandidateView* cands, std::size_t n, Candida
   if (roi && rays > 0) {
     ThreadArena arena(options.threads);
     arena.execute([&] {
+      // The terrain's horizon from each candidate first (one task per candidate): it lets most rays
+      // that climb skip the clip. It changes no result, so the partition of the work is free.
+      std::vector<kernels::TerrainHorizon> horizons(terrain.empty() ? 0 : n);
+      if (!horizons.empty())
+        par::parallel_for(
+            tbb::blocked_range<std::size_t>(0, n, 1),
+            [&](const tbb::blocked_range<std::size_t>& range) {
+              for (std::size_t i = range.begin(); i != range.end(); ++i)
+                horizons[i] = terrain.horizon(cands[i].origin, pattern.options().max_range);
+            },
+            tbb::simple_partitioner());
       // simple_partitioner + grain 1: a fixed partition into (candidate, block) tasks (SPEC §5).
       par::parallel_for(
           tbb::blocked_range<std::size_t>(0, n * blocks, 1),
@@ -393,7 +404,8 @@ void Scorer::Impl::scoreRange(const CandidateView* cands, std::size_t n, Candida
             for (std::size_t t = range.begin(); t != range.end(); ++t) {
               const std::size_t ci = t / blocks, b = t % blocks;
               const std::size_t r0 = b * kRayBlock, r1 = std::min(rays, r0 + kRayBlock);
-              block(cands[ci], r0, r1, slot_gain[t], slot_voxels[t]);
+              block(cands[ci], horizons.empty() ? nullptr : &horizons[ci], r0, r1, slot_gain[t],
+                    slot_voxels[t]);
             }
           },
           tbb::simple_partitioner());
@@ -540,7 +552,7 @@ std::vector<double> Scorer::rayGains(const CandidateView& candidate) const {
           FlushDenormalsScope ftz;
           for (std::size_t r = range.begin(); r != range.end(); ++r) {
             std::size_t voxels = 0;
-            impl_->block(candidate, r, r + 1, out[r], voxels);
+            impl_->block(candidate, nullptr, r, r + 1, out[r], voxels);  // each ray clipped on its own
           }
         },
         tbb::simple_partitioner());

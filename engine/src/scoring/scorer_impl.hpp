@@ -244,16 +244,29 @@ struct Scorer::Impl {
   void build(const OccupancyMap& map, const kernels::InformationWeights* weights);
   void update(const OccupancyMap& map, const MapChanges& changes, const kernels::InformationWeights* weights);
   void scoreRange(const CandidateView* cands, std::size_t n, CandidateScore* out) const;
-  void rayBlock(const CandidateView& c, std::size_t r0, std::size_t r1, double& gain,
-                std::size_t& voxels) const;
-  void gridRayBlock(const CandidateView& c, std::size_t r0, std::size_t r1, double& gain,
-                    std::size_t& voxels) const;
-  void block(const CandidateView& c, std::size_t r0, std::size_t r1, double& gain, std::size_t& voxels) const {
+  // The gain of rays r0..r1 of candidate c. `horizon` (may be null) is the terrain's horizon from the
+  // candidate's origin: rays it clears skip the terrain clip, which could not shorten them, and the
+  // others begin the clip's walk where it says they may first pass below (the same end either way).
+  void rayBlock(const CandidateView& c, const kernels::TerrainHorizon* horizon, std::size_t r0,
+                std::size_t r1, double& gain, std::size_t& voxels) const;
+  void gridRayBlock(const CandidateView& c, const kernels::TerrainHorizon* horizon, std::size_t r0,
+                    std::size_t r1, double& gain, std::size_t& voxels) const;
+  void block(const CandidateView& c, const kernels::TerrainHorizon* horizon, std::size_t r0, std::size_t r1,
+             double& gain, std::size_t& voxels) const {
     if (use_grid) {
-      gridRayBlock(c, r0, r1, gain, voxels);
+      gridRayBlock(c, horizon, r0, r1, gain, voxels);
     } else {
-      rayBlock(c, r0, r1, gain, voxels);
+      rayBlock(c, horizon, r0, r1, gain, voxels);
     }
+  }
+  // SPEC §2b: the ground occludes. The segment's end where the terrain first hides the ray (t1 itself
+  // without terrain, or when the horizon shows the ray passes over it).
+  double groundEnd(const CandidateView& c, const kernels::TerrainHorizon* horizon, const Eigen::Vector3d& d,
+                   double t1) const noexcept {
+    if (terrain.empty()) return t1;
+    if (!horizon) return terrain.clip(c.origin, d, 0.0, t1);
+    if (horizon->clears(d)) return t1;
+    return terrain.clip(c.origin, d, 0.0, t1, horizon->aboveUntil(d));
   }
   void query(QueryContext& ctx) const;
   void runQuery1(QueryContext& ctx, bool limited, RTCScene sc) const;
