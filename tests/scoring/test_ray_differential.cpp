@@ -149,6 +149,11 @@ TEST_CASE("the grid kernel's rays are the reference walk's bit for bit on geb079
   requireNone(differential(map, bounds, 13, 6, kernels::GainModel::Transparent, kernels::GainKind::UnobservedVoxel,
                            0.0, ScoreKernel::Grid),
               "geb079, grid, UV");
+  // Many more ROIs (1.5 M rays, two seconds): rays at 45° from origins on voxel faces, whose face
+  // crossings tie, are a few in a hundred thousand.
+  requireNone(differential(map, bounds, 101, 150, kernels::GainModel::Transparent,
+                           kernels::GainKind::OcclusionAware, 0.0, ScoreKernel::Grid),
+              "geb079, grid, OA, 150 ROIs");
   requireNone(differential(map, bounds, 11, 10, kernels::GainModel::Transparent, kernels::GainKind::OcclusionAware,
                            1e-9, ScoreKernel::Boxes),
               "geb079, boxes, OA");
