@@ -49,7 +49,7 @@ class Ranks {
   Ranks() = default;  // the single process world() returns before main() made its instance
   int rank_ = 0;
   int size_ = 1;
-  bool mpi_ = false;
+  [[maybe_unused]] bool mpi_ = false;  // read only where the program is built with MPI
 };
 
 }  // namespace vantage::cli
