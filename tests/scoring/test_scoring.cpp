@@ -543,6 +543,52 @@ TEST_CASE("grid kernel over rough terrain: every ray is the reference walk's bit
   CHECK(rays > 50000);
 }
 
+// score() builds each candidate's terrain horizon and takes the candidates in chunks when a terrain is
+// set: neither may change a score. 600 candidates (more than one chunk) scored at once equal each
+// scored alone, bit for bit, and the reference walk's sums with the same terrain.
+TEST_CASE("score() over terrain: the horizons and the chunks of candidates change no score", "[property]") {
+  const double res = 0.05;
+  const int n = 32;
+  const OccupancyMap map = randomMap(5, n, res);
+  const Aabb roi{{0.0, 0.0, 0.0}, {n * res, n * res, n * res}};
+  const double m = 0.5 * n * res;
+  const kernels::TerrainHeightfield terrain =
+      roughTerrain(Aabb{{-m, -m, 0.0}, {n * res + m, n * res + m, n * res}}, 23);
+  ScoreOptions o = coarseOptions(8.0, 3.0);
+  o.model = GainModel::Transparent;
+  o.unknown_low = 0.45;
+  o.unknown_high = 0.55;
+  o.weight_near = 0.2;
+  o.weight_far = 0.9;
+  o.roi = roi;
+  Scorer scorer(o);
+  scorer.setMap(map);
+  scorer.setTerrain(terrain);
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<CandidateView> cands;
+  for (int i = 0; i < 600; ++i)
+    cands.push_back({Eigen::Vector3d((2.0 * u(rng) - 0.5) * n * res, (2.0 * u(rng) - 0.5) * n * res,
+                                     (0.4 + 0.6 * u(rng)) * n * res),
+                     6.283 * u(rng)});
+  const std::vector<CandidateScore> all = scorer.score(cands);
+  const std::vector<double> ref = referenceScores(map, o, roi, {cands.begin(), cands.begin() + 40}, &terrain);
+  std::size_t live = 0;
+  for (std::size_t i = 0; i < cands.size(); ++i) {
+    INFO("candidate " << i);
+    if (i % 15 == 0) REQUIRE(scorer.score({cands[i]})[0].gain == all[i].gain);
+    if (i < ref.size()) CHECK(relDiff(all[i].gain, ref[i]) <= 1e-12);
+    live += all[i].gain > 0.0;
+  }
+  CHECK(live > 300);  // most candidates see something: the comparison is not vacuous
+  Scorer bare(o);     // and the terrain cuts many of them short
+  bare.setMap(map);
+  const std::vector<CandidateScore> without = bare.score(cands);
+  std::size_t cut = 0;
+  for (std::size_t i = 0; i < cands.size(); ++i) cut += without[i].gain != all[i].gain;
+  CHECK(cut > 100);
+}
+
 TEST_CASE("production kernel matches the reference walk on random maps", "[property]") {
   const double res = 0.05;
   const int n = 32;

@@ -527,8 +527,13 @@ std::vector<CandidateScore> Scorer::score(const std::vector<CandidateView>& cand
       throw InputError("candidate " + std::to_string(i) + " has a non-finite origin or yaw");
   std::vector<CandidateScore> out(candidates.size());
   // With a progress callback, work goes in chunks of candidates so it can be reported from this
-  // thread; the per-ray arithmetic and the summation order are the same either way.
-  const std::size_t chunk = progress ? 8 : std::max<std::size_t>(candidates.size(), 1);
+  // thread, and with terrain in chunks of kHorizonChunk (each candidate's TerrainHorizon is 24 KiB:
+  // 12 MiB a chunk however many candidates); the per-ray arithmetic and the summation order are the
+  // same either way.
+  constexpr std::size_t kHorizonChunk = 512;
+  const std::size_t chunk = progress                  ? 8
+                            : !impl_->terrain.empty() ? kHorizonChunk
+                                                      : std::max<std::size_t>(candidates.size(), 1);
   for (std::size_t i = 0; i < candidates.size(); i += chunk) {
     const std::size_t n = std::min(chunk, candidates.size() - i);
     impl_->scoreRange(candidates.data() + i, n, out.data() + i);
