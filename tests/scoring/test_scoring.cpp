@@ -484,6 +484,23 @@ TEST_CASE("a ray through uniform free space follows the geometric series", "[uni
   CHECK(relDiff(referenceScores(map, o, roi, {c})[0], expect / h) <= 1e-12);
 }
 
+namespace {
+
+// The transparent model as the rough-terrain tests score it: coarse rays, the default band, a
+// frontier weight over the small ROI.
+ScoreOptions roughTerrainOptions(double step, const Aabb& roi) {
+  ScoreOptions o = coarseOptions(step, 3.0);
+  o.model = GainModel::Transparent;
+  o.unknown_low = 0.45;
+  o.unknown_high = 0.55;
+  o.weight_near = 0.2;
+  o.weight_far = 0.9;
+  o.roi = roi;
+  return o;
+}
+
+}  // namespace
+
 // The grid kernel with the ground occluding (SPEC §2b): every ray is the reference's to the bit, the
 // rays the ground cuts short among them.
 TEST_CASE("grid kernel over rough terrain: every ray is the reference walk's bit for bit", "[property]") {
@@ -501,14 +518,8 @@ TEST_CASE("grid kernel over rough terrain: every ray is the reference walk's bit
     std::mt19937 rng(seed * 37);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     for (double cutoff : {0.0, 1e-4}) {
-      ScoreOptions o = coarseOptions(4.0, 3.0);
-      o.model = GainModel::Transparent;
-      o.unknown_low = 0.45;
-      o.unknown_high = 0.55;
-      o.weight_near = 0.2;
-      o.weight_far = 0.9;
+      ScoreOptions o = roughTerrainOptions(4.0, roi);
       o.min_visibility = cutoff;
-      o.roi = roi;
       o.kernel = ScoreKernel::Grid;
       Scorer scorer(o);
       scorer.setMap(map);
@@ -554,13 +565,7 @@ TEST_CASE("score() over terrain: the horizons and the chunks of candidates chang
   const double m = 0.5 * n * res;
   const kernels::TerrainHeightfield terrain =
       roughTerrain(Aabb{{-m, -m, 0.0}, {n * res + m, n * res + m, n * res}}, 23);
-  ScoreOptions o = coarseOptions(8.0, 3.0);
-  o.model = GainModel::Transparent;
-  o.unknown_low = 0.45;
-  o.unknown_high = 0.55;
-  o.weight_near = 0.2;
-  o.weight_far = 0.9;
-  o.roi = roi;
+  const ScoreOptions o = roughTerrainOptions(8.0, roi);
   Scorer scorer(o);
   scorer.setMap(map);
   scorer.setTerrain(terrain);
