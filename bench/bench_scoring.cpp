@@ -687,9 +687,8 @@ void BM_FacadeGroundClip(benchmark::State& state) {
         const Eigen::Vector3d d = kernels::worldDirection(pattern, r, cy, sy);
         double t0, t1;
         if (!kernels::clipSegment(c.origin, d, range, f.roi, t0, t1)) continue;
-        const double end = !with_horizon       ? f.terrain.clip(c.origin, d, 0.0, t1)
-                           : horizon.clears(d) ? t1
-                                               : f.terrain.clip(c.origin, d, 0.0, t1, horizon.aboveUntil(d));
+        const double above_until = with_horizon ? horizon.aboveUntil(d) : 0.0;  // as the Scorer does
+        const double end = above_until > t1 ? t1 : f.terrain.clip(c.origin, d, 0.0, t1, above_until);
         if (ends) {
           if (k >= ends->size())
             ends->push_back(end);

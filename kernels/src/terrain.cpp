@@ -58,7 +58,7 @@ bool walkCells(double ox, double oy, double dx, double dy, double invx, double i
       tn[a] = dt[a] = kInf;
     } else {
       tn[a] = face(a, c[a] + plus[a]);
-      dt[a] = s * std::abs(inv[a]);
+      if constexpr (!Fresh) dt[a] = s * std::abs(inv[a]);
     }
   }
   if (Fresh && start > lo) {
@@ -83,7 +83,11 @@ bool walkCells(double ox, double oy, double dx, double dy, double invx, double i
     if (t_next >= hi) return false;
     c[axis] += step[axis];
     if (c[axis] < 0 || c[axis] >= cells[axis]) return false;
-    tn[axis] = Fresh ? face(axis, c[axis] + plus[axis]) : tn[axis] + dt[axis];
+    if constexpr (Fresh) {
+      tn[axis] = face(axis, c[axis] + plus[axis]);
+    } else {
+      tn[axis] += dt[axis];
+    }
     t = t_next;
   }
 }
@@ -165,10 +169,12 @@ double TerrainHorizon::aboveUntil(const Eigen::Vector3d& d) const noexcept {
   const double h2 = d.x() * d.x() + d.y() * d.y();
   if (!(h2 > 0.0)) return 0.0;
   const Sector& s = sectors_[static_cast<std::size_t>(sector(d.x(), d.y()))];
+  const double h = std::sqrt(h2);
+  if (d.z() >= s.slope * h) return kInf;  // clears(d)
   // Before the ray is over the nearest tall block it crosses only lower ones; falling, it stays above
   // them until its height comes down to the highest of them (both with 1 µm to spare, and the
   // distance shortened by a part in 10^9 for its rounding).
-  double t = s.tall / std::sqrt(h2) * (1.0 - 1e-9);
+  double t = s.tall / h * (1.0 - 1e-9);
   if (d.z() < 0.0) t = std::min(t, (oz_ - s.low - kHorizonLift) / -d.z());
   return t > 0.0 ? t : 0.0;
 }

@@ -260,13 +260,13 @@ struct Scorer::Impl {
     }
   }
   // SPEC §2b: the ground occludes. The segment's end where the terrain first hides the ray (t1 itself
-  // without terrain, or when the horizon shows the ray passes over it).
+  // without terrain, or when the horizon shows the ray passes over it as far as t1).
   double groundEnd(const CandidateView& c, const kernels::TerrainHorizon* horizon, const Eigen::Vector3d& d,
                    double t1) const noexcept {
     if (terrain.empty()) return t1;
     if (!horizon) return terrain.clip(c.origin, d, 0.0, t1);
-    if (horizon->clears(d)) return t1;
-    return terrain.clip(c.origin, d, 0.0, t1, horizon->aboveUntil(d));
+    const double above_until = horizon->aboveUntil(d);  // infinite where the horizon clears the ray
+    return above_until > t1 ? t1 : terrain.clip(c.origin, d, 0.0, t1, above_until);
   }
   void query(QueryContext& ctx) const;
   void runQuery1(QueryContext& ctx, bool limited, RTCScene sc) const;

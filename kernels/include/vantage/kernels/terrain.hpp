@@ -40,8 +40,10 @@ class TerrainHorizon {
   }
 
   /// A t >= 0 before which the ray from the origin along the unit direction d passes above every cell:
-  /// until it reaches the sector's nearest block that rises above the origin and, falling, until it
-  /// comes down to the highest of the others. Pass it to TerrainHeightfield::clip.
+  /// infinite (the whole range) when clears(d), else until it reaches the sector's nearest block that
+  /// rises above the origin and, falling, until it comes down to the highest of the others. A segment
+  /// that ends before it is not shortened; any other, pass it to TerrainHeightfield::clip. One
+  /// sector lookup answers both, so a caller needs only this.
   [[nodiscard]] double aboveUntil(const Eigen::Vector3d& d) const noexcept;
 
   /// The sector of the horizontal direction (x, y), not both zero.
