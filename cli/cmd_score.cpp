@@ -117,6 +117,10 @@ Command addScoreCommand(CLI::App& root) {
                   "Whether the occupied endpoint of a ray adds its information (ig.endpoint_information; "
                   "SPEC section 2: true)")
       ->default_str(s.endpoint_information ? "true" : "false");
+  app->add_option("--incidence-weight", s.incidence_weight,
+                  "Whether the frontier weight also follows the angle at which a ray meets its frontier "
+                  "(ig.frontier_weight.incidence)")
+      ->default_str(s.incidence_weight ? "true" : "false");
   app->add_option("--roi", args->roi,
                   "Region of interest x0,y0,z0,x1,y1,z1 (default: the map's bounding box)");
   app->add_option("--step", s.step, "Angular step of the ray pattern in degrees (ig.angular_step_deg)")

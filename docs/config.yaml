@@ -35,6 +35,7 @@ ig:
     near: 1  # frontier weight: ray gain x (clamp(r_f, near, far) / far)^2, m (SPEC §2b)
     far: 1e+01  # frontier weight's far range, m; <= 0 disables it
     dense: 0  # the weight grows as r^2 up to this range and as r beyond, m; <= 0: r^2 up to far
+    incidence: false  # the weight follows the angle a ray meets its frontier at: min(w / c, r / far), c the cosine to the normal of the voxel face it enters through (SPEC §2b): a ray stands for more of a surface met at a grazing angle, covered densely only from near
     fit_roi: true  # the far range is at most the ROI's bounding-sphere radius + fit_margin: a view farther from the object than its size sees no more of it, only more thinly
     fit_margin: 1  # frontier_weight.fit_roi: metres added to the ROI's bounding-sphere radius
   endpoint_information: false  # the occupied endpoint of a ray adds its information (SPEC §2); false: only the unknown space before the surface counts

@@ -48,7 +48,10 @@ WalkResult referenceRayGain(const octomap::OcTree& tree, const Eigen::Vector3d& 
         // endpoint does, adding w·I(v) (SPEC §2b).
         const bool opaque = w < 1.0 && p >= params.unknown_low && p <= params.unknown_high;
         const double step_p = opaque ? std::nextafter(params.occupied_threshold, 2.0) : p;
-        return acc.add(step_p, w * voxelInformation(params, p), 1, 0.0, t_entry);
+        const double h = w * voxelInformation(params, p);
+        if (acc.needsIncidence())
+          return acc.add(step_p, h, 1, 0.0, t_entry, entryCosine(origin, direction, res, c));
+        return acc.add(step_p, h, 1, 0.0, t_entry);
       });
   out.gain = acc.gain();
   out.voxels = static_cast<std::size_t>(visited);

@@ -33,6 +33,7 @@ py::dict optionsDict(const ScoreOptions& o) {
   d["unknown_band"] = py::make_tuple(o.unknown_low, o.unknown_high);
   d["frontier_weight"] = py::make_tuple(o.weight_near, o.weight_far);
   d["endpoint_information"] = o.endpoint_information;
+  d["incidence_weight"] = o.weight_incidence;
   d["roi"] = toTuple(o.roi);
   d["step"] = o.rays.angular_step_deg;
   d["max_range"] = o.rays.max_range;
@@ -94,15 +95,16 @@ the same error messages, and the results are equal to its output bit for bit.
 may run in several Python threads at once and releases the GIL while it works.
 )doc")
       .def(py::init([](const std::string& gain, const std::string& model, const Pair& unknown_band,
-                       const Pair& frontier_weight, bool endpoint_information,
-                       const std::optional<BoxTuple>& roi, double step,
-                       double max_range, double min_visibility, int threads, const std::string& kernel) {
+                       const Pair& frontier_weight, bool endpoint_information, bool incidence_weight,
+                       const std::optional<BoxTuple>& roi, double step, double max_range,
+                       double min_visibility, int threads, const std::string& kernel) {
              ScoreSettings s;
              s.gain = gain;
              s.model = model;
              s.unknown_band = unknown_band;
              s.frontier_weight = frontier_weight;
              s.endpoint_information = endpoint_information;
+             s.incidence_weight = incidence_weight;
              if (roi) s.roi = toAabb(*roi);
              s.step = step;
              s.max_range = max_range;
@@ -114,9 +116,10 @@ may run in several Python threads at once and releases the GIL while it works.
            py::kw_only(), py::arg("gain") = defaults.gain, py::arg("model") = defaults.model,
            py::arg("unknown_band") = py::none(), py::arg("frontier_weight") = py::none(),
            py::arg("endpoint_information") = defaults.endpoint_information,
-           py::arg("roi") = py::none(), py::arg("step") = defaults.step,
-           py::arg("max_range") = defaults.max_range, py::arg("min_visibility") = defaults.min_visibility,
-           py::arg("threads") = defaults.threads, py::arg("kernel") = defaults.kernel,
+           py::arg("incidence_weight") = defaults.incidence_weight, py::arg("roi") = py::none(),
+           py::arg("step") = defaults.step, py::arg("max_range") = defaults.max_range,
+           py::arg("min_visibility") = defaults.min_visibility, py::arg("threads") = defaults.threads,
+           py::arg("kernel") = defaults.kernel,
            R"doc(
 gain: oa (Occlusion Aware, Eq. 4), rse (Rear Side Entropy, Eq. 7), uv (Unobserved Voxel) or rsv
     (Rear Side Voxel).
@@ -125,6 +128,8 @@ unknown_band: (low, high) occupancy band counted as unknown; None: the default (
 frontier_weight: (near, far) frontier range weight in metres; (0, 0) turns it off; None: (1, 10).
 endpoint_information: whether the occupied endpoint of a ray adds its information (SPEC section 2:
     True; the default, False, counts only the unknown space before the surface).
+incidence_weight: whether the frontier weight also follows the angle at which a ray meets its
+    frontier (``ig.frontier_weight.incidence``; off by default).
 roi: (x0, y0, z0, x1, y1, z1) box where gain is counted; None: the map's ROI, else its bounds.
 step: angular step of the ray pattern, degrees.  max_range: ray length, metres.
 min_visibility: visibility cutoff (0 disables it).  threads: worker threads (0: all); results do

@@ -61,6 +61,10 @@ CASES = [
          "--endpoint-information", "true", "--step", "4"],
     ),
     (
+        {"incidence_weight": True, "frontier_weight": (1.0, 7.0), "step": 3.0},
+        ["--incidence-weight", "true", "--frontier-weight", "1,7", "--step", "3"],
+    ),
+    (
         {"gain": "uv", "roi": (-2.0, -10.0, -1.0, 15.0, 5.0, 6.0), "max_range": 12.5, "min_visibility": 0.0,
          "step": 5.0, "threads": 1},
         ["--gain", "uv", "--roi", "-2,-10,-1,15,5,6", "--max-range", "12.5", "--min-visibility", "0", "--step", "5",
@@ -70,7 +74,7 @@ CASES = [
 
 
 @pytest.mark.integration
-@pytest.mark.parametrize("keywords,flags", CASES, ids=["default-model", "paper-model", "uv-roi"])
+@pytest.mark.parametrize("keywords,flags", CASES, ids=["default-model", "paper-model", "incidence", "uv-roi"])
 def test_score_equals_the_program_bit_for_bit(cli, fixture_map, fixture_octree, tmp_path, keywords, flags):
     candidates = random_candidates(150)
     write_candidates(tmp_path / "c.csv", candidates)
@@ -104,6 +108,7 @@ def test_defaults_are_the_programs(cli):
     assert float(default("--min-visibility")) == options["min_visibility"]
     assert int(default("--threads")) == options["threads"]
     assert default("--endpoint-information") == str(options["endpoint_information"]).lower()
+    assert default("--incidence-weight") == str(options["incidence_weight"]).lower()
     band = re.search(r"ig\.unknown_low/high; default ([^,]+),([^)]+)\)", help_text)
     assert (float(band.group(1)), float(band.group(2))) == options["unknown_band"]
     weight = re.search(r"ig\.frontier_weight; default ([^,]+),([^;]+);", help_text)
@@ -156,6 +161,7 @@ def test_options_are_the_documented_defaults():
         "unknown_band": (0.45, 0.55),
         "frontier_weight": (1.0, 10.0),
         "endpoint_information": False,
+        "incidence_weight": False,
         "roi": None,
         "step": 1.0,
         "max_range": 20.0,

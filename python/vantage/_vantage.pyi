@@ -67,6 +67,7 @@ class Scorer:
         unknown_band: Optional[Tuple[float, float]] = None,
         frontier_weight: Optional[Tuple[float, float]] = None,
         endpoint_information: bool = False,
+        incidence_weight: bool = False,
         roi: Optional[Sequence[float]] = None,
         step: float = 1.0,
         max_range: float = 20.0,

@@ -103,6 +103,7 @@ struct ModelCase {
   bool weight, terrain, unresolved;
   bool no_endpoint = false;  // ig.endpoint_information false
   double transmittance = 0.0;  // ig.unknown_transmittance
+  bool incidence = false;      // ig.frontier_weight.incidence
 };
 
 // Compares the Scorer with the reference walk for every gain, both cutoffs and every model
@@ -110,16 +111,20 @@ struct ModelCase {
 // `unresolved` false leaves out the cases with information weights (whose voxels are not uniform).
 void compareWithReference(const OccupancyMap& map, const std::vector<CandidateView>& cands, ScoreOptions o,
                           const Aabb& roi, const std::string& what, bool unresolved = true) {
-  const ModelCase cases[] = {{"paper", GainModel::Paper, false, false, false},
-                             {"transparent", GainModel::Transparent, false, false, false},
-                             {"transparent+weight+terrain", GainModel::Transparent, true, true, false},
-                             {"paper+weight+terrain", GainModel::Paper, true, true, false},
-                             {"transparent+weight+terrain+unresolved", GainModel::Transparent, true, true, true},
-                             {"paper+unresolved", GainModel::Paper, false, false, true},
-                             {"transparent+weight+terrain, no endpoint information", GainModel::Transparent, true,
-                              true, false, true},
-                             {"transparent+weight+terrain+unresolved, unknown transmittance 0.9",
-                              GainModel::Transparent, true, true, true, false, 0.9}};
+  const ModelCase cases[] = {
+      {"paper", GainModel::Paper, false, false, false},
+      {"transparent", GainModel::Transparent, false, false, false},
+      {"transparent+weight+terrain", GainModel::Transparent, true, true, false},
+      {"paper+weight+terrain", GainModel::Paper, true, true, false},
+      {"transparent+weight+terrain+unresolved", GainModel::Transparent, true, true, true},
+      {"paper+unresolved", GainModel::Paper, false, false, true},
+      {"transparent+weight+terrain, no endpoint information", GainModel::Transparent, true, true, false,
+       true},
+      {"transparent+weight+terrain+unresolved, unknown transmittance 0.9", GainModel::Transparent, true, true,
+       true, false, 0.9},
+      {"transparent+weight+terrain+incidence, no endpoint information", GainModel::Transparent, true, true,
+       false, true, 0.0, true},
+      {"paper+weight+terrain+unresolved+incidence", GainModel::Paper, true, true, true, false, 0.0, true}};
   const kernels::TerrainHeightfield terrain = roughTerrain(roi, 17);
   const kernels::InformationWeights weights = randomWeights(roi, map.resolution(), 23);
   for (const ModelCase& mc : cases) {
@@ -138,6 +143,7 @@ void compareWithReference(const OccupancyMap& map, const std::vector<CandidateVi
         o.weight_dense = mc.weight && cutoff > 0.0 ? 0.5 : 0.0;  // both weight rules
         o.endpoint_information = !mc.no_endpoint;
         o.unknown_transmittance = mc.transmittance;
+        o.weight_incidence = mc.incidence;
         Scorer scorer(o);
         scorer.setMap(map, mc.unresolved ? &weights : nullptr);
         if (mc.terrain) scorer.setTerrain(terrain);
@@ -967,6 +973,53 @@ TEST_CASE("frontier weight beyond the dense range grows linearly", "[unit]") {
   CHECK(a.gain() == Approx(0.16 * h5).epsilon(1e-14));
   p.weight_dense = std::nan("");
   CHECK_THROWS_AS(kernels::validate(p), InputError);
+}
+
+TEST_CASE("frontier weight with incidence: min(w / c, r / far) of the frontier's entry cosine", "[unit]") {
+  kernels::GainParams p = paramsOf(GainKind::OcclusionAware, 0.0);
+  p.model = GainModel::Transparent;
+  p.weight_near = 1.0;
+  p.weight_far = 10.0;
+  p.weight_incidence = true;
+  const double h5 = kernels::entropy(0.5);
+  // (r, c, w): w = min((r / 10)² / c, r / 10), r = clamp(r_f, 1, 10)
+  const double expect[][3] = {{10.0, 1.0, 1.0}, {5.0, 1.0, 0.25}, {10.0, 0.2, 1.0}, {3.0, 0.2, 0.3},
+                              {2.0, 0.5, 0.08}, {0.5, 0.5, 0.02}, {14.0, 0.3, 1.0}, {4.0, 0.0, 0.0}};
+  for (const auto& [r, c, w] : expect) {
+    kernels::RayGainAccumulator a(p);
+    CHECK(a.needsIncidence());
+    a.add(0.12, kernels::entropy(0.12), 1, std::log1p(-0.12), 0.0, 0.9);  // free: not the frontier
+    CHECK(a.needsIncidence());
+    a.add(0.5, h5, 1, std::log1p(-0.5), r, c);
+    CHECK_FALSE(a.needsIncidence());
+    a.add(0.5, h5, 1, std::log1p(-0.5), r + 0.05, 1.0);  // later runs move neither distance nor cosine
+    INFO("r = " << r << ", c = " << c);
+    CHECK(a.gain() == Approx(w * 1.5 * h5).epsilon(1e-14).margin(1e-300));
+  }
+  // Off, or without a far range: the cosine changes nothing.
+  p.weight_incidence = false;
+  kernels::RayGainAccumulator off(p);
+  CHECK_FALSE(off.needsIncidence());
+  off.add(0.5, h5, 1, std::log1p(-0.5), 5.0, 0.1);
+  CHECK(off.gain() == Approx(0.25 * h5).epsilon(1e-14));
+  p.weight_incidence = true;
+  p.weight_far = 0.0;
+  kernels::RayGainAccumulator unweighted(p);
+  CHECK_FALSE(unweighted.needsIncidence());
+}
+
+TEST_CASE("entry cosine: the face of the voxel a ray enters through", "[unit]") {
+  const double res = 0.1;
+  const Eigen::Vector3d o(0.05, 0.05, 0.05);  // the centre of voxel (0, 0, 0)
+  // Rising at 30 degrees along x: it enters (1, 0, 0) through its -x face (t = 0.058), then (1, 0, 1)
+  // through its -z face (t = 0.1).
+  const Eigen::Vector3d d(std::cos(0.5235987755982988), 0.0, std::sin(0.5235987755982988));
+  CHECK(kernels::entryCosine(o, d, res, {1, 0, 0}) == std::abs(d.x()));
+  CHECK(kernels::entryCosine(o, d, res, {1, 0, 1}) == std::abs(d.z()));
+  CHECK(kernels::entryCosine(o, d, res, {0, 0, 0}) == 1.0);  // it starts inside: no face
+  const Eigen::Vector3d down(0.0, -0.6, -0.8);               // negative steps: the +y and +z faces
+  CHECK(kernels::entryCosine(o, down, res, {0, -1, 0}) == Approx(0.6).epsilon(1e-15));
+  CHECK(kernels::entryCosine(o, down, res, {0, 0, -1}) == Approx(0.8).epsilon(1e-15));
 }
 
 TEST_CASE("terrain clip ends a ray where it first passes below the height field", "[unit]") {

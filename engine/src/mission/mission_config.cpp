@@ -107,6 +107,10 @@ Table makeTable(MissionConfig& c) {
   t.real("ig.frontier_weight.far", m.ig.weight_far, "frontier weight's far range, m; <= 0 disables it");
   t.real("ig.frontier_weight.dense", m.ig.weight_dense,
          "the weight grows as r^2 up to this range and as r beyond, m; <= 0: r^2 up to far");
+  t.boolean("ig.frontier_weight.incidence", m.ig.weight_incidence,
+            "the weight follows the angle a ray meets its frontier at: min(w / c, r / far), c the cosine to "
+            "the normal of the voxel face it enters through (SPEC §2b): a ray stands for more of a surface "
+            "met at a grazing angle, covered densely only from near");
   t.boolean("ig.frontier_weight.fit_roi", m.frontier_fit_roi,
             "the far range is at most the ROI's bounding-sphere radius + fit_margin: a view farther from the "
             "object than its size sees no more of it, only more thinly");

@@ -369,7 +369,12 @@ std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const
     const auto uniform = static_cast<ClassId>(e & 0xFFFFu);
     for (;;) {  // the voxels of this brick
       const ClassId k = vox ? ClassId{vox[voxelInBrick(c)]} : uniform;
-      if (k != kFree && !acc.add(step_p_[k], ent_[k], 1, 0.0, t)) return visited;
+      if (k != kFree) {
+        const bool more = acc.needsIncidence()
+                              ? acc.add(step_p_[k], ent_[k], 1, 0.0, t, kernels::entryCosine(o, d, res, c))
+                              : acc.add(step_p_[k], ent_[k], 1, 0.0, t);
+        if (!more) return visited;
+      }
       if (left == 0) return visited;
       // kernels::nextAxis: the smallest crossing, ties to the lowest axis (selects, not branches:
       // which axis comes next is what a branch predictor cannot guess).

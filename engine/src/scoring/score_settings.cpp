@@ -38,6 +38,7 @@ ScoreOptions toScoreOptions(const ScoreSettings& s) {
   if (s.frontier_weight)
     std::tie(options.weight_near, options.weight_far) = checkedPair(*s.frontier_weight, "--frontier-weight");
   options.endpoint_information = s.endpoint_information;
+  options.weight_incidence = s.incidence_weight;
   if (!std::isfinite(s.step) || s.step <= 0.0)
     throw InputError("--step must be a positive number of degrees");
   if (!std::isfinite(s.max_range) || s.max_range <= 0.0)

@@ -228,6 +228,16 @@ void Scorer::Impl::rayBlock(const CandidateView& c, const kernels::TerrainHorizo
       if (!L.live) continue;
       const RayD& ray = L.ray;
       kernels::RayGainAccumulator acc(params);
+      const Eigen::Vector3d ro(ray.o[0], ray.o[1], ray.o[2]), rd(ray.d[0], ray.d[1], ray.d[2]);
+      // The frontier's entry cosine (ig.frontier_weight.incidence), only while the frontier is unset.
+      const auto cosAt = [&](const VoxelIndex& v) { return kernels::entryCosine(ro, rd, res, v); };
+      // The voxel the walk enters after v on its way to `to` (v != to).
+      const auto after = [&](VoxelIndex v, const VoxelIndex& to) {
+        double t_unused;
+        const int a = kernels::nextAxis(ro, rd, res, v, to, t_unused);
+        if (a >= 0) v[a] += rd[a] > 0.0 ? 1 : -1;
+        return v;
+      };
       double t_cur = L.t_cur;
       const double t_end = L.t_end;
       VoxelIndex prev{};
@@ -293,7 +303,6 @@ void Scorer::Impl::rayBlock(const CandidateView& c, const kernels::TerrainHorizo
           ray_voxels += gap;
           bool more = true;
           if (!sparse || gap <= 2) {
-            const Eigen::Vector3d ro(ray.o[0], ray.o[1], ray.o[2]), rd(ray.d[0], ray.d[1], ray.d[2]);
             VoxelIndex c = have_prev ? prev : L.first;
             double t_c = have_prev ? t_cur : L.t_start;
             for (std::int64_t g = 0; g < gap && more; ++g) {
@@ -311,11 +320,13 @@ void Scorer::Impl::rayBlock(const CandidateView& c, const kernels::TerrainHorizo
                 touch = !(t_out > t_c);
               }
               const unsigned v = touch ? locate(ctx, c) : kNoBox;
-              more = v == kNoBox ? acc.add(p_gap, h_gap, 1, log_q_gap, t_c)
-                                 : acc.add(step_p[v], ent[v], 1, log_q[v], t_c);
+              const double cv = acc.needsIncidence() ? cosAt(c) : 1.0;
+              more = v == kNoBox ? acc.add(p_gap, h_gap, 1, log_q_gap, t_c, cv)
+                                 : acc.add(step_p[v], ent[v], 1, log_q[v], t_c, cv);
             }
           } else {
-            more = acc.add(p_gap, h_gap, gap, log_q_gap, have_prev ? t_cur : L.t_start);
+            const double cv = acc.needsIncidence() ? cosAt(have_prev ? after(prev, bf) : L.first) : 1.0;
+            more = acc.add(p_gap, h_gap, gap, log_q_gap, have_prev ? t_cur : L.t_start, cv);
           }
           if (!more) {
             reached_end = true;
@@ -327,7 +338,8 @@ void Scorer::Impl::rayBlock(const CandidateView& c, const kernels::TerrainHorizo
         // Entry of the run's first voxel, for the frontier weight: the segment's start for the ray's
         // first box (its start voxel is entered at t0), else the box's entry face.
         const double t_entry = have_prev || gap > 0 ? t_in : L.t_start;
-        if (!acc.add(step_p[id], ent[id], k, log_q[id], t_entry) || tx >= t_end) {
+        const double cv = acc.needsIncidence() ? cosAt(bf) : 1.0;
+        if (!acc.add(step_p[id], ent[id], k, log_q[id], t_entry, cv) || tx >= t_end) {
           reached_end = true;
           break;
         }
@@ -340,7 +352,8 @@ void Scorer::Impl::rayBlock(const CandidateView& c, const kernels::TerrainHorizo
             have_prev ? kernels::voxelsBetween(prev, L.last) - 1 : kernels::voxelsBetween(L.first, L.last);
         if (k > 0) {
           ray_voxels += k;
-          acc.add(p_gap, h_gap, k, log_q_gap, have_prev ? t_cur : L.t_start);
+          const double cv = acc.needsIncidence() ? cosAt(have_prev ? after(prev, L.last) : L.first) : 1.0;
+          acc.add(p_gap, h_gap, k, log_q_gap, have_prev ? t_cur : L.t_start, cv);
         }
       }
       total += acc.gain();
@@ -452,6 +465,7 @@ kernels::GainParams gainParams(const ScoreOptions& o) noexcept {
   p.weight_near = o.weight_near;
   p.weight_far = o.weight_far;
   p.weight_dense = o.weight_dense;
+  p.weight_incidence = o.weight_incidence;
   p.endpoint_information = o.endpoint_information;
   p.unknown_transmittance = o.unknown_transmittance;
   return p;

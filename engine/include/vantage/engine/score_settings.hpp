@@ -21,6 +21,7 @@ struct ScoreSettings {
   std::optional<std::pair<double, double>> unknown_band;             ///< --unknown-band low,high
   std::optional<std::pair<double, double>> frontier_weight;  ///< --frontier-weight near,far (0,0: off)
   bool endpoint_information = ScoreOptions{}.endpoint_information;  ///< --endpoint-information
+  bool incidence_weight = ScoreOptions{}.weight_incidence;          ///< --incidence-weight
   std::optional<Aabb> roi;                                   ///< --roi; default: the map's
   double step = ScoreOptions{}.rays.angular_step_deg;        ///< --step, degrees
   double max_range = ScoreOptions{}.rays.max_range;          ///< --max-range, m

@@ -62,6 +62,9 @@ struct ScoreOptions {
   /// 8.6 cm at 2.5 m, twice the coverage tolerance, so a farther surface is only partly covered by one
   /// sweep. 0: r² up to far.
   double weight_dense = 0.0;
+  /// `ig.frontier_weight.incidence`: the weight follows the angle at which a ray meets its frontier
+  /// too (kernels::GainParams::weight_incidence).
+  bool weight_incidence = false;
   /// `ig.endpoint_information`: the occupied endpoint of a ray adds its information, V·H(P_o) (SPEC §2,
   /// true). false, the product's: only the unknown space before the surface counts
   /// (kernels::GainParams::endpoint_information). A surface hit once (P_o = 0.7) pays 0.61 nats on every

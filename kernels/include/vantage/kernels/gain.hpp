@@ -74,6 +74,15 @@ struct GainParams {
   /// stands for r·dense·Ω of covered surface, not r²·Ω: w = g(clamp(r_f, near, far)) / g(far) with
   /// g(r) = r² up to dense and dense·r beyond. dense <= 0 or >= far: the plain r² rule.
   double weight_dense = 0.0;
+  /// `ig.frontier_weight.incidence` (SPEC §2b "other models"): the weight also follows the angle at which
+  /// the ray meets its frontier. With c the cosine between the ray and the normal of the voxel face it
+  /// enters its frontier voxel through (kernels::entryCosine), a ray stands for r²·Ω/c of that
+  /// surface, and the sweep's samples on it lie r·Δ/c apart in the plane of incidence (r·Δ across):
+  /// all of it is covered up to far·c, beyond that a share far·c/r of it. So
+  /// w = min(g(r) / (g(far)·c), r / far) with g as above and r = clamp(r_f, near, far): a surface
+  /// met head-on (c = 1) weighs as without it; one met at a grazing angle (the underside of a body, a
+  /// wall seen along its length) weighs more from near than the plain rule says, as much from far.
+  bool weight_incidence = false;
   /// `ig.endpoint_information`: whether the occupied endpoint adds its information (SPEC §2: it does,
   /// V·H(P_o), so a surface hit once, P_o = 0.7, pays 0.61 nats on every later ray). false: a ray adds
   /// only the unknown voxels before the surface it ends on, so a seen surface pays nothing however
@@ -116,7 +125,8 @@ class RayGainAccumulator {
         near_(params.weight_near),
         far_(params.weight_far),
         dense_(params.weight_dense > 0.0 && params.weight_dense < params.weight_far ? params.weight_dense
-                                                                                  : params.weight_far) {}
+                                                                                    : params.weight_far),
+        incidence_(params.weight_incidence && params.weight_far > 0.0) {}
 
   /// Consumes k voxels of probability p (entropy h = entropy(p), passed in so a kernel can cache it).
   /// Returns false when nothing later on this ray can change the result: the occupied endpoint was
@@ -128,6 +138,16 @@ class RayGainAccumulator {
   /// Whether the frontier distance is still to be set: the kernel passes the entry distance of a run
   /// to add(p, h, k, log_q, t_entry) only when this is true (and the weighting is on).
   [[nodiscard]] bool needsFrontier() const noexcept { return far_ > 0.0 && !frontier_set_; }
+  /// Whether the kernel is to pass the entry cosine of the run's first voxel too
+  /// (add(p, h, k, log_q, t_entry, cos_entry)): the incidence weighting is on and the frontier unset.
+  [[nodiscard]] bool needsIncidence() const noexcept { return incidence_ && !frontier_set_; }
+
+  /// As add(p, h, k, log_q, t_entry), with the cosine at which the ray enters the run's first voxel
+  /// (kernels::entryCosine; see GainParams::weight_incidence).
+  bool add(double p, double h, std::int64_t k, double log_q, double t_entry, double cos_entry) noexcept {
+    if (k > 0 && !frontier_set_ && !isTransparent(p)) cos_ = cos_entry;
+    return add(p, h, k, log_q, t_entry);
+  }
 
   /// As add(p, h, k, log_q), telling the accumulator the distance t_entry from the origin at which the
   /// ray enters the run's first voxel (for the frontier weighting; see GainParams::weight_far).
@@ -217,6 +237,7 @@ class RayGainAccumulator {
     if (far_ <= 0.0 || gain_ == 0.0) return gain_;
     const double r = std::clamp(frontier_, near_, far_);
     const auto g = [this](double x) { return x <= dense_ ? x * x : dense_ * x; };
+    if (incidence_) return cos_ > 0.0 ? gain_ * std::min(g(r) / (g(far_) * cos_), r / far_) : 0.0;
     return gain_ * (g(r) / g(far_));
   }
   /// The frontier distance (see add(..., t_entry)); NaN when the ray has none or weighting is off.
@@ -259,7 +280,9 @@ class RayGainAccumulator {
   double cutoff_, low_, high_, occ_;
   double near_, far_;  // frontier weighting (far_ <= 0: off)
   double dense_;       // r² up to here, linear beyond (dense_ == far_: r² throughout)
+  bool incidence_;     // the weight follows the frontier's entry cosine too
   double frontier_ = 0.0;
+  double cos_ = 1.0;  // the entry cosine of the frontier voxel (1 until a kernel passes one)
   bool frontier_set_ = false;
   double visibility_ = 1.0;
   double gain_ = 0.0;

@@ -92,6 +92,25 @@ inline void segmentEndVoxels(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
   return (static_cast<double>(c[a] + (d[a] > 0.0 ? 1 : 0)) * res - o[a]) / d[a];
 }
 
+/// The cosine between the ray o + t·d (d a unit vector) and the normal of the face of voxel c it enters
+/// the voxel through: |d[a]| for the axis a whose near face the ray crosses last (ties: the highest
+/// axis). 1 when the ray starts inside the voxel (no near face is crossed at t > 0). A function of
+/// the voxel alone, so every kernel that reaches the same voxel gets the same bits.
+[[nodiscard]] inline double entryCosine(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res,
+                                        const VoxelIndex& c) noexcept {
+  int axis = -1;
+  double t = 0.0;
+  for (int a = 0; a < 3; ++a)
+    if (d[a] != 0.0) {
+      const double ta = (static_cast<double>(c[a] + (d[a] > 0.0 ? 0 : 1)) * res - o[a]) / d[a];
+      if (ta > 0.0 && (axis < 0 || ta >= t)) {
+        axis = a;
+        t = ta;
+      }
+    }
+  return axis < 0 ? 1.0 : std::abs(d[axis]);
+}
+
 /// The DDA step from voxel c towards voxel `to` (which must differ from c): the axis, among those on
 /// which c and `to` differ, whose face the ray crosses first (ties: the lowest axis), with the t of
 /// the crossing. walkVoxelsFrom() takes its steps by this rule.
