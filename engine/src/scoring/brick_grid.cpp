@@ -268,58 +268,77 @@ std::int64_t BrickGrid::walk(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                : walkOver(narrow_.data(), o, d, res, t0, first, last, acc);
 }
 
+namespace {
+
+// One axis of the walk: the next three face crossings (kernels::faceCrossing's expression, so the
+// same bits), the index of the voxel whose crossing comes after them and how many remain before the
+// last voxel on that axis (past it the crossing is infinite: the walk never leaves it along that
+// axis). Three ahead, so that a division is done two steps before its result is compared and the
+// divisions overlap instead of each standing on the walk's critical path. Scalars, never indexed by a
+// run-time axis, so that the walk keeps them in registers.
+struct AxisWalk {
+  double t0, t1, t2;
+  std::int64_t next_i, remaining, step, plus;
+  double o, d;
+
+  [[nodiscard]] double ahead(double res) noexcept {  // the crossing of voxel next_i, then on
+    double x = std::numeric_limits<double>::infinity();
+    if (remaining > 0) {
+      x = (static_cast<double>(next_i + plus) * res - o) / d;
+      next_i += step;
+      --remaining;
+    }
+    return x;
+  }
+  void restart(std::int64_t c, std::int64_t last, double res) noexcept {  // the crossings from voxel c on
+    next_i = c;
+    remaining = std::llabs(last - c);
+    t0 = ahead(res);
+    t1 = ahead(res);
+    t2 = ahead(res);
+  }
+  void advance(double res) noexcept {  // the walk crossed t0
+    t0 = t1;
+    t1 = t2;
+    t2 = ahead(res);
+  }
+};
+
+}  // namespace
+
 template <class Id>
 std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res,
                                  double t0, const kernels::VoxelIndex& first, const kernels::VoxelIndex& last,
                                  kernels::RayGainAccumulator& acc) const noexcept {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  kernels::VoxelIndex c = first;
-  // kernels::faceCrossing of voxel index i on axis a, the same expression (and so the same bits);
-  // infinite for the last voxel on that axis, which the walk never leaves along it.
   std::int64_t step[3], plus[3];
   for (int a = 0; a < 3; ++a) {
     step[a] = d[a] > 0.0 ? 1 : -1;
     plus[a] = d[a] > 0.0 ? 1 : 0;
   }
-  // The face crossings per axis, kernels::faceCrossing's expression (so the same bits), kept four
-  // ahead of the walk: a step along an axis takes the next one, computed four steps earlier, and
-  // computes the one four ahead. The divisions then overlap instead of each standing on the walk's
-  // critical path. Past the last voxel on an axis the crossing is infinite (the walk never leaves it
-  // along that axis).
-  double ring[3][4];
-  unsigned head[3] = {0, 0, 0};
-  std::int64_t next_i[3], remaining[3];
-  auto ahead = [&](int a) {  // the crossing of voxel next_i[a], then on to the one after
-    double x = kInf;
-    if (remaining[a] > 0) {
-      x = (static_cast<double>(next_i[a] + plus[a]) * res - o[a]) / d[a];
-      next_i[a] += step[a];
-      --remaining[a];
-    }
-    return x;
-  };
-  auto restart = [&](int a) {  // the crossings from voxel c[a] on
-    head[a] = 0;
-    next_i[a] = c[a];
-    remaining[a] = std::llabs(last[a] - c[a]);
-    for (double& x : ring[a]) x = ahead(a);
-  };
-  std::int64_t left = 0;
-  for (int a = 0; a < 3; ++a) {
-    left += std::llabs(last[a] - first[a]);
-    restart(a);
-  }
-  const std::int64_t entry_local[3] = {step[0] > 0 ? 0 : kSide - 1, step[1] > 0 ? 0 : kSide - 1,
-                                       step[2] > 0 ? 0 : kSide - 1};
+  AxisWalk X{0.0, 0.0, 0.0, 0, 0, step[0], plus[0], o[0], d[0]};
+  AxisWalk Y{0.0, 0.0, 0.0, 0, 0, step[1], plus[1], o[1], d[1]};
+  AxisWalk Z{0.0, 0.0, 0.0, 0, 0, step[2], plus[2], o[2], d[2]};
+  std::int64_t cx = first[0], cy = first[1], cz = first[2];
+  X.restart(cx, last[0], res);
+  Y.restart(cy, last[1], res);
+  Z.restart(cz, last[2], res);
+  std::int64_t left =
+      std::llabs(last[0] - first[0]) + std::llabs(last[1] - first[1]) + std::llabs(last[2] - first[2]);
+  // The local index a step along an axis enters a new brick at.
+  const std::int64_t ex = step[0] > 0 ? 0 : kSide - 1, ey = step[1] > 0 ? 0 : kSide - 1,
+                     ez = step[2] > 0 ? 0 : kSide - 1;
   std::int64_t visited = 1;
   double t = t0;
+  bool stale = false;  // the axes' crossings are still those from before a skip over free bricks
   for (;;) {
-    const std::uint32_t e = entries_[brickOf(c)];
+    const std::uint32_t e = entries_[brickOf({cx, cy, cz})];
     if (e == (kUniform | std::uint32_t{kFree})) {
       // A brick of observed free space adds nothing: go to where the walk leaves it without visiting
       // its voxels. The walk leaves through the axis whose boundary crossing comes first (ties to the
       // lowest axis, as every step's); before that it has taken, on each other axis, the crossings
       // earlier than that one (or as early, for a lower axis, which a tie steps first).
+      kernels::VoxelIndex c{cx, cy, cz};
       double exit_t[3];
       std::int64_t bound[3];
       for (int a = 0; a < 3; ++a) {
@@ -347,11 +366,10 @@ std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const
           // Estimate from the point at t_exit, then settle it on the crossings themselves.
           n = 0;
           if (most > 0) {
+            // (Truncation is the floor but for negative non-integers, one less: an estimate either way.)
             const double at = (o[a] + t_exit * d[a]) / res;
-            n = std::clamp<std::int64_t>(
-                step[a] > 0 ? static_cast<std::int64_t>(std::floor(at)) - c[a]
-                            : c[a] - static_cast<std::int64_t>(std::floor(at)),
-                0, most);
+            const std::int64_t cell = static_cast<std::int64_t>(at) - (at < 0.0 ? 1 : 0);
+            n = std::clamp<std::int64_t>(step[a] > 0 ? cell - c[a] : c[a] - cell, 0, most);
             while (n > 0 && !before(n - 1)) --n;
             while (n < most && before(n)) ++n;
           }
@@ -362,33 +380,48 @@ std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const
       t = t_exit;
       visited += taken;
       left -= taken;
-      for (int a = 0; a < 3; ++a) restart(a);  // the crossings from the new voxel on
+      cx = c[0];
+      cy = c[1];
+      cz = c[2];
+      stale = true;  // the next brick may be free too: its skip needs no crossings
       continue;
+    }
+    if (stale) {  // the crossings from the voxel the skips ended in on
+      X.restart(cx, last[0], res);
+      Y.restart(cy, last[1], res);
+      Z.restart(cz, last[2], res);
+      stale = false;
     }
     const Id* vox = (e & kUniform) ? nullptr : pool + static_cast<std::size_t>(e) * kBrickVoxels;
     const auto uniform = static_cast<ClassId>(e & 0xFFFFu);
     for (;;) {  // the voxels of this brick
-      const ClassId k = vox ? ClassId{vox[voxelInBrick(c)]} : uniform;
+      const ClassId k = vox ? ClassId{vox[voxelInBrick(cx, cy, cz)]} : uniform;
       if (k != kFree) {
-        const bool more = acc.needsIncidence()
-                              ? acc.add(step_p_[k], ent_[k], 1, 0.0, t, kernels::entryCosine(o, d, res, c))
-                              : acc.add(step_p_[k], ent_[k], 1, 0.0, t);
+        const bool more = acc.needsIncidence() ? acc.add(step_p_[k], ent_[k], 1, 0.0, t,
+                                                         kernels::entryCosine(o, d, res, {cx, cy, cz}))
+                                               : acc.add(step_p_[k], ent_[k], 1, 0.0, t);
         if (!more) return visited;
       }
       if (left == 0) return visited;
-      // kernels::nextAxis: the smallest crossing, ties to the lowest axis (selects, not branches:
-      // which axis comes next is what a branch predictor cannot guess).
-      const double tx = ring[0][head[0] & 3u], ty = ring[1][head[1] & 3u], tz = ring[2][head[2] & 3u];
-      const int xy = ty < tx ? 1 : 0;
-      const double m = xy ? ty : tx;
-      const int a = tz < m ? 2 : xy;
-      t = tz < m ? tz : m;
-      c[a] += step[a];
       --left;
       ++visited;
-      ring[a][head[a] & 3u] = ahead(a);  // the slot just used now holds the crossing four ahead
-      ++head[a];
-      if ((c[a] & (kSide - 1)) == entry_local[a]) break;  // into the next brick
+      // kernels::nextAxis: the smallest crossing, ties to the lowest axis.
+      if (X.t0 <= Y.t0 && X.t0 <= Z.t0) {
+        t = X.t0;
+        cx += X.step;
+        X.advance(res);
+        if ((cx & (kSide - 1)) == ex) break;  // into the next brick
+      } else if (Y.t0 <= Z.t0) {
+        t = Y.t0;
+        cy += Y.step;
+        Y.advance(res);
+        if ((cy & (kSide - 1)) == ey) break;
+      } else {
+        t = Z.t0;
+        cz += Z.step;
+        Z.advance(res);
+        if ((cz & (kSide - 1)) == ez) break;
+      }
     }
   }
 }

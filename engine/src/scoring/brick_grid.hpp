@@ -7,7 +7,8 @@
 // the octree holds as one cube (or whose voxels all fall into one class, as a brick of air seen with
 // different miss counts does under the transparent rule) is one 32-bit entry; any other brick has 512
 // class ids of its own. The walk is SPEC §2's Amanatides–Woo DDA step for step (kernels::nextAxis's
-// rule, the face crossings computed four ahead so that the divisions overlap) and feeds the shared
+// rule, each axis's next three face crossings held in registers so that the divisions overlap, and
+// recomputed after a run of free bricks only where the walk enters one that is not) and feeds the shared
 // accumulator one voxel at a time, as the reference walk does, so each ray's gain equals the
 // reference's bit for bit. What it saves is the octree: a lookup is two array reads, and a ray
 // crosses a brick of air in one step.
@@ -94,10 +95,13 @@ class BrickGrid {
   }
   // Voxel order inside a brick: eight 4³ blocks of 64 bytes, one cache line each, so that the dozen
   // voxels a ray crosses in a brick lie on two to four lines instead of a dozen.
-  [[nodiscard]] static std::size_t voxelInBrick(const kernels::VoxelIndex& v) noexcept {
-    const auto x = static_cast<std::size_t>(v[0] & 7), y = static_cast<std::size_t>(v[1] & 7),
-               z = static_cast<std::size_t>(v[2] & 7);
+  [[nodiscard]] static std::size_t voxelInBrick(std::int64_t vx, std::int64_t vy, std::int64_t vz) noexcept {
+    const auto x = static_cast<std::size_t>(vx & 7), y = static_cast<std::size_t>(vy & 7),
+               z = static_cast<std::size_t>(vz & 7);
     return ((z >> 2) << 8 | (y >> 2) << 7 | (x >> 2) << 6) | ((z & 3) << 4 | (y & 3) << 2 | (x & 3));
+  }
+  [[nodiscard]] static std::size_t voxelInBrick(const kernels::VoxelIndex& v) noexcept {
+    return voxelInBrick(v[0], v[1], v[2]);
   }
 
   kernels::VoxelIndex lo_{0, 0, 0}, hi_{-1, -1, -1};  // the voxel range (the ROI's), inclusive
