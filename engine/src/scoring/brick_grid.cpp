@@ -366,7 +366,7 @@ std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const
           // Estimate from the point at t_exit, then settle it on the crossings themselves.
           n = 0;
           if (most > 0) {
-            // (Truncation is the floor but for negative non-integers, one less: an estimate either way.)
+            // (The floor, or one less for a negative integer: an estimate either way, settled below.)
             const double at = (o[a] + t_exit * d[a]) / res;
             const std::int64_t cell = static_cast<std::int64_t>(at) - (at < 0.0 ? 1 : 0);
             n = std::clamp<std::int64_t>(step[a] > 0 ? cell - c[a] : c[a] - cell, 0, most);
