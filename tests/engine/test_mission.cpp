@@ -204,6 +204,68 @@ TEST_CASE("termination.transits false: a walk towards a far view goal never ends
   CHECK(describe(go.scans[k]) == describe(a.scans[k]));
 }
 
+TEST_CASE("termination.spread: while the rule's patience runs, the view farthest in bearing from every scan",
+          "[integration]") {
+  // A utility rule every decision meets (U_best below 100 x the first), transits counted, patience 4:
+  // the mission ends at its fourth decision either way, and with spread the three before it take,
+  // of the RRT's candidates (goals off, so that they are all the poses), the one whose bearing from
+  // the ROI's centre lies farthest from the scans so far.
+  MissionConfig c = smallConfig(8, 0);
+  c.mission.goals.enabled = false;
+  c.mission.termination = {0.0, 100.0};
+  c.mission.termination_growth = 0.0;
+  c.mission.termination_transits = true;
+  c.mission.termination_patience = 4;
+  const MissionResult plain = runCar(c);
+  REQUIRE(plain.scans.size() == 4);
+  c.mission.termination_spread = true;
+  const vantage::Scene car = vantage::builtinScene("car");
+  const Eigen::Vector2d centre = car.roi().center().head<2>();
+  vantage::SimulatedMission sim(car, c.mission, c.lidar);
+  std::vector<Pose2> scans;
+  int spread = 0;
+  const MissionResult r = sim.run([&](const ScanRecord& rec, const vantage::MissionStep& step) {
+    scans.push_back(rec.pose);
+    if (step.done()) return;
+    std::vector<Pose2> poses;
+    for (const auto& cand : step.candidates) poses.push_back(cand.pose);
+    const std::vector<double> apart = vantage::bearingSeparation(poses, scans, centre);
+    const auto best =
+        std::max_element(apart.begin(), apart.end()) - apart.begin();  // the first of the largest
+    CHECK(rec.next.x == poses[static_cast<std::size_t>(best)].x);
+    CHECK(rec.next.y == poses[static_cast<std::size_t>(best)].y);
+    ++spread;
+  });
+  CHECK(r.scans.size() == 4);
+  CHECK(spread == 3);
+  CHECK(r.terminated_by == "utility_threshold");
+  // The spread views are not the utility's.
+  CHECK(describe(r) != describe(plain));
+  // Patience 1: the rule ends the mission at its first decision, and spread has nothing to choose.
+  c.mission.termination_patience = 1;
+  const MissionResult one = runCar(c);
+  c.mission.termination_spread = false;
+  CHECK(describe(one) == describe(runCar(c)));
+}
+
+TEST_CASE("bearing separation: the angle to the nearest scan's bearing from the centre", "[unit]") {
+  const Eigen::Vector2d centre(1.0, 1.0);
+  const auto at = [&](double deg, double r) {
+    const double a = deg * 3.14159265358979323846 / 180.0;
+    return Pose2{centre.x() + r * std::cos(a), centre.y() + r * std::sin(a), 0.0};
+  };
+  const std::vector<Pose2> poses{at(180.0, 2.0), at(45.0, 7.0), at(-90.0, 1.0), at(-170.0, 3.0)};
+  const auto none = vantage::bearingSeparation(poses, {}, centre);
+  for (double a : none) CHECK(a == Approx(3.14159265358979323846));
+  const auto apart = vantage::bearingSeparation(poses, {at(0.0, 5.0), at(90.0, 2.0), at(170.0, 9.0)}, centre);
+  REQUIRE(apart.size() == 4);
+  const double deg = 3.14159265358979323846 / 180.0;
+  CHECK(apart[0] == Approx(10.0 * deg));  // 180 to 170
+  CHECK(apart[1] == Approx(45.0 * deg));  // 45 to 0 and 90; the distance from the centre does not count
+  CHECK(apart[2] == Approx(90.0 * deg));  // -90 to 0
+  CHECK(apart[3] == Approx(20.0 * deg));  // -170 to 170, across the wrap
+}
+
 TEST_CASE("goals.scan_transits false walks on from a transit step instead of scanning it", "[integration]") {
   // The same mission twice: scanning every transit step, and walking on from it. Up to the first
   // transit decision the two are the same mission; there the walk passes the step the other scans

@@ -115,6 +115,18 @@ double distanceAroundRoi(const Aabb& roi, double offset, const Eigen::Vector2d& 
   return std::min(along, perimeter - along) + std::abs(oa - ob);
 }
 
+std::vector<double> bearingSeparation(const std::vector<Pose2>& poses, const std::vector<Pose2>& scans,
+                                      const Eigen::Vector2d& centre) {
+  const auto bearing = [&](const Pose2& p) { return std::atan2(p.y - centre.y(), p.x - centre.x()); };
+  std::vector<double> apart(poses.size(), kPi);
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    const double b = bearing(poses[k]);
+    for (const Pose2& v : scans)
+      apart[k] = std::min(apart[k], std::abs(std::remainder(b - bearing(v), 2.0 * kPi)));
+  }
+  return apart;
+}
+
 TransitChoice chooseTransit(const std::vector<Pose2>& poses, std::size_t n_candidates,
                             const std::vector<double>& u, std::size_t best, const Pose2& robot,
                             const MissionOptions::Goals& goals,
@@ -317,6 +329,8 @@ struct Mission::Impl {
     Pose2 far_goal;
   };
   Choice choose(const Pose2& pose, const planners::ScanCandidates& candidates, double ground_z);
+  // termination.spread: re-decides `c` on the bearings of its poses (see MissionOptions).
+  void spread(Choice& c, const Pose2& pose, std::size_t n_candidates);
   /// Whether (x, y) lies on ground the traversability window has seen.
   bool onSeenGround(double x, double y) const;
   /// How far p is from a goal: walked over the walk map (goals.geodesic), round the ROI (goals.around)
@@ -550,6 +564,20 @@ Mission::Impl::Choice Mission::Impl::choose(const Pose2& pose, const planners::S
   return c;
 }
 
+void Mission::Impl::spread(Choice& c, const Pose2& pose, std::size_t n_candidates) {
+  const std::vector<double> apart = bearingSeparation(c.poses, visited, roi.center().head<2>());
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < apart.size(); ++k)
+    if (apart[k] > apart[best]) best = k;  // strict: lower index
+  const auto distance = [&](const Pose2& p, const Eigen::Vector2d& g) { return distanceToGoal(p, g); };
+  const TransitChoice t =
+      chooseTransit(c.poses, n_candidates, apart, best, pose, options.goals, distance, transit_memory);
+  c.chosen = t.step;
+  c.chosen_goal = t.goal.value_or(t.step);
+  c.transit = t.goal.has_value();
+  if (c.transit) c.far_goal = c.poses[*t.goal];
+}
+
 MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
   MissionStep step;
   ScanRecord& rec = step.record;
@@ -618,6 +646,7 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
     changes.clear();
     if (terrain) scorer.setTerrain(std::move(*terrain));
   }
+  const TransitMemory memory_before = transit_memory;  // termination.spread decides again from it
   Choice choice = choose(pose, candidates, ground_z);
   bool converged = false;
   if (nbv) {
@@ -637,6 +666,13 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
     else
       converged = (utility_on || growth_on) && (low_utility || !utility_on) && (stalled || !growth_on);
     if (choice.transit && !options.termination_transits) converged = false;
+    // termination.spread: the rule holds, the mission goes on (patience): take the view from the bearing
+    // farthest from every scan's.
+    if (converged && options.termination_spread &&
+        low_decisions + 1 < std::max(1, options.termination_patience)) {
+      transit_memory = memory_before;
+      spread(choice, pose, candidates.size());
+    }
   }
   double t_nbv_s = secondsSince(t_nbv);
 

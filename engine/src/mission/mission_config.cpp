@@ -234,6 +234,9 @@ Table makeTable(MissionConfig& c) {
       [](MissionOptions::Combine k) { return std::string(k == MissionOptions::Combine::kAll ? "all" : "any"); });
   t.boolean("termination.transits", m.termination_transits,
             "a decision walking towards a view goal beyond the window can meet the rule; false: it never does");
+  t.boolean("termination.spread", m.termination_spread,
+            "while the rule holds and its patience runs, take the view whose bearing from the ROI's centre "
+            "is farthest from every scan's");
   t.real("termination.cell", m.termination_cell, "side of the surface cells the growth rule counts, m");
 
   LidarOptions& l = c.lidar;

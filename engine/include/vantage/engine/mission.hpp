@@ -222,6 +222,12 @@ struct MissionOptions {
   /// more to see elsewhere, and the scans on the way, by design, find little: with them counted the
   /// SUV's seed 5 ended after 9 scans at 62.8 %, half-way round to its unseen side.
   bool termination_transits = false;
+  /// `termination.spread`: while the termination rule holds on a decision and its patience has not run
+  /// out, the mission takes, instead of the best utility, the view whose bearing from the ROI's centre
+  /// lies farthest from every scan's so far (among the RRT's candidates and the view goals, walked to
+  /// by the transit rule on those bearings). The map then promises nothing more, and what is left of
+  /// the object (edges, undersides, detail finer than a voxel) is what a new direction sees.
+  bool termination_spread = false;
   double termination_cell = 0.2;  ///< `termination.cell`: side of the surface cells, m
   double walk_speed = 0.5;       ///< `time.walk_speed`, m/s (SPEC §4)
   double scan_duration = 20.0;   ///< `time.scan_duration`, s per scan action (SPEC §4)
@@ -271,6 +277,13 @@ struct TransitChoice {
                                           const MissionOptions::Goals& goals,
                                           const std::function<double(const Pose2&, const Eigen::Vector2d&)>& distance,
                                           TransitMemory& memory);
+
+/// termination.spread's measure: for each pose, the angle (radians, in [0, π]) between its bearing from
+/// `centre` and the nearest bearing of the `scans` (π when there are none). Bearings are atan2 of the
+/// xy offset from the centre.
+[[nodiscard]] std::vector<double> bearingSeparation(const std::vector<Pose2>& poses,
+                                                    const std::vector<Pose2>& scans,
+                                                    const Eigen::Vector2d& centre);
 
 /// What the mission decided after a scan.
 struct MissionStep {
