@@ -60,9 +60,9 @@ std::string describe(const ScanRecord& s) {
   o.precision(17);
   o << s.index << ' ' << s.pose.x << ' ' << s.pose.y << ' ' << s.pose.yaw << ' ' << s.coverage << ' '
     << s.returns << ' ' << s.processed << ' ' << s.object_voxels << ' ' << s.surface_cells << ' '
-    << s.new_surface_cells << ' ' << s.decided << ' ' << s.candidates << ' ' << s.u_best << ' '
-    << s.gain << ' ' << s.position_cost << ' ' << s.traversal_cost << ' ' << s.next.x << ' ' << s.next.y
-    << ' ' << s.next.yaw << ' ' << s.path_length;
+    << s.new_surface_cells << ' ' << s.decided << ' ' << s.candidates << ' ' << s.u_best << ' ' << s.gain
+    << ' ' << s.position_cost << ' ' << s.traversal_cost << ' ' << s.next.x << ' ' << s.next.y << ' '
+    << s.next.yaw << ' ' << s.path_length << ' ' << s.transit << ' ' << s.rule_held << ' ' << s.spread;
   return o.str();
 }
 
@@ -234,11 +234,20 @@ TEST_CASE("termination.spread: while the rule's patience runs, the view farthest
         std::max_element(apart.begin(), apart.end()) - apart.begin();  // the first of the largest
     CHECK(rec.next.x == poses[static_cast<std::size_t>(best)].x);
     CHECK(rec.next.y == poses[static_cast<std::size_t>(best)].y);
+    CHECK(rec.rule_held);
+    CHECK(rec.spread);
     ++spread;
   });
   CHECK(r.scans.size() == 4);
   CHECK(spread == 3);
   CHECK(r.terminated_by == "utility_threshold");
+  // The record says which decisions met the rule and which the spread took; without the key none
+  // is the spread's.
+  for (const ScanRecord& rec : plain.scans) {
+    CHECK(rec.rule_held);
+    CHECK_FALSE(rec.spread);
+  }
+  CHECK_FALSE(r.scans.back().spread);  // the decision that ends the mission
   // The spread views are not the utility's.
   CHECK(describe(r) != describe(plain));
   // Patience 1: the rule ends the mission at its first decision, and spread has nothing to choose.
@@ -616,7 +625,7 @@ TEST_CASE(
     return out;
   };
   CHECK_THAT(vantage::test::readFile(dir / "1" / "scans.csv"),
-             Catch::Contains("path_length,transit,goal_x,goal_y,t_nbv,t_planning\n"));
+             Catch::Contains("path_length,transit,goal_x,goal_y,rule_held,spread,t_nbv,t_planning\n"));
   CHECK(untimed("1") == untimed("2"));
   for (const char* f : {"map.ot", "map.bt", "path.csv", "path.ply", "cloud.ply"}) {
     INFO(f);

@@ -672,7 +672,9 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
         low_decisions + 1 < std::max(1, options.termination_patience)) {
       transit_memory = memory_before;
       spread(choice, pose, candidates.size());
+      rec.spread = true;
     }
+    rec.rule_held = converged;
   }
   double t_nbv_s = secondsSince(t_nbv);
 

@@ -32,9 +32,10 @@ std::string fixed(double v, int digits) {
 
 std::string scansCsv(const MissionResult& r) {
   std::ostringstream o;
-  o << "scan,x,y,yaw,coverage,returns,processed,object_voxels,surface_cells,new_surface_cells,candidates,u_best,gain,position_cost,traversal_cost,next_x,"
+  o << "scan,x,y,yaw,coverage,returns,processed,object_voxels,surface_cells,new_surface_cells,candidates,u_"
+       "best,gain,position_cost,traversal_cost,next_x,"
        "next_y,"
-       "next_yaw,path_length,transit,goal_x,goal_y,t_nbv,t_planning\n";
+       "next_yaw,path_length,transit,goal_x,goal_y,rule_held,spread,t_nbv,t_planning\n";
   for (const auto& s : r.scans) {
     o << s.index << ',' << formatRoundTrip(s.pose.x) << ',' << formatRoundTrip(s.pose.y) << ','
       << formatRoundTrip(s.pose.yaw) << ',' << formatRoundTrip(s.coverage) << ',' << s.returns << ','
@@ -48,9 +49,10 @@ std::string scansCsv(const MissionResult& r) {
         o << formatRoundTrip(s.far_goal.x) << ',' << formatRoundTrip(s.far_goal.y);
       else
         o << ',';
+      o << ',' << (s.rule_held ? 1 : 0) << ',' << (s.spread ? 1 : 0);
       o << ',' << formatRoundTrip(s.t_nbv_s) << ',' << formatRoundTrip(s.t_planning_s) << '\n';
     } else {
-      o << ",,,,,,,,,,,,,\n";
+      o << ",,,,,,,,,,,,,,,\n";
     }
   }
   return o.str();

@@ -106,6 +106,8 @@ std::string checkpointJson(const SimulationCheckpoint& c) {
     e["t_planning_s"] = number(s.t_planning_s);
     e["transit"] = s.transit;
     e["far_goal"] = pose(s.far_goal);
+    e["rule_held"] = s.rule_held;
+    e["spread"] = s.spread;
     scans.push_back(std::move(e));
   }
   j["scans"] = std::move(scans);
@@ -181,6 +183,8 @@ SimulationCheckpoint parseCheckpoint(const std::string& text, const std::string&
     s.t_planning_s = r.realAt(e, "t_planning_s");
     s.transit = r.boolean(e, "transit");
     s.far_goal = r.pose(r.at(e, "far_goal"), "far_goal");
+    if (e.contains("rule_held")) s.rule_held = r.boolean(e, "rule_held");  // absent before termination.spread
+    if (e.contains("spread")) s.spread = r.boolean(e, "spread");
     c.scans.push_back(s);
   }
   for (const json& p : r.array(j, "path")) c.path.push_back(r.pose(p, "path"));

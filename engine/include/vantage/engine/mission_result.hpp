@@ -36,6 +36,12 @@ struct ScanRecord {
   double t_planning_s = 0.0;    ///< the whole planning step: elevation, traversability, RRT, scoring, RRT*
   bool transit = false;         ///< the best utility was a goal beyond the window (MissionOptions::goals)
   Pose2 far_goal;               ///< that goal, when transit
+  /// The termination rule held at this decision: one of the `termination.patience` consecutive
+  /// decisions it must hold on (MissionOptions::termination).
+  bool rule_held = false;
+  /// The view was chosen by `termination.spread` (the bearing farthest from every scan's), not by
+  /// its utility; u_best and the costs are still that view's.
+  bool spread = false;
 };
 
 /// A scan candidate of one decision, for the pictures.
