@@ -115,7 +115,7 @@ termination:
   growth: 0.01  # the growth rule: a decision's scan added fewer surface cells than this share of those found; 0 disables
   combine: all  # all: every enabled rule (utility, growth) must hold on a decision; any: either one
   transits: false  # a decision walking towards a view goal beyond the window can meet the rule; false: it never does
-  spread: false  # while the rule holds and its patience runs, take the view whose bearing from the ROI's centre is farthest from every scan's
+  spread: true  # while the rule holds and its patience runs, take the view whose bearing from the ROI's centre is farthest from every scan's
   cell: 0.2  # side of the surface cells the growth rule counts, m
 
 lidar:

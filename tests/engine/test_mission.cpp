@@ -216,6 +216,7 @@ TEST_CASE("termination.spread: while the rule's patience runs, the view farthest
   c.mission.termination_growth = 0.0;
   c.mission.termination_transits = true;
   c.mission.termination_patience = 4;
+  c.mission.termination_spread = false;
   const MissionResult plain = runCar(c);
   REQUIRE(plain.scans.size() == 4);
   c.mission.termination_spread = true;

@@ -226,8 +226,10 @@ struct MissionOptions {
   /// out, the mission takes, instead of the best utility, the view whose bearing from the ROI's centre
   /// lies farthest from every scan's so far (among the RRT's candidates and the view goals, walked to
   /// by the transit rule on those bearings). The map then promises nothing more, and what is left of
-  /// the object (edges, undersides, detail finer than a voxel) is what a new direction sees.
-  bool termination_spread = false;
+  /// the object (edges, undersides, detail finer than a voxel) is what a new direction sees. On by
+  /// default: over seeds 1–5 it lifts the NBV over the circle of as many scans on the car, the SUV and
+  /// the helicopter and leaves the facade and the hall unchanged (docs/RESULTS.md).
+  bool termination_spread = true;
   double termination_cell = 0.2;  ///< `termination.cell`: side of the surface cells, m
   double walk_speed = 0.5;       ///< `time.walk_speed`, m/s (SPEC §4)
   double scan_duration = 20.0;   ///< `time.scan_duration`, s per scan action (SPEC §4)
