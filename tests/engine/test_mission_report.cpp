@@ -33,6 +33,8 @@ MissionResult sample() {
     s.coverage = 0.2 * i;
     s.decided = i < 3;
     s.u_best = 10.0 / i;
+    s.rule_held = i == 2;
+    s.spread = i == 2;
     r.scans.push_back(s);
   }
   r.path = {{1, 0, 0}, {2, 0, 0}, {3, 0, 0}};
@@ -120,6 +122,10 @@ TEST_CASE("mission report writes every file with the result's numbers", "[unit]"
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 4);  // header + 3 scans
   CHECK_THAT(test::readFile(dir / "path.ply"), Catch::Contains("element edge 2"));
   CHECK_THAT(test::readFile(dir / "report.html"), Catch::Contains("utility_threshold"));
+  // How each view was chosen: by its utility, or by its bearing once the rule held.
+  CHECK_THAT(test::readFile(dir / "report.html"), Catch::Contains("<td>utility</td>"));
+  CHECK_THAT(test::readFile(dir / "report.html"), Catch::Contains("<td>spread, rule held</td>"));
+  CHECK_THAT(csv, Catch::Contains(",0,,,1,1,0,0\n3,"));  // scan 2: no transit, no goal, rule held, spread
   CHECK_THAT(test::readFile(dir / "topdown.svg"), Catch::Contains("data:image/png;base64,"));
 }
 

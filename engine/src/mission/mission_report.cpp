@@ -245,7 +245,8 @@ std::string reportHtml(const MissionResult& r) {
                   std::to_string(r.path_states) + " walked states touch the scene</b> (min clearance " +
                   fixed(r.min_clearance_m, 3) + " m).</p>\n"
             : "<p>No collision: the smallest clearance of the body along the walked path is " +
-                  fixed(r.min_clearance_m, 3) + " m (" + std::to_string(r.path_states) + " states checked).</p>\n")
+                  fixed(r.min_clearance_m, 3) + " m (" + std::to_string(r.path_states) +
+                  " states checked).</p>\n")
     << "<table><tr><th>c<sub>p</sub> %</th><th>d<sub>t</sub> m</th><th>n<sub>s</sub></th>"
        "<th>t<sub>all</sub></th><th>t<sub>nbv</sub> "
        "s</th><th>rays/candidate</th><th>candidates</th></tr>\n<tr><td>"
@@ -256,16 +257,20 @@ std::string reportHtml(const MissionResult& r) {
     << "<h2>Top-down view</h2>\n<img src=\"topdown.svg\" alt=\"top-down view\" style=\"max-width:100%\">\n"
     << "<h2>Scans</h2>\n<table><tr><th>scan</th><th>x</th><th>y</th><th>yaw</th><th>c<sub>p</sub> %</th>"
        "<th>U<sub>best</sub></th><th>G</th><th>P</th><th>T</th><th>path m</th><th>t<sub>nbv</sub> "
-       "s</th></tr>\n";
+       "s</th><th>view</th></tr>\n";
   for (const auto& s : r.scans) {
     o << "<tr><td>" << s.index << "</td><td>" << fixed(s.pose.x, 2) << "</td><td>" << fixed(s.pose.y, 2)
       << "</td><td>" << fixed(s.pose.yaw, 2) << "</td><td>" << fixed(100.0 * s.coverage, 2) << "</td>";
     if (s.decided)
       o << "<td>" << fixed(s.u_best, 1) << "</td><td>" << fixed(s.gain, 1) << "</td><td>"
         << fixed(s.position_cost, 2) << "</td><td>" << fixed(s.traversal_cost, 2) << "</td><td>"
-        << fixed(s.path_length, 2) << "</td><td>" << fixed(s.t_nbv_s, 3) << "</td>";
+        << fixed(s.path_length, 2) << "</td><td>" << fixed(s.t_nbv_s, 3) << "</td><td>"
+        << (s.spread    ? "spread"
+            : s.transit ? "transit"
+                        : "utility")
+        << (s.rule_held ? ", rule held" : "") << "</td>";
     else
-      o << "<td colspan=\"6\">—</td>";
+      o << "<td colspan=\"7\">—</td>";
     o << "</tr>\n";
   }
   o << "</table>\n<p>Files: <a href=\"metrics.json\">metrics.json</a>, <a href=\"scans.csv\">scans.csv</a>, "
