@@ -32,10 +32,9 @@ std::string fixed(double v, int digits) {
 
 std::string scansCsv(const MissionResult& r) {
   std::ostringstream o;
-  o << "scan,x,y,yaw,coverage,returns,processed,object_voxels,surface_cells,new_surface_cells,candidates,u_"
-       "best,gain,position_cost,traversal_cost,next_x,"
-       "next_y,"
-       "next_yaw,path_length,transit,goal_x,goal_y,rule_held,spread,t_nbv,t_planning\n";
+  o << "scan,x,y,yaw,coverage,returns,processed,object_voxels,surface_cells,new_surface_cells,"
+       "candidates,u_best,gain,position_cost,traversal_cost,next_x,next_y,next_yaw,path_length,"
+       "transit,goal_x,goal_y,rule_held,spread,t_nbv,t_planning\n";
   for (const auto& s : r.scans) {
     o << s.index << ',' << formatRoundTrip(s.pose.x) << ',' << formatRoundTrip(s.pose.y) << ','
       << formatRoundTrip(s.pose.yaw) << ',' << formatRoundTrip(s.coverage) << ',' << s.returns << ','
