@@ -566,9 +566,8 @@ Mission::Impl::Choice Mission::Impl::choose(const Pose2& pose, const planners::S
 
 void Mission::Impl::spread(Choice& c, const Pose2& pose, std::size_t n_candidates) {
   const std::vector<double> apart = bearingSeparation(c.poses, visited, roi.center().head<2>());
-  std::size_t best = 0;
-  for (std::size_t k = 1; k < apart.size(); ++k)
-    if (apart[k] > apart[best]) best = k;  // strict: lower index
+  // The first of the largest: ties to the lower index.
+  const auto best = static_cast<std::size_t>(std::max_element(apart.begin(), apart.end()) - apart.begin());
   const auto distance = [&](const Pose2& p, const Eigen::Vector2d& g) { return distanceToGoal(p, g); };
   const TransitChoice t =
       chooseTransit(c.poses, n_candidates, apart, best, pose, options.goals, distance, transit_memory);

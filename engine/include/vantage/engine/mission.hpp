@@ -227,8 +227,9 @@ struct MissionOptions {
   /// lies farthest from every scan's so far (among the RRT's candidates and the view goals, walked to
   /// by the transit rule on those bearings). The map then promises nothing more, and what is left of
   /// the object (edges, undersides, detail finer than a voxel) is what a new direction sees. On by
-  /// default: over seeds 1–5 it lifts the NBV over the circle of as many scans on the car, the SUV and
-  /// the helicopter and leaves the facade and the hall unchanged (docs/RESULTS.md).
+  /// default: over seeds 1–5 it puts the NBV above the circle of as many scans on the car and the SUV,
+  /// narrows the helicopter's gap to 0.06 points and leaves the facade and the hall unchanged
+  /// (docs/RESULTS.md).
   bool termination_spread = true;
   double termination_cell = 0.2;  ///< `termination.cell`: side of the surface cells, m
   double walk_speed = 0.5;       ///< `time.walk_speed`, m/s (SPEC §4)
