@@ -329,6 +329,8 @@ struct Mission::Impl {
     Pose2 far_goal;
   };
   Choice choose(const Pose2& pose, const planners::ScanCandidates& candidates, double ground_z);
+  // G_c of each pose, its view at the ground the elevation map shows there (ground_z where none).
+  std::vector<double> gainsOf(const std::vector<Pose2>& poses, double ground_z);
   // termination.spread: re-decides `c` on the bearings of its poses (see MissionOptions).
   void spread(Choice& c, const Pose2& pose, std::size_t n_candidates);
   /// Whether (x, y) lies on ground the traversability window has seen.
@@ -535,17 +537,8 @@ Mission::Impl::Choice Mission::Impl::choose(const Pose2& pose, const planners::S
       if (!walk.empty() && !(walk.distanceIn(from_robot, {g.x, g.y}) < WalkMap::kUnreachable)) continue;
       c.poses.push_back(g);
     }
-  std::vector<double> gains(c.poses.size(), 0.0);
-  if (nbv) {
-    std::vector<CandidateView> views;
-    views.reserve(c.poses.size());
-    for (const auto& p : c.poses) {
-      const auto h = elevation.height(p.x, p.y);
-      views.push_back({Eigen::Vector3d(p.x, p.y, (h ? *h : ground_z) + options.sensor_height), p.yaw});
-    }
-    const auto scores = scorer.score(views);
-    for (std::size_t k = 0; k < scores.size(); ++k) gains[k] = scores[k].gain;
-  }
+  const std::vector<double> gains =
+      nbv ? gainsOf(c.poses, ground_z) : std::vector<double>(c.poses.size(), 0.0);
   c.decision = selector.decide(c.poses, gains, pose, visited, object, nullptr,
                                options.goals.behind_cost ? c.poses.size() : candidates.size());
   c.chosen = c.decision.best.value_or(0);
@@ -562,6 +555,19 @@ Mission::Impl::Choice Mission::Impl::choose(const Pose2& pose, const planners::S
   c.transit = t.goal.has_value();
   if (c.transit) c.far_goal = c.poses[*t.goal];
   return c;
+}
+
+std::vector<double> Mission::Impl::gainsOf(const std::vector<Pose2>& poses, double ground_z) {
+  std::vector<CandidateView> views;
+  views.reserve(poses.size());
+  for (const auto& p : poses) {
+    const auto h = elevation.height(p.x, p.y);
+    views.push_back({Eigen::Vector3d(p.x, p.y, (h ? *h : ground_z) + options.sensor_height), p.yaw});
+  }
+  const auto scores = scorer.score(views);
+  std::vector<double> gains(scores.size());
+  for (std::size_t k = 0; k < scores.size(); ++k) gains[k] = scores[k].gain;
+  return gains;
 }
 
 void Mission::Impl::spread(Choice& c, const Pose2& pose, std::size_t n_candidates) {
@@ -768,8 +774,19 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
       } else {
         const std::size_t best = nearest(around);
         if (!(around(at) - around(next.poses[best]) >= options.goals.min_progress)) {
+          if (options.goals.stall_view) {
+            // goals.stall_view: the walk stalls short of its goal; the best view of the window from
+            // here, on the map the decision was made on (no scan since).
+            const auto h = elevation.height(at.x, at.y);
+            const auto local = selector.decide(next.poses, gainsOf(next.poses, h ? *h : ground_z), at,
+                                               visited, object, nullptr, next.size());
+            choice.chosen = local.best.value_or(0);
+            choice.transit = false;
+            candidates = std::move(next);
+          } else {
+            scanHere();
+          }
           t_nbv_s += secondsSince(t_hop);
-          scanHere();
           break;
         }
         choice.chosen = best;

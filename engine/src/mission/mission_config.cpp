@@ -216,6 +216,9 @@ Table makeTable(MissionConfig& c) {
   t.integer("goals.max_hops", m.goals.max_hops, "transit steps walked without a scan before one is scanned", 0);
   t.boolean("goals.reach", m.goals.reach,
             "with scan_transits false: walk on to the goal without deciding again, scan at the candidate nearest it");
+  t.boolean("goals.stall_view", m.goals.stall_view,
+            "with reach: where the walk to a goal stalls short of it, take the best view of the window from "
+            "there; false: scan where it stands");
   t.real("termination.absolute", m.termination.absolute, "stop when U_best < this (Eq. 10); 0 disables");
   t.real("termination.relative", m.termination.relative,
          "stop when U_best < this x the first U_best; 0 disables");

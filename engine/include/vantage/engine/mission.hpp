@@ -201,6 +201,12 @@ struct MissionOptions {
     /// scans on the way to a far view were the small objects' last loss, and on the facade the walks
     /// reach the views beyond its ends that the scanned steps never did.
     bool reach = true;
+    /// `goals.stall_view` (with `reach`): where a walk to a goal stalls (no candidate brings the robot
+    /// min_progress closer: its seen ground ends short of the goal, or what stands between cannot be
+    /// walked round), the robot takes the best view of the window from there, by the utility of the
+    /// candidates grown where it stands, instead of scanning where the walk stopped. false: it scans
+    /// where it stands, a view chosen by where the seen ground ended rather than by what it sees.
+    bool stall_view = false;
   } goals;
   /// `termination.*` (Eq. 10). Relative form so one value serves objects of every size: stop when U_best
   /// falls below 20 % of the first decision's on `patience` consecutive decisions. Under the default
