@@ -62,7 +62,8 @@ std::string describe(const ScanRecord& s) {
     << s.returns << ' ' << s.processed << ' ' << s.object_voxels << ' ' << s.surface_cells << ' '
     << s.new_surface_cells << ' ' << s.decided << ' ' << s.candidates << ' ' << s.u_best << ' ' << s.gain
     << ' ' << s.position_cost << ' ' << s.traversal_cost << ' ' << s.next.x << ' ' << s.next.y << ' '
-    << s.next.yaw << ' ' << s.path_length << ' ' << s.transit << ' ' << s.rule_held << ' ' << s.spread;
+    << s.next.yaw << ' ' << s.path_length << ' ' << s.transit << ' ' << s.rule_held << ' ' << s.spread << ' '
+    << s.stalled;
   return o.str();
 }
 
@@ -336,6 +337,42 @@ TEST_CASE("goals.reach walks on to the transit's goal and scans nearer it", "[in
   CHECK((scanned.x != other.x || scanned.y != other.y));
   CHECK(std::any_of(a.path.begin(), a.path.end(),
                     [&](const Pose2& q) { return q.x == scanned.x && q.y == scanned.y; }));
+}
+
+TEST_CASE(
+    "goals.stall_view: a walk that stalls short of its goal scans at a view of the window, not the stop",
+    "[integration]") {
+  // With goals.reach the first transit of this mission stalls where the seen ground ends after one
+  // step (the test above). Without the key the robot scans there; with it, the same decision and the
+  // same walk up to that point, then a walk on to the best candidate grown there: another pose.
+  MissionConfig stop = smallConfig(8, 0);
+  stop.mission.goals.stall_view = false;
+  MissionConfig view = stop;
+  view.mission.goals.stall_view = true;
+  MissionResult a, b;
+  const std::size_t k = runToFirstTransit(stop, view, a, b);
+  REQUIRE(a.scans[k].stalled);
+  CHECK(b.scans[k].stalled);
+  // The same decision (its record's walk, next and path_length, is where the walk ended).
+  CHECK(b.scans[k].u_best == a.scans[k].u_best);
+  CHECK(b.scans[k].far_goal.x == a.scans[k].far_goal.x);
+  CHECK(b.scans[k].far_goal.y == a.scans[k].far_goal.y);
+  CHECK(a.scans[k].next.x == a.scans[k + 1].pose.x);
+  CHECK(b.scans[k].next.x == b.scans[k + 1].pose.x);
+  const Pose2 stopped = a.scans[k + 1].pose, viewed = b.scans[k + 1].pose;
+  CHECK((viewed.x != stopped.x || viewed.y != stopped.y));
+  // b's walk goes through the stop: a's path up to it is b's, state for state.
+  const auto at = std::find_if(a.path.begin(), a.path.end(),
+                               [&](const Pose2& q) { return q.x == stopped.x && q.y == stopped.y; });
+  REQUIRE(at != a.path.end());
+  const auto n = static_cast<std::size_t>(at - a.path.begin()) + 1;
+  REQUIRE(b.path.size() > n);
+  CHECK(
+      std::equal(a.path.begin(), a.path.begin() + static_cast<std::ptrdiff_t>(n), b.path.begin(),
+                 [](const Pose2& p, const Pose2& q) { return p.x == q.x && p.y == q.y && p.yaw == q.yaw; }));
+  CHECK(b.collisions == 0);
+  // Decisions whose walks did not stall are not marked.
+  for (std::size_t i = 0; i < k; ++i) CHECK_FALSE(a.scans[i].stalled);
 }
 
 TEST_CASE("goals.record_progress: every transit step beats the run's closest step to its goal", "[integration]") {
@@ -625,8 +662,9 @@ TEST_CASE(
     }
     return out;
   };
-  CHECK_THAT(vantage::test::readFile(dir / "1" / "scans.csv"),
-             Catch::Contains("path_length,transit,goal_x,goal_y,rule_held,spread,t_nbv,t_planning\n"));
+  CHECK_THAT(
+      vantage::test::readFile(dir / "1" / "scans.csv"),
+      Catch::Contains("path_length,transit,goal_x,goal_y,rule_held,spread,stalled,t_nbv,t_planning\n"));
   CHECK(untimed("1") == untimed("2"));
   for (const char* f : {"map.ot", "map.bt", "path.csv", "path.ply", "cloud.ply"}) {
     INFO(f);

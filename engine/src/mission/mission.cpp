@@ -774,6 +774,7 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
       } else {
         const std::size_t best = nearest(around);
         if (!(around(at) - around(next.poses[best]) >= options.goals.min_progress)) {
+          rec.stalled = true;
           if (options.goals.stall_view) {
             // goals.stall_view: the walk stalls short of its goal; the best view of the window from
             // here, on the map the decision was made on (no scan since).

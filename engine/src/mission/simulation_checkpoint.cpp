@@ -108,6 +108,7 @@ std::string checkpointJson(const SimulationCheckpoint& c) {
     e["far_goal"] = pose(s.far_goal);
     e["rule_held"] = s.rule_held;
     e["spread"] = s.spread;
+    e["stalled"] = s.stalled;
     scans.push_back(std::move(e));
   }
   j["scans"] = std::move(scans);
@@ -185,6 +186,7 @@ SimulationCheckpoint parseCheckpoint(const std::string& text, const std::string&
     s.far_goal = r.pose(r.at(e, "far_goal"), "far_goal");
     if (e.contains("rule_held")) s.rule_held = r.boolean(e, "rule_held");  // absent before termination.spread
     if (e.contains("spread")) s.spread = r.boolean(e, "spread");
+    if (e.contains("stalled")) s.stalled = r.boolean(e, "stalled");  // absent before goals.stall_view
     c.scans.push_back(s);
   }
   for (const json& p : r.array(j, "path")) c.path.push_back(r.pose(p, "path"));

@@ -42,6 +42,10 @@ struct ScanRecord {
   /// The view was chosen by `termination.spread` (the bearing farthest from every scan's), not by
   /// its utility; u_best and the costs are still that view's.
   bool spread = false;
+  /// The walk towards this decision's goal stalled short of it (no candidate brought the robot
+  /// `goals.min_progress` closer): the next scan is where the walk stopped, or with
+  /// `goals.stall_view` the best view of the window there.
+  bool stalled = false;
 };
 
 /// A scan candidate of one decision, for the pictures.
