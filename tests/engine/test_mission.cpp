@@ -346,9 +346,9 @@ TEST_CASE(
   // step (the test above). Without the key the robot scans there; with it, the same decision and the
   // same walk up to that point, then a walk on to the best candidate grown there: another pose.
   MissionConfig stop = smallConfig(8, 0);
-  stop.mission.goals.stall_view = false;
+  stop.mission.goals.stall_view = vantage::MissionOptions::Goals::StallView::kStop;
   MissionConfig view = stop;
-  view.mission.goals.stall_view = true;
+  view.mission.goals.stall_view = vantage::MissionOptions::Goals::StallView::kAlways;
   MissionResult a, b;
   const std::size_t k = runToFirstTransit(stop, view, a, b);
   REQUIRE(a.scans[k].stalled);

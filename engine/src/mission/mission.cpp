@@ -775,7 +775,12 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
         const std::size_t best = nearest(around);
         if (!(around(at) - around(next.poses[best]) >= options.goals.min_progress)) {
           rec.stalled = true;
-          if (options.goals.stall_view) {
+          using Stall = MissionOptions::Goals::StallView;
+          const double ring = options.goals.near_offset;
+          const bool inside = at.x > roi.min.x() - ring && at.x < roi.max.x() + ring &&
+                              at.y > roi.min.y() - ring && at.y < roi.max.y() + ring;
+          if (options.goals.stall_view == Stall::kAlways ||
+              (options.goals.stall_view == Stall::kInside && inside)) {
             // goals.stall_view: the walk stalls short of its goal; the best view of the window from
             // here, on the map the decision was made on (no scan since).
             const auto h = elevation.height(at.x, at.y);

@@ -216,9 +216,22 @@ Table makeTable(MissionConfig& c) {
   t.integer("goals.max_hops", m.goals.max_hops, "transit steps walked without a scan before one is scanned", 0);
   t.boolean("goals.reach", m.goals.reach,
             "with scan_transits false: walk on to the goal without deciding again, scan at the candidate nearest it");
-  t.boolean("goals.stall_view", m.goals.stall_view,
-            "with reach: where the walk to a goal stalls short of it, take the best view of the window from "
-            "there; false: scan where it stands");
+  t.choice<MissionOptions::Goals::StallView>(
+      "goals.stall_view", m.goals.stall_view,
+      "with reach, where the walk to a goal stalls short of it: stop (scan there), always (take the best "
+      "view of "
+      "the window from there) or inside (the best view where the stop lies inside the inner ring, else stop)",
+      [](const std::string& s) {
+        using S = MissionOptions::Goals::StallView;
+        if (s == "stop") return S::kStop;
+        if (s == "inside") return S::kInside;
+        if (s == "always") return S::kAlways;
+        throw InputError("goals.stall_view must be stop, inside or always, got '" + s + "'");
+      },
+      [](MissionOptions::Goals::StallView k) {
+        using S = MissionOptions::Goals::StallView;
+        return std::string(k == S::kStop ? "stop" : k == S::kInside ? "inside" : "always");
+      });
   t.real("termination.absolute", m.termination.absolute, "stop when U_best < this (Eq. 10); 0 disables");
   t.real("termination.relative", m.termination.relative,
          "stop when U_best < this x the first U_best; 0 disables");

@@ -201,12 +201,16 @@ struct MissionOptions {
     /// scans on the way to a far view were the small objects' last loss, and on the facade the walks
     /// reach the views beyond its ends that the scanned steps never did.
     bool reach = true;
-    /// `goals.stall_view` (with `reach`): where a walk to a goal stalls (no candidate brings the robot
-    /// min_progress closer: its seen ground ends short of the goal, or what stands between cannot be
-    /// walked round), the robot takes the best view of the window from there, by the utility of the
-    /// candidates grown where it stands, instead of scanning where the walk stopped. false: it scans
-    /// where it stands, a view chosen by where the seen ground ended rather than by what it sees.
-    bool stall_view = false;
+    /// `goals.stall_view` (with `reach`): what the robot does where a walk to a goal stalls (no
+    /// candidate brings it min_progress closer). Stop: it scans where it stands. Always: it takes the
+    /// best view of the window from there, by the utility of the candidates grown where it stands.
+    /// Inside: the best view where the stop lies inside the inner ring's rectangle (the ROI's grown by
+    /// `near_offset`), a scan where it stands elsewhere. Outside the ring a stall is where the seen
+    /// ground ends, and a scan there shows the next stretch of the way round the object; inside it the
+    /// distance round the ROI projects the robot onto the ring's nearest side, which can lie beyond
+    /// the object (under a colonnade, the building's back), so a stall there is against the object
+    /// and its scan a close look at what the robot already saw (docs/RESULTS.md, "Where a walk stalls").
+    enum class StallView { kStop, kInside, kAlways } stall_view = StallView::kStop;
   } goals;
   /// `termination.*` (Eq. 10). Relative form so one value serves objects of every size: stop when U_best
   /// falls below 20 % of the first decision's on `patience` consecutive decisions. Under the default
