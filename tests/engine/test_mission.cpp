@@ -373,6 +373,19 @@ TEST_CASE(
   CHECK(b.collisions == 0);
   // Decisions whose walks did not stall are not marked.
   for (std::size_t i = 0; i < k; ++i) CHECK_FALSE(a.scans[i].stalled);
+  // inside: the view where the stop lies inside the inner ring's rectangle, the stop elsewhere.
+  MissionConfig inside = stop;
+  inside.mission.goals.stall_view = vantage::MissionOptions::Goals::StallView::kInside;
+  inside.mission.max_scans = static_cast<int>(k) + 2;
+  const MissionResult c = runCar(inside);
+  REQUIRE(c.scans.size() == k + 2);
+  const vantage::Aabb roi = vantage::builtinScene("car").roi();
+  const double ring = stop.mission.goals.near_offset;
+  const bool in_ring = stopped.x > roi.min.x() - ring && stopped.x < roi.max.x() + ring &&
+                       stopped.y > roi.min.y() - ring && stopped.y < roi.max.y() + ring;
+  const Pose2 expected = in_ring ? viewed : stopped;
+  CHECK(c.scans[k + 1].pose.x == expected.x);
+  CHECK(c.scans[k + 1].pose.y == expected.y);
 }
 
 TEST_CASE("goals.record_progress: every transit step beats the run's closest step to its goal", "[integration]") {
