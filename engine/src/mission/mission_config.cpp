@@ -218,9 +218,9 @@ Table makeTable(MissionConfig& c) {
             "with scan_transits false: walk on to the goal without deciding again, scan at the candidate nearest it");
   t.choice<MissionOptions::Goals::StallView>(
       "goals.stall_view", m.goals.stall_view,
-      "with reach, where the walk to a goal stalls short of it: stop (scan there), always (take the best "
-      "view of "
-      "the window from there) or inside (the best view where the stop lies inside the inner ring, else stop)",
+      "with reach, where the walk to a goal stalls short of it: stop (scan there), "
+      "always (take the best view of the window from there) "
+      "or inside (the best view where the stop lies inside the inner ring, else stop)",
       [](const std::string& s) {
         using S = MissionOptions::Goals::StallView;
         if (s == "stop") return S::kStop;
