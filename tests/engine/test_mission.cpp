@@ -379,10 +379,8 @@ TEST_CASE(
   inside.mission.max_scans = static_cast<int>(k) + 2;
   const MissionResult c = runCar(inside);
   REQUIRE(c.scans.size() == k + 2);
-  const vantage::Aabb roi = vantage::builtinScene("car").roi();
-  const double ring = stop.mission.goals.near_offset;
-  const bool in_ring = stopped.x > roi.min.x() - ring && stopped.x < roi.max.x() + ring &&
-                       stopped.y > roi.min.y() - ring && stopped.y < roi.max.y() + ring;
+  const bool in_ring = vantage::insideRoiRing(vantage::builtinScene("car").roi(), stop.mission.goals.near_offset,
+                                              {stopped.x, stopped.y});
   const Pose2 expected = in_ring ? viewed : stopped;
   CHECK(c.scans[k + 1].pose.x == expected.x);
   CHECK(c.scans[k + 1].pose.y == expected.y);
@@ -833,6 +831,15 @@ TEST_CASE("distance round the ROI: along the grown rectangle the shorter way, pl
   // middle of the north side, 20 m: the straight line is what led a robot into the wall.
   CHECK(d(1.0, -3.0, 1.0, 5.0) == Approx(20.0));
   CHECK(d(1.0, 5.0, 1.0, -3.0) == Approx(20.0));
+}
+
+TEST_CASE("inside the ROI's ring: strictly within the grown xy rectangle", "[unit]") {
+  const vantage::Aabb roi{{-3.0, -1.0, 0.0}, {5.0, 3.0, 2.0}};
+  CHECK(vantage::insideRoiRing(roi, 2.0, {0.0, 0.0}));
+  CHECK(vantage::insideRoiRing(roi, 2.0, {-4.9, 4.9}));  // in the margin, outside the ROI itself
+  CHECK_FALSE(vantage::insideRoiRing(roi, 2.0, {-5.0, 0.0}));  // on the ring
+  CHECK_FALSE(vantage::insideRoiRing(roi, 2.0, {0.0, -3.5}));
+  CHECK_FALSE(vantage::insideRoiRing(roi, 0.0, {6.0, 1.0}));
 }
 
 TEST_CASE("body check: cells under occupied or unseen voxels at body height are obstructed", "[unit]") {

@@ -85,6 +85,11 @@ std::vector<Pose2> viewGoalRings(const Aabb& roi, const MissionOptions::Goals& g
   return out;
 }
 
+bool insideRoiRing(const Aabb& roi, double offset, const Eigen::Vector2d& p) noexcept {
+  return p.x() > roi.min.x() - offset && p.x() < roi.max.x() + offset && p.y() > roi.min.y() - offset &&
+         p.y() < roi.max.y() + offset;
+}
+
 double distanceAroundRoi(const Aabb& roi, double offset, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const double x0 = roi.min.x() - offset, y0 = roi.min.y() - offset;
   const double w = roi.max.x() - roi.min.x() + 2.0 * offset, h = roi.max.y() - roi.min.y() + 2.0 * offset;
@@ -776,11 +781,9 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
         if (!(around(at) - around(next.poses[best]) >= options.goals.min_progress)) {
           rec.stalled = true;
           using Stall = MissionOptions::Goals::StallView;
-          const double ring = options.goals.near_offset;
-          const bool inside = at.x > roi.min.x() - ring && at.x < roi.max.x() + ring &&
-                              at.y > roi.min.y() - ring && at.y < roi.max.y() + ring;
           if (options.goals.stall_view == Stall::kAlways ||
-              (options.goals.stall_view == Stall::kInside && inside)) {
+              (options.goals.stall_view == Stall::kInside &&
+               insideRoiRing(roi, options.goals.near_offset, {at.x, at.y}))) {
             // goals.stall_view: the walk stalls short of its goal; the best view of the window from
             // here, on the map the decision was made on (no scan since).
             const auto h = elevation.height(at.x, at.y);

@@ -257,6 +257,10 @@ struct MissionOptions {
 /// the traversability window or on ground it has not seen.
 [[nodiscard]] std::vector<Pose2> viewGoalRings(const Aabb& roi, const MissionOptions::Goals& goals);
 
+/// Whether p lies strictly inside the ROI's xy rectangle grown by `offset` (the inner ring of view
+/// goals for offset = goals.near_offset), where distanceAroundRoi() projects p onto the nearest side.
+[[nodiscard]] bool insideRoiRing(const Aabb& roi, double offset, const Eigen::Vector2d& p) noexcept;
+
 /// The walk from a to b round the ROI (`goals.around`): along the boundary of the ROI's xy rectangle
 /// inflated by `offset`, the shorter way, between the boundary points nearest a and b, plus the
 /// difference of their distances from the boundary. Symmetric; 0 for a == b.
