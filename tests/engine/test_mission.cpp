@@ -384,6 +384,13 @@ TEST_CASE(
   const Pose2 expected = in_ring ? viewed : stopped;
   CHECK(c.scans[k + 1].pose.x == expected.x);
   CHECK(c.scans[k + 1].pose.y == expected.y);
+  // blocked: the stop here lies beside the car, the way to its nearest side open: a scan at the stop.
+  MissionConfig blocked = inside;
+  blocked.mission.goals.stall_view = vantage::MissionOptions::Goals::StallView::kBlocked;
+  const MissionResult d = runCar(blocked);
+  REQUIRE(d.scans.size() == k + 2);
+  CHECK(d.scans[k + 1].pose.x == stopped.x);
+  CHECK(d.scans[k + 1].pose.y == stopped.y);
 }
 
 TEST_CASE("goals.record_progress: every transit step beats the run's closest step to its goal", "[integration]") {
@@ -840,6 +847,30 @@ TEST_CASE("inside the ROI's ring: strictly within the grown xy rectangle", "[uni
   CHECK_FALSE(vantage::insideRoiRing(roi, 2.0, {-5.0, 0.0}));  // on the ring
   CHECK_FALSE(vantage::insideRoiRing(roi, 2.0, {0.0, -3.5}));
   CHECK_FALSE(vantage::insideRoiRing(roi, 0.0, {6.0, 1.0}));
+}
+
+TEST_CASE("the ring's nearest side, and whether the map shows the object on the way to it", "[unit]") {
+  // A facade's ROI: a thin box, the robot's ring 2 m beyond it; y from -5 to 3 on the ring.
+  const vantage::Aabb roi{{-10.0, -3.0, 0.0}, {10.0, 1.0, 4.0}};
+  using V = Eigen::Vector2d;
+  CHECK(vantage::ringPointOf(roi, 2.0, V(0.0, -1.5)).isApprox(V(0.0, -5.0)));  // nearer the front
+  CHECK(vantage::ringPointOf(roi, 2.0, V(0.0, -0.5)).isApprox(V(0.0, 3.0)));   // nearer the back
+  CHECK(vantage::ringPointOf(roi, 2.0, V(11.5, 0.0)).isApprox(V(12.0, 0.0)));  // the east end
+  CHECK(vantage::ringPointOf(roi, 2.0, V(15.0, 9.0)).isApprox(V(12.0, 3.0)));  // outside: the nearest point
+  vantage::OccupancyMap map(0.1);
+  map.setRoi(roi);
+  // A wall along y = 0 from x = -10 to 10, 4 m high, on a floor at z = 0.
+  for (double x = -9.95; x < 10.0; x += 0.1)
+    for (double z = 0.05; z < 4.0; z += 0.1)
+      for (int k = 0; k < 2; ++k) map.tree().updateNode(octomap::point3d(float(x), 0.05f, float(z)), true);
+  // In front of the wall, nearer the back side: the way there runs through the wall.
+  CHECK(vantage::ringSideBlocked(map, roi, 2.0, V(0.0, -0.5), 0.0));
+  // Nearer the front side, or at the east end: nothing on the way.
+  CHECK_FALSE(vantage::ringSideBlocked(map, roi, 2.0, V(0.0, -1.5), 0.0));
+  CHECK_FALSE(vantage::ringSideBlocked(map, roi, 2.0, V(11.5, -0.5), 0.0));
+  // On a floor above the wall's top the way is clear; outside the ring nothing is blocked.
+  CHECK_FALSE(vantage::ringSideBlocked(map, roi, 2.0, V(0.0, -0.5), 4.5));
+  CHECK_FALSE(vantage::ringSideBlocked(map, roi, 2.0, V(0.0, -6.0), 0.0));
 }
 
 TEST_CASE("body check: cells under occupied or unseen voxels at body height are obstructed", "[unit]") {

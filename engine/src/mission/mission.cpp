@@ -90,6 +90,31 @@ bool insideRoiRing(const Aabb& roi, double offset, const Eigen::Vector2d& p) noe
          p.y() < roi.max.y() + offset;
 }
 
+Eigen::Vector2d ringPointOf(const Aabb& roi, double offset, const Eigen::Vector2d& p) noexcept {
+  const double x0 = roi.min.x() - offset, y0 = roi.min.y() - offset, x1 = roi.max.x() + offset,
+               y1 = roi.max.y() + offset;
+  if (!insideRoiRing(roi, offset, p)) return {std::clamp(p.x(), x0, x1), std::clamp(p.y(), y0, y1)};
+  const double d[4] = {p.y() - y0, x1 - p.x(), y1 - p.y(), p.x() - x0};
+  const Eigen::Vector2d foot[4] = {{p.x(), y0}, {x1, p.y()}, {p.x(), y1}, {x0, p.y()}};
+  return foot[std::min_element(d, d + 4) - d];
+}
+
+bool ringSideBlocked(const OccupancyMap& map, const Aabb& roi, double offset, const Eigen::Vector2d& p,
+                     double floor_z) {
+  if (!insideRoiRing(roi, offset, p)) return false;
+  const Eigen::Vector2d q = ringPointOf(roi, offset, p);
+  const octomap::OcTree& tree = map.tree();
+  const int n = static_cast<int>(std::ceil((q - p).norm() / (0.5 * map.resolution())));
+  for (int k = 0; k <= n; ++k) {
+    const Eigen::Vector2d s = n > 0 ? Eigen::Vector2d(p + (q - p) * (static_cast<double>(k) / n)) : p;
+    for (const double h : {0.35, 0.65, 0.95}) {
+      const octomap::OcTreeNode* node = tree.search(s.x(), s.y(), floor_z + h);
+      if (node != nullptr && tree.isNodeOccupied(node)) return true;
+    }
+  }
+  return false;
+}
+
 double distanceAroundRoi(const Aabb& roi, double offset, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const double x0 = roi.min.x() - offset, y0 = roi.min.y() - offset;
   const double w = roi.max.x() - roi.min.x() + 2.0 * offset, h = roi.max.y() - roi.min.y() + 2.0 * offset;
@@ -781,9 +806,12 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
         if (!(around(at) - around(next.poses[best]) >= options.goals.min_progress)) {
           rec.stalled = true;
           using Stall = MissionOptions::Goals::StallView;
-          if (options.goals.stall_view == Stall::kAlways ||
-              (options.goals.stall_view == Stall::kInside &&
-               insideRoiRing(roi, options.goals.near_offset, {at.x, at.y}))) {
+          const Stall rule = options.goals.stall_view;
+          const auto floor_at = elevation.floorHeight(at.x, at.y);
+          if (rule == Stall::kAlways ||
+              (rule == Stall::kInside && insideRoiRing(roi, options.goals.near_offset, {at.x, at.y})) ||
+              (rule == Stall::kBlocked && ringSideBlocked(map, roi, options.goals.near_offset, {at.x, at.y},
+                                                          floor_at ? *floor_at : ground_z))) {
             // goals.stall_view: the walk stalls short of its goal; the best view of the window from
             // here, on the map the decision was made on (no scan since).
             const auto h = elevation.height(at.x, at.y);

@@ -219,18 +219,23 @@ Table makeTable(MissionConfig& c) {
   t.choice<MissionOptions::Goals::StallView>(
       "goals.stall_view", m.goals.stall_view,
       "with reach, where the walk to a goal stalls short of it: stop (scan there), "
-      "always (take the best view of the window from there) "
-      "or inside (the best view where the stop lies inside the inner ring, else stop)",
+      "always (take the best view of the window from there), "
+      "inside (the best view where the stop lies inside the inner ring, else stop) "
+      "or blocked (as inside, where the map shows the object between the stop and the ring's nearest side)",
       [](const std::string& s) {
         using S = MissionOptions::Goals::StallView;
         if (s == "stop") return S::kStop;
+        if (s == "blocked") return S::kBlocked;
         if (s == "inside") return S::kInside;
         if (s == "always") return S::kAlways;
-        throw InputError("goals.stall_view must be stop, inside or always, got '" + s + "'");
+        throw InputError("goals.stall_view must be stop, blocked, inside or always, got '" + s + "'");
       },
       [](MissionOptions::Goals::StallView k) {
         using S = MissionOptions::Goals::StallView;
-        return std::string(k == S::kStop ? "stop" : k == S::kInside ? "inside" : "always");
+        return std::string(k == S::kStop      ? "stop"
+                           : k == S::kBlocked ? "blocked"
+                           : k == S::kInside  ? "inside"
+                                              : "always");
       });
   t.real("termination.absolute", m.termination.absolute, "stop when U_best < this (Eq. 10); 0 disables");
   t.real("termination.relative", m.termination.relative,

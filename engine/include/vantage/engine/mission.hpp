@@ -205,12 +205,15 @@ struct MissionOptions {
     /// candidate brings it min_progress closer). Stop: it scans where it stands. Always: it takes the
     /// best view of the window from there, by the utility of the candidates grown where it stands.
     /// Inside: the best view where the stop lies inside the inner ring's rectangle (the ROI's grown by
-    /// `near_offset`), a scan where it stands elsewhere. Outside the ring a stall is where the seen
-    /// ground ends, and a scan there shows the next stretch of the way round the object; inside it the
-    /// distance round the ROI projects the robot onto the ring's nearest side, which can lie beyond
-    /// the object (under a colonnade, the building's back), so a stall there is against the object
-    /// and its scan a close look at what the robot already saw (docs/RESULTS.md, "Where a walk stalls").
-    enum class StallView { kStop, kInside, kAlways } stall_view = StallView::kStop;
+    /// `near_offset`), a scan where it stands elsewhere. Blocked: the best view only where, besides,
+    /// the straight way from the stop to the ring's nearest side runs through what the map holds
+    /// occupied at body height (ringSideBlocked()). Outside the ring a stall is where the seen ground
+    /// ends, and a scan there shows the next stretch of the way round the object. Inside it the
+    /// distance round the ROI projects the robot onto the ring's nearest side; where that side lies
+    /// beyond the object (under a colonnade, the building's back) a walk into the object counts as
+    /// progress, the stall is against the object and its scan a close look at what the robot already
+    /// saw (docs/RESULTS.md, "Where a walk stalls").
+    enum class StallView { kStop, kBlocked, kInside, kAlways } stall_view = StallView::kStop;
   } goals;
   /// `termination.*` (Eq. 10). Relative form so one value serves objects of every size: stop when U_best
   /// falls below 20 % of the first decision's on `patience` consecutive decisions. Under the default
@@ -260,6 +263,19 @@ struct MissionOptions {
 /// Whether p lies strictly inside the ROI's xy rectangle grown by `offset` (the inner ring of view
 /// goals for offset = goals.near_offset), where distanceAroundRoi() projects p onto the nearest side.
 [[nodiscard]] bool insideRoiRing(const Aabb& roi, double offset, const Eigen::Vector2d& p) noexcept;
+
+/// The point of the inner ring's rectangle (the ROI's xy rectangle grown by `offset`) that
+/// distanceAroundRoi() places p at: the nearest point of its boundary; for p strictly inside, the foot
+/// of the perpendicular on the nearest side (ties to the lower side in the order y = min, x = max,
+/// y = max, x = min).
+[[nodiscard]] Eigen::Vector2d ringPointOf(const Aabb& roi, double offset, const Eigen::Vector2d& p) noexcept;
+
+/// Whether the straight way from p to ringPointOf(p) runs through a voxel `map` holds occupied, looked
+/// up every half voxel along it at `floor_z` + 0.35, 0.65 and 0.95 m (the robot's body above its floor):
+/// a stop inside the ring whose nearest side lies beyond the object. False for p on or outside the
+/// ring's rectangle.
+[[nodiscard]] bool ringSideBlocked(const OccupancyMap& map, const Aabb& roi, double offset,
+                                   const Eigen::Vector2d& p, double floor_z);
 
 /// The walk from a to b round the ROI (`goals.around`): along the boundary of the ROI's xy rectangle
 /// inflated by `offset`, the shorter way, between the boundary points nearest a and b, plus the
