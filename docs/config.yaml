@@ -107,7 +107,7 @@ goals:
   scan_transits: false  # scan at each transit step; false: walk on and decide again there, scanning where a view of the window wins
   max_hops: 6  # transit steps walked without a scan before one is scanned
   reach: true  # with scan_transits false: walk on to the goal without deciding again, scan at the candidate nearest it
-  stall_view: stop  # with reach, where the walk to a goal stalls short of it: stop (scan there), always (take the best view of the window from there), inside (the best view where the stop lies inside the inner ring, else stop) or blocked (as inside, where the map shows the object between the stop and the ring's nearest side)
+  stall_view: blocked  # with reach, where the walk to a goal stalls short of it: stop (scan there), always (take the best view of the window from there), inside (the best view where the stop lies inside the inner ring, else stop) or blocked (as inside, where the map shows the object between the stop and the ring's nearest side)
 
 termination:
   absolute: 0  # stop when U_best < this (Eq. 10); 0 disables

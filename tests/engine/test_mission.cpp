@@ -393,6 +393,44 @@ TEST_CASE(
   CHECK(d.scans[k + 1].pose.y == stopped.y);
 }
 
+TEST_CASE("goals.stall_view: blocked views where a walk stalls under the facade's colonnade, behind its wall",
+          "[integration]") {
+  // The facade's ROI is the front's thin box: a robot under the colonnade stands nearer the ring's
+  // back side, beyond the wall, so steps into the colonnade count as progress towards the goals
+  // behind the building and a walk there stalls against the wall. stop scans there; blocked takes
+  // the best view of the window instead, and the missions agree up to that decision.
+  const vantage::Scene facade = vantage::builtinScene("facade");
+  MissionConfig stop = smallConfig(9, 0);
+  stop.mission.seed = 1;
+  stop.mission.goals.stall_view = vantage::MissionOptions::Goals::StallView::kStop;
+  MissionConfig blocked = stop;
+  blocked.mission.goals.stall_view = vantage::MissionOptions::Goals::StallView::kBlocked;
+  const MissionResult a = vantage::SimulatedMission(facade, stop.mission, stop.lidar).run();
+  const MissionResult b = vantage::SimulatedMission(facade, blocked.mission, blocked.lidar).run();
+  REQUIRE(a.scans.size() == b.scans.size());
+  std::size_t k = 1;
+  while (k < a.scans.size() && a.scans[k].pose.x == b.scans[k].pose.x &&
+         a.scans[k].pose.y == b.scans[k].pose.y)
+    ++k;
+  REQUIRE(k < a.scans.size());  // blocked acted
+  for (std::size_t i = 0; i < k; ++i) CHECK(a.scans[i].coverage == b.scans[i].coverage);
+  // The decision before it stalled in both, at the same stop for stop's scan: under the colonnade,
+  // between the pillars (y = -2.3 to -2.7) and the wall (y = 0), placed on the ring's back side.
+  CHECK(a.scans[k - 1].stalled);
+  CHECK(b.scans[k - 1].stalled);
+  const Pose2 at = a.scans[k].pose;
+  INFO("stop " << at.x << ", " << at.y);
+  CHECK(at.y > -2.3);
+  CHECK(at.y < 0.0);
+  const vantage::Aabb roi = facade.roi();
+  const double offset = stop.mission.goals.near_offset;
+  CHECK(vantage::ringPointOf(roi, offset, {at.x, at.y}).y() == Approx(roi.max.y() + offset));
+  // blocked's view lies elsewhere, out of the colonnade.
+  const Pose2 view = b.scans[k].pose;
+  CHECK((view.x != at.x || view.y != at.y));
+  CHECK(b.collisions == 0);
+}
+
 TEST_CASE("goals.record_progress: every transit step beats the run's closest step to its goal", "[integration]") {
   // Over an unbroken run of transits, a step towards goal g stands at least min_progress nearer g
   // (round the ROI) than the decision's pose and than every earlier step of the run towards g; a

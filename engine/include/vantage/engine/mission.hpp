@@ -212,8 +212,10 @@ struct MissionOptions {
     /// distance round the ROI projects the robot onto the ring's nearest side; where that side lies
     /// beyond the object (under a colonnade, the building's back) a walk into the object counts as
     /// progress, the stall is against the object and its scan a close look at what the robot already
-    /// saw (docs/RESULTS.md, "Where a walk stalls").
-    enum class StallView { kStop, kBlocked, kInside, kAlways } stall_view = StallView::kStop;
+    /// saw. Blocked by default: it changes only the facade's missions of the built-ins and scene
+    /// files (+0.92 points after 40 scans, the paper's 11-scan budget met), where the other rules cost
+    /// house1 and the SUV coverage (docs/RESULTS.md, "Where a walk stalls").
+    enum class StallView { kStop, kBlocked, kInside, kAlways } stall_view = StallView::kBlocked;
   } goals;
   /// `termination.*` (Eq. 10). Relative form so one value serves objects of every size: stop when U_best
   /// falls below 20 % of the first decision's on `patience` consecutive decisions. Under the default
