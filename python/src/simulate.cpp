@@ -155,6 +155,7 @@ py::dict scanDict(const ScanRecord& s, const MissionStep& step) {
   d["rule_held"] = s.decided ? py::cast(s.rule_held) : py::none();
   d["spread"] = s.decided ? py::cast(s.spread) : py::none();
   d["stalled"] = s.decided ? py::cast(s.stalled) : py::none();
+  d["stall_view"] = s.decided ? py::cast(s.stall_view) : py::none();
   d["t_nbv"] = orNone(s.decided, s.t_nbv_s);
   d["t_planning"] = orNone(s.decided, s.t_planning_s);
   d["outcome"] = outcomeName(step.outcome);

@@ -12,7 +12,7 @@ SCAN_KEYS = [
     "scan", "x", "y", "yaw", "coverage", "returns", "processed", "object_voxels", "surface_cells",
     "new_surface_cells", "candidates", "u_best", "gain",
     "position_cost", "traversal_cost", "next_x", "next_y", "next_yaw", "path_length", "transit", "goal_x",
-    "goal_y", "rule_held", "spread", "stalled", "t_nbv", "t_planning", "outcome",
+    "goal_y", "rule_held", "spread", "stalled", "stall_view", "t_nbv", "t_planning", "outcome",
 ]
 
 

@@ -63,7 +63,7 @@ std::string describe(const ScanRecord& s) {
     << s.new_surface_cells << ' ' << s.decided << ' ' << s.candidates << ' ' << s.u_best << ' ' << s.gain
     << ' ' << s.position_cost << ' ' << s.traversal_cost << ' ' << s.next.x << ' ' << s.next.y << ' '
     << s.next.yaw << ' ' << s.path_length << ' ' << s.transit << ' ' << s.rule_held << ' ' << s.spread << ' '
-    << s.stalled;
+    << s.stalled << ' ' << s.stall_view;
   return o.str();
 }
 
@@ -353,6 +353,8 @@ TEST_CASE(
   const std::size_t k = runToFirstTransit(stop, view, a, b);
   REQUIRE(a.scans[k].stalled);
   CHECK(b.scans[k].stalled);
+  CHECK_FALSE(a.scans[k].stall_view);  // the stop's scan
+  CHECK(b.scans[k].stall_view);        // the view from the stop
   // The same decision (its record's walk, next and path_length, is where the walk ended).
   CHECK(b.scans[k].u_best == a.scans[k].u_best);
   CHECK(b.scans[k].far_goal.x == a.scans[k].far_goal.x);
@@ -418,6 +420,9 @@ TEST_CASE("goals.stall_view: blocked views where a walk stalls under the facade'
   // between the pillars (y = -2.3 to -2.7) and the wall (y = 0), placed on the ring's back side.
   CHECK(a.scans[k - 1].stalled);
   CHECK(b.scans[k - 1].stalled);
+  CHECK_FALSE(a.scans[k - 1].stall_view);
+  CHECK(b.scans[k - 1].stall_view);
+  for (std::size_t i = 0; i + 1 < k; ++i) CHECK_FALSE(b.scans[i].stall_view);
   const Pose2 at = a.scans[k].pose;
   INFO("stop " << at.x << ", " << at.y);
   CHECK(at.y > -2.3);
@@ -720,7 +725,7 @@ TEST_CASE(
   };
   CHECK_THAT(
       vantage::test::readFile(dir / "1" / "scans.csv"),
-      Catch::Contains("path_length,transit,goal_x,goal_y,rule_held,spread,stalled,t_nbv,t_planning\n"));
+      Catch::Contains("path_length,transit,goal_x,goal_y,rule_held,spread,stalled,stall_view,t_nbv,t_planning\n"));
   CHECK(untimed("1") == untimed("2"));
   for (const char* f : {"map.ot", "map.bt", "path.csv", "path.ply", "cloud.ply"}) {
     INFO(f);

@@ -38,6 +38,7 @@ MissionResult sample() {
     s.transit = i == 2;  // scan 2: a walk to the goal (5, 6) that stalled short of it
     if (s.transit) s.far_goal = {5.0, 6.0, 0.0};
     s.stalled = i == 2;
+    s.stall_view = i == 2;  // and goals.stall_view took the view from the stop
     r.scans.push_back(s);
   }
   r.path = {{1, 0, 0}, {2, 0, 0}, {3, 0, 0}};
@@ -128,10 +129,10 @@ TEST_CASE("mission report writes every file with the result's numbers", "[unit]"
   // How each view was chosen: by its utility, by its bearing once the rule held, or on a walk that
   // stalled.
   CHECK_THAT(test::readFile(dir / "report.html"), Catch::Contains("<td>utility</td>"));
-  CHECK_THAT(test::readFile(dir / "report.html"), Catch::Contains("<td>spread, stalled, rule held</td>"));
-  CHECK_THAT(csv, Catch::Contains(",0,,,0,0,0,0,0\n2,"));  // scan 1: no transit, no goal, none of the rules
-  CHECK_THAT(
-      csv, Catch::Contains(",1,5,6,1,1,1,0,0\n3,"));  // scan 2: transit to (5, 6), rule held, spread, stalled
+  CHECK_THAT(test::readFile(dir / "report.html"), Catch::Contains("<td>spread, stalled, viewed, rule held</td>"));
+  CHECK_THAT(csv, Catch::Contains(",0,,,0,0,0,0,0,0\n2,"));  // scan 1: no transit, no goal, none of the rules
+  // scan 2: transit to (5, 6), rule held, spread, stalled, the stall's view taken
+  CHECK_THAT(csv, Catch::Contains(",1,5,6,1,1,1,1,0,0\n3,"));
   CHECK_THAT(test::readFile(dir / "topdown.svg"), Catch::Contains("data:image/png;base64,"));
 }
 

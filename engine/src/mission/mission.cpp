@@ -833,6 +833,7 @@ MissionStep Mission::Impl::addScan(const Sweep& sweep, const Pose2& pose) {
                                                visited, object, nullptr, next.size());
             choice.chosen = local.best.value_or(0);
             choice.transit = false;
+            rec.stall_view = true;
             candidates = std::move(next);
           } else {
             scanHere();

@@ -34,7 +34,7 @@ std::string scansCsv(const MissionResult& r) {
   std::ostringstream o;
   o << "scan,x,y,yaw,coverage,returns,processed,object_voxels,surface_cells,new_surface_cells,"
        "candidates,u_best,gain,position_cost,traversal_cost,next_x,next_y,next_yaw,path_length,"
-       "transit,goal_x,goal_y,rule_held,spread,stalled,t_nbv,t_planning\n";
+       "transit,goal_x,goal_y,rule_held,spread,stalled,stall_view,t_nbv,t_planning\n";
   for (const auto& s : r.scans) {
     o << s.index << ',' << formatRoundTrip(s.pose.x) << ',' << formatRoundTrip(s.pose.y) << ','
       << formatRoundTrip(s.pose.yaw) << ',' << formatRoundTrip(s.coverage) << ',' << s.returns << ','
@@ -48,10 +48,11 @@ std::string scansCsv(const MissionResult& r) {
         o << formatRoundTrip(s.far_goal.x) << ',' << formatRoundTrip(s.far_goal.y);
       else
         o << ',';
-      o << ',' << (s.rule_held ? 1 : 0) << ',' << (s.spread ? 1 : 0) << ',' << (s.stalled ? 1 : 0);
+      o << ',' << (s.rule_held ? 1 : 0) << ',' << (s.spread ? 1 : 0) << ',' << (s.stalled ? 1 : 0) << ','
+        << (s.stall_view ? 1 : 0);
       o << ',' << formatRoundTrip(s.t_nbv_s) << ',' << formatRoundTrip(s.t_planning_s) << '\n';
     } else {
-      o << ",,,,,,,,,,,,,,,,\n";
+      o << ",,,,,,,,,,,,,,,,,\n";
     }
   }
   return o.str();
@@ -267,7 +268,7 @@ std::string reportHtml(const MissionResult& r) {
         << (s.spread    ? "spread"
             : s.transit ? "transit"
                         : "utility")
-        << (s.stalled ? ", stalled" : "") << (s.rule_held ? ", rule held" : "") << "</td>";
+        << (s.stall_view ? ", stalled, viewed" : s.stalled ? ", stalled" : "") << (s.rule_held ? ", rule held" : "") << "</td>";
     else
       o << "<td colspan=\"7\">—</td>";
     o << "</tr>\n";

@@ -109,6 +109,7 @@ std::string checkpointJson(const SimulationCheckpoint& c) {
     e["rule_held"] = s.rule_held;
     e["spread"] = s.spread;
     e["stalled"] = s.stalled;
+    e["stall_view"] = s.stall_view;
     scans.push_back(std::move(e));
   }
   j["scans"] = std::move(scans);
@@ -187,6 +188,7 @@ SimulationCheckpoint parseCheckpoint(const std::string& text, const std::string&
     if (e.contains("rule_held")) s.rule_held = r.boolean(e, "rule_held");  // absent before termination.spread
     if (e.contains("spread")) s.spread = r.boolean(e, "spread");
     if (e.contains("stalled")) s.stalled = r.boolean(e, "stalled");  // absent before goals.stall_view
+    if (e.contains("stall_view")) s.stall_view = r.boolean(e, "stall_view");  // absent before blocked
     c.scans.push_back(s);
   }
   for (const json& p : r.array(j, "path")) c.path.push_back(r.pose(p, "path"));

@@ -46,6 +46,9 @@ struct ScanRecord {
   /// `goals.min_progress` closer): the next scan is where the walk stopped, or with
   /// `goals.stall_view` the best view of the window there.
   bool stalled = false;
+  /// The walk stalled and `goals.stall_view` took the best view of the window from the stop: the
+  /// next scan is that view, not the stop.
+  bool stall_view = false;
 };
 
 /// A scan candidate of one decision, for the pictures.
