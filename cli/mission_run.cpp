@@ -24,7 +24,10 @@ void printScan(const ScanRecord& s, const MissionStep& step, std::size_t rays) {
   if (s.decided)
     o << "  U_best " << fmt("%10.1f", s.u_best) << "  candidates " << s.candidates << "  t_nbv "
       << fmt("%.3f", s.t_nbv_s) << " s (" << rays << " rays/candidate)  path " << fmt("%.2f", s.path_length)
-      << " m" << (s.transit ? "  transit" : "") << (s.stall_view ? "  stalled, viewed" : s.stalled ? "  stalled" : "")
+      << " m" << (s.transit ? "  transit" : "")
+      << (s.stall_view ? "  stalled, viewed"
+          : s.stalled  ? "  stalled"
+                       : "")
       << (s.spread      ? "  spread"
           : s.rule_held ? "  rule held"
                         : "");

@@ -381,8 +381,8 @@ TEST_CASE(
   inside.mission.max_scans = static_cast<int>(k) + 2;
   const MissionResult c = runCar(inside);
   REQUIRE(c.scans.size() == k + 2);
-  const bool in_ring = vantage::insideRoiRing(vantage::builtinScene("car").roi(), stop.mission.goals.near_offset,
-                                              {stopped.x, stopped.y});
+  const bool in_ring = vantage::insideRoiRing(vantage::builtinScene("car").roi(),
+                                              stop.mission.goals.near_offset, {stopped.x, stopped.y});
   const Pose2 expected = in_ring ? viewed : stopped;
   CHECK(c.scans[k + 1].pose.x == expected.x);
   CHECK(c.scans[k + 1].pose.y == expected.y);
@@ -723,9 +723,9 @@ TEST_CASE(
     }
     return out;
   };
-  CHECK_THAT(
-      vantage::test::readFile(dir / "1" / "scans.csv"),
-      Catch::Contains("path_length,transit,goal_x,goal_y,rule_held,spread,stalled,stall_view,t_nbv,t_planning\n"));
+  CHECK_THAT(vantage::test::readFile(dir / "1" / "scans.csv"),
+             Catch::Contains(
+                 "path_length,transit,goal_x,goal_y,rule_held,spread,stalled,stall_view,t_nbv,t_planning\n"));
   CHECK(untimed("1") == untimed("2"));
   for (const char* f : {"map.ot", "map.bt", "path.csv", "path.ply", "cloud.ply"}) {
     INFO(f);
@@ -886,7 +886,7 @@ TEST_CASE("distance round the ROI: along the grown rectangle the shorter way, pl
 TEST_CASE("inside the ROI's ring: strictly within the grown xy rectangle", "[unit]") {
   const vantage::Aabb roi{{-3.0, -1.0, 0.0}, {5.0, 3.0, 2.0}};
   CHECK(vantage::insideRoiRing(roi, 2.0, {0.0, 0.0}));
-  CHECK(vantage::insideRoiRing(roi, 2.0, {-4.9, 4.9}));  // in the margin, outside the ROI itself
+  CHECK(vantage::insideRoiRing(roi, 2.0, {-4.9, 4.9}));        // in the margin, outside the ROI itself
   CHECK_FALSE(vantage::insideRoiRing(roi, 2.0, {-5.0, 0.0}));  // on the ring
   CHECK_FALSE(vantage::insideRoiRing(roi, 2.0, {0.0, -3.5}));
   CHECK_FALSE(vantage::insideRoiRing(roi, 0.0, {6.0, 1.0}));

@@ -129,7 +129,8 @@ TEST_CASE("mission report writes every file with the result's numbers", "[unit]"
   // How each view was chosen: by its utility, by its bearing once the rule held, or on a walk that
   // stalled.
   CHECK_THAT(test::readFile(dir / "report.html"), Catch::Contains("<td>utility</td>"));
-  CHECK_THAT(test::readFile(dir / "report.html"), Catch::Contains("<td>spread, stalled, viewed, rule held</td>"));
+  CHECK_THAT(test::readFile(dir / "report.html"),
+             Catch::Contains("<td>spread, stalled, viewed, rule held</td>"));
   CHECK_THAT(csv, Catch::Contains(",0,,,0,0,0,0,0,0\n2,"));  // scan 1: no transit, no goal, none of the rules
   // scan 2: transit to (5, 6), rule held, spread, stalled, the stall's view taken
   CHECK_THAT(csv, Catch::Contains(",1,5,6,1,1,1,1,0,0\n3,"));

@@ -268,7 +268,10 @@ std::string reportHtml(const MissionResult& r) {
         << (s.spread    ? "spread"
             : s.transit ? "transit"
                         : "utility")
-        << (s.stall_view ? ", stalled, viewed" : s.stalled ? ", stalled" : "") << (s.rule_held ? ", rule held" : "") << "</td>";
+        << (s.stall_view ? ", stalled, viewed"
+            : s.stalled  ? ", stalled"
+                         : "")
+        << (s.rule_held ? ", rule held" : "") << "</td>";
     else
       o << "<td colspan=\"7\">—</td>";
     o << "</tr>\n";
