@@ -1,6 +1,7 @@
 // `vantage coverage`: c_p (SPEC §4) of a point cloud file against a scene's object surface.
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -21,6 +22,7 @@ Command addCoverageCommand(CLI::App& root) {
     std::string scene, cloud, missed;
     bool json = false, by_facing = false;
     int threads = 0;
+    std::uint64_t seed = 0;
   };
   auto args = std::make_shared<Args>();
   app->add_option("--scene", args->scene, sceneArgumentHelp())->required();
@@ -34,6 +36,9 @@ Command addCoverageCommand(CLI::App& root) {
   app->add_option("--missed", args->missed,
                   "Write the ground-truth samples the cloud does not observe to this file (.ply): what was "
                   "missed, to look at beside the cloud");
+  app->add_option("--seed", args->seed,
+                  "Seed of the ground truth's sampling (default 0). A mission samples with its own seed: "
+                  "give a run's seed to get its metrics.json coverage from its cloud.ply");
   app->add_option("--threads", args->threads,
                   "Worker threads (default: all); the result does not depend on it");
   return {app, [args] {
@@ -43,6 +48,7 @@ Command addCoverageCommand(CLI::App& root) {
             const PointCloud cloud = io::readPointCloud(args->cloud);
             CoverageOptions options;  // SPEC §4: 2 cm sampling, 4.3 cm radius
             options.threads = args->threads;
+            options.seed = args->seed;
             CoverageEvaluator evaluator(scene.object(), options);
             evaluator.addPoints(cloud);
             const double cp = evaluator.coverage();

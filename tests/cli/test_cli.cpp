@@ -132,6 +132,17 @@ TEST_CASE("vantage simulate --resume: a run killed after scan 3 (SIGKILL or SIGI
   const fs::path ref = dir / "uninterrupted";
   const std::string args = "simulate --scene car --max-scans 5 --threads 2 --quiet";
   REQUIRE(vantage::test::runCli(args + " --out " + ref.string(), "resume-ref").status == 0);
+  {
+    // The run's cloud.ply, scored by `vantage coverage` with the run's seed, gives its coverage exactly.
+    const auto m = nlohmann::json::parse(vantage::test::readFile(ref / "metrics.json"));
+    const auto c = vantage::test::runCli("coverage --scene car --json --threads 2 --seed " +
+                                             std::to_string(m.at("seed").get<std::uint64_t>()) + " --cloud " +
+                                             (ref / "cloud.ply").string(),
+                                         "resume-coverage");
+    INFO(c.err);
+    REQUIRE(c.status == 0);
+    CHECK(nlohmann::json::parse(c.out).at("coverage").get<double>() == m.at("coverage").get<double>());
+  }
   for (const int sig : {SIGKILL, SIGINT}) {
     const fs::path out = dir / (sig == SIGKILL ? "killed" : "interrupted");
     const pid_t pid = ::fork();
