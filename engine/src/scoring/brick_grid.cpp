@@ -331,6 +331,13 @@ std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const
   std::int64_t visited = 1;
   double t = t0;
   bool stale = false;  // the axes' crossings are still those from before a skip over free bricks
+  // Per axis, the brick boundary a skip leaves through and its crossing, kept for the brick
+  // coordinate they were computed for: a run of free bricks leaves each through one face, and the
+  // other axes' boundaries stay those of the brick before.
+  constexpr std::int64_t kNone = std::numeric_limits<std::int64_t>::min();
+  std::int64_t skip_lo[3] = {kNone, kNone, kNone};
+  std::int64_t bound[3] = {0, 0, 0};
+  double exit_t[3] = {kInf, kInf, kInf};
   for (;;) {
     const std::uint32_t e = entries_[brickOf({cx, cy, cz})];
     if (e == (kUniform | std::uint32_t{kFree})) {
@@ -339,10 +346,10 @@ std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const
       // lowest axis, as every step's); before that it has taken, on each other axis, the crossings
       // earlier than that one (or as early, for a lower axis, which a tie steps first).
       kernels::VoxelIndex c{cx, cy, cz};
-      double exit_t[3];
-      std::int64_t bound[3];
       for (int a = 0; a < 3; ++a) {
         const std::int64_t lo = c[a] & ~(kSide - 1);
+        if (lo == skip_lo[a]) continue;
+        skip_lo[a] = lo;
         bound[a] = step[a] > 0 ? lo + kSide - 1 : lo;  // the brick's last voxel along the walk on a
         const bool leaves = step[a] > 0 ? last[a] > bound[a] : last[a] < bound[a];
         exit_t[a] = leaves ? (static_cast<double>(bound[a] + plus[a]) * res - o[a]) / d[a] : kInf;
@@ -359,19 +366,26 @@ std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const
         } else {
           // Crossings before t_exit on axis a, at most up to the brick's boundary (which comes later).
           const std::int64_t most = std::min(std::llabs(bound[a] - c[a]), std::llabs(last[a] - c[a]));
-          auto before = [&](std::int64_t k) {  // whether the k-th crossing (k = 0: c's own face) precedes
-            const double tk = (static_cast<double>(c[a] + k * step[a] + plus[a]) * res - o[a]) / d[a];
-            return a < x ? tk <= t_exit : tk < t_exit;
-          };
-          // Estimate from the point at t_exit, then settle it on the crossings themselves.
           n = 0;
           if (most > 0) {
-            // (The floor, or one less for a negative integer: an estimate either way, settled below.)
+            // The voxel the point at t_exit lies in. Away from a face (by far more than the rounding
+            // of these few operations) the crossings before t_exit are those up to it, whatever
+            // their own rounding; within a millionth of a voxel of a face they are settled on the
+            // crossings themselves, as the walk compares them.
             const double at = (o[a] + t_exit * d[a]) / res;
-            const std::int64_t cell = static_cast<std::int64_t>(at) - (at < 0.0 ? 1 : 0);
+            double cell_d = static_cast<double>(static_cast<std::int64_t>(at));
+            if (cell_d > at) cell_d -= 1.0;  // the floor
+            const double frac = at - cell_d;
+            const auto cell = static_cast<std::int64_t>(cell_d);
             n = std::clamp<std::int64_t>(step[a] > 0 ? cell - c[a] : c[a] - cell, 0, most);
-            while (n > 0 && !before(n - 1)) --n;
-            while (n < most && before(n)) ++n;
+            if (!(frac > 1e-6 && frac < 1.0 - 1e-6)) {
+              auto before = [&](std::int64_t k) {  // whether the k-th crossing (k = 0: c's own face) precedes
+                const double tk = (static_cast<double>(c[a] + k * step[a] + plus[a]) * res - o[a]) / d[a];
+                return a < x ? tk <= t_exit : tk < t_exit;
+              };
+              while (n > 0 && !before(n - 1)) --n;
+              while (n < most && before(n)) ++n;
+            }
           }
         }
         c[a] += n * step[a];
