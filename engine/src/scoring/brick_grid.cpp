@@ -338,6 +338,7 @@ std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const
   std::int64_t skip_lo[3] = {kNone, kNone, kNone};
   std::int64_t bound[3] = {0, 0, 0};
   double exit_t[3] = {kInf, kInf, kInf};
+  const double inv_res = 1.0 / res;  // for the skip's estimate only, which a rounding cannot change
   for (;;) {
     const std::uint32_t e = entries_[brickOf({cx, cy, cz})];
     if (e == (kUniform | std::uint32_t{kFree})) {
@@ -372,7 +373,7 @@ std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const
             // of these few operations) the crossings before t_exit are those up to it, whatever
             // their own rounding; within a millionth of a voxel of a face they are settled on the
             // crossings themselves, as the walk compares them.
-            const double at = (o[a] + t_exit * d[a]) / res;
+            const double at = (o[a] + t_exit * d[a]) * inv_res;
             double cell_d = static_cast<double>(static_cast<std::int64_t>(at));
             if (cell_d > at) cell_d -= 1.0;  // the floor
             const double frac = at - cell_d;
