@@ -328,7 +328,13 @@ std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const
   // The local index a step along an axis enters a new brick at.
   const std::int64_t ex = step[0] > 0 ? 0 : kSide - 1, ey = step[1] > 0 ? 0 : kSide - 1,
                      ez = step[2] > 0 ? 0 : kSide - 1;
-  std::int64_t visited = 1;
+  // Strides of voxelInBrick's layout along each axis: inside a 4³ block 1, 4, 16; into the next
+  // block 64, 128, 256 less the three inner strides walked (signed by the walk's direction).
+  const std::ptrdiff_t sx = step[0], sy = 4 * step[1], sz = 16 * step[2];
+  const std::ptrdiff_t sx_block = (64 - 3) * step[0], sy_block = (128 - 12) * step[1],
+                       sz_block = (256 - 48) * step[2];
+  // The voxels visited once the walk reaches `last`; so far, total - left.
+  const std::int64_t total = left + 1;
   double t = t0;
   bool stale = false;  // the axes' crossings are still those from before a skip over free bricks
   // Per axis, the brick boundary a skip leaves through and its crossing, kept for the brick
@@ -357,7 +363,7 @@ std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const
       }
       int x = exit_t[1] < exit_t[0] ? 1 : 0;
       if (exit_t[2] < exit_t[x]) x = 2;
-      if (exit_t[x] == kInf) return visited + left;  // the ray ends in this brick: nothing more adds
+      if (exit_t[x] == kInf) return total;  // the ray ends in this brick: nothing more adds
       const double t_exit = exit_t[x];
       std::int64_t taken = 0;
       for (int a = 0; a < 3; ++a) {
@@ -393,7 +399,6 @@ std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const
         taken += n;
       }
       t = t_exit;
-      visited += taken;
       left -= taken;
       cx = c[0];
       cy = c[1];
@@ -409,33 +414,39 @@ std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const
     }
     const Id* vox = (e & kUniform) ? nullptr : pool + static_cast<std::size_t>(e) * kBrickVoxels;
     const auto uniform = static_cast<ClassId>(e & 0xFFFFu);
+    // The voxel's offset in the brick (voxelInBrick), kept up to date step by step: a step moves it by
+    // the axis's stride inside a 4³ block and across into the next block by that block's stride less
+    // the three strides it walked in the one before.
+    std::ptrdiff_t off = static_cast<std::ptrdiff_t>(voxelInBrick(cx, cy, cz));
     for (;;) {  // the voxels of this brick
-      const ClassId k = vox ? ClassId{vox[voxelInBrick(cx, cy, cz)]} : uniform;
+      const ClassId k = vox ? ClassId{vox[off]} : uniform;
       if (k != kFree) {
         const bool more = acc.needsIncidence() ? acc.add(step_p_[k], ent_[k], 1, 0.0, t,
                                                          kernels::entryCosine(o, d, res, {cx, cy, cz}))
                                                : acc.add(step_p_[k], ent_[k], 1, 0.0, t);
-        if (!more) return visited;
+        if (!more) return total - left;
       }
-      if (left == 0) return visited;
+      if (left == 0) return total;
       --left;
-      ++visited;
       // kernels::nextAxis: the smallest crossing, ties to the lowest axis.
       if (X.t0 <= Y.t0 && X.t0 <= Z.t0) {
         t = X.t0;
         cx += X.step;
         X.advance(res);
         if ((cx & (kSide - 1)) == ex) break;  // into the next brick
+        off += (cx & 3) == (ex & 3) ? sx_block : sx;
       } else if (Y.t0 <= Z.t0) {
         t = Y.t0;
         cy += Y.step;
         Y.advance(res);
         if ((cy & (kSide - 1)) == ey) break;
+        off += (cy & 3) == (ey & 3) ? sy_block : sy;
       } else {
         t = Z.t0;
         cz += Z.step;
         Z.advance(res);
         if ((cz & (kSide - 1)) == ez) break;
+        off += (cz & 3) == (ez & 3) ? sz_block : sz;
       }
     }
   }
