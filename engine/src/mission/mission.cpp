@@ -93,11 +93,12 @@ bool insideRoiRing(const Aabb& roi, double offset, const Eigen::Vector2d& p) noe
 namespace {
 
 /// The side of the rectangle [x0, x1] × [y0, y1] nearest p, a point inside it (0: y = y0, 1: x = x1,
-/// 2: y = y1, 3: x = x0; ties to the lower), and p's distance from that side.
-int nearestSide(double x0, double y0, double x1, double y1, const Eigen::Vector2d& p, double& off) noexcept {
+/// 2: y = y1, 3: x = x0; ties to the lower), and, when asked, p's distance from that side.
+int nearestSide(double x0, double y0, double x1, double y1, const Eigen::Vector2d& p,
+                double* off = nullptr) noexcept {
   const double d[4] = {p.y() - y0, x1 - p.x(), y1 - p.y(), p.x() - x0};
   const int side = static_cast<int>(std::min_element(d, d + 4) - d);
-  off = d[side];
+  if (off) *off = d[side];
   return side;
 }
 
@@ -107,9 +108,8 @@ Eigen::Vector2d ringPointOf(const Aabb& roi, double offset, const Eigen::Vector2
   const double x0 = roi.min.x() - offset, y0 = roi.min.y() - offset, x1 = roi.max.x() + offset,
                y1 = roi.max.y() + offset;
   if (!insideRoiRing(roi, offset, p)) return {std::clamp(p.x(), x0, x1), std::clamp(p.y(), y0, y1)};
-  double off = 0.0;
   const Eigen::Vector2d foot[4] = {{p.x(), y0}, {x1, p.y()}, {p.x(), y1}, {x0, p.y()}};
-  return foot[nearestSide(x0, y0, x1, y1, p, off)];
+  return foot[nearestSide(x0, y0, x1, y1, p)];
 }
 
 bool ringSideBlocked(const OccupancyMap& map, const Aabb& roi, double offset, const Eigen::Vector2d& p,
@@ -139,7 +139,7 @@ double distanceAroundRoi(const Aabb& roi, double offset, const Eigen::Vector2d& 
     const bool inside = u == p.x() && v == p.y();
     double s = 0.0;
     if (inside) {  // nearest side
-      const int side = nearestSide(x0, y0, x0 + w, y0 + h, p, off);
+      const int side = nearestSide(x0, y0, x0 + w, y0 + h, p, &off);
       const double along[4] = {p.x() - x0, w + (p.y() - y0), w + h + (x0 + w - p.x()), 2.0 * w + h + (y0 + h - p.y())};
       return along[side];
     }
