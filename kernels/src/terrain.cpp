@@ -76,19 +76,38 @@ bool walkCells(double ox, double oy, double dx, double dy, double invx, double i
     }
     t = std::min(entry, start);
   }
+  // The steps, with each axis's state in scalars (never indexed by the run-time axis, so that they
+  // stay in registers); the same operations as face() and the addition, in the same order.
+  int cx = c[0], cy = c[1];
+  double tnx = tn[0], tny = tn[1];
+  const int sx = step[0], sy = step[1], px = plus[0], py = plus[1];
+  const double dtx = Fresh ? 0.0 : dt[0], dty = Fresh ? 0.0 : dt[1];
   while (true) {
-    const int axis = tn[0] <= tn[1] ? 0 : 1;
-    const double t_next = std::min(std::max(t, tn[axis]), hi);
-    if (visit(c[0], c[1], t, t_next)) return true;
-    if (t_next >= hi) return false;
-    c[axis] += step[axis];
-    if (c[axis] < 0 || c[axis] >= cells[axis]) return false;
-    if constexpr (Fresh) {
-      tn[axis] = face(axis, c[axis] + plus[axis]);
+    if (tnx <= tny) {
+      const double t_next = std::min(std::max(t, tnx), hi);
+      if (visit(cx, cy, t, t_next)) return true;
+      if (t_next >= hi) return false;
+      cx += sx;
+      if (cx < 0 || cx >= n) return false;
+      if constexpr (Fresh) {
+        tnx = (gx + static_cast<double>(cx + px) * s - ox) * invx;
+      } else {
+        tnx += dtx;
+      }
+      t = t_next;
     } else {
-      tn[axis] += dt[axis];
+      const double t_next = std::min(std::max(t, tny), hi);
+      if (visit(cx, cy, t, t_next)) return true;
+      if (t_next >= hi) return false;
+      cy += sy;
+      if (cy < 0 || cy >= m) return false;
+      if constexpr (Fresh) {
+        tny = (gy + static_cast<double>(cy + py) * s - oy) * invy;
+      } else {
+        tny += dty;
+      }
+      t = t_next;
     }
-    t = t_next;
   }
 }
 
