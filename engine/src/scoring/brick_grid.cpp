@@ -344,66 +344,85 @@ std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const
   std::int64_t skip_lo[3] = {kNone, kNone, kNone};
   std::int64_t bound[3] = {0, 0, 0};
   double exit_t[3] = {kInf, kInf, kInf};
+  double next_t[3] = {kInf, kInf, kInf};  // the crossing of the next brick's boundary along each axis
+  // The crossing of the boundary after voxel `bnd` (a brick's last along the walk on axis a), infinite
+  // where the walk ends before it.
+  auto boundaryCrossing = [&](int a, std::int64_t bnd) {
+    const bool leaves = step[a] > 0 ? last[a] > bnd : last[a] < bnd;
+    return leaves ? (static_cast<double>(bnd + plus[a]) * res - o[a]) / d[a] : kInf;
+  };
+  // The step from a brick's entry to its neighbour's along each axis, signed by the walk's direction.
+  const std::ptrdiff_t brick_stride[3] = {static_cast<std::ptrdiff_t>(step[0]),
+                                          static_cast<std::ptrdiff_t>(step[1] * dims_[0]),
+                                          static_cast<std::ptrdiff_t>(step[2] * dims_[0] * dims_[1])};
   const double inv_res = 1.0 / res;  // for the skip's estimate only, which a rounding cannot change
   for (;;) {
     const std::uint32_t e = entries_[brickOf({cx, cy, cz})];
     if (e == (kUniform | std::uint32_t{kFree})) {
-      // A brick of observed free space adds nothing: go to where the walk leaves it without visiting
-      // its voxels. The walk leaves through the axis whose boundary crossing comes first (ties to the
-      // lowest axis, as every step's); before that it has taken, on each other axis, the crossings
-      // earlier than that one (or as early, for a lower axis, which a tie steps first).
-      kernels::VoxelIndex c{cx, cy, cz};
+      // A run of bricks of observed free space adds nothing: go to where the walk leaves the run
+      // without visiting its voxels. The walk leaves each brick through the axis whose boundary
+      // crossing comes first (ties to the lowest axis, as every step's), into the neighbour along that
+      // axis, and the brick coordinate changes on no other; so the run is followed brick by brick on
+      // the boundary crossings alone. Only where it ends are the voxels on the other axes needed:
+      // there each has taken the crossings earlier than the last exit (or as early, for an axis lower
+      // than the exit's, which a tie steps first), counted from the last voxel known on that axis.
+      kernels::VoxelIndex c{cx, cy, cz};  // per axis, the last voxel known exactly
       for (int a = 0; a < 3; ++a) {
         const std::int64_t lo = c[a] & ~(kSide - 1);
         if (lo == skip_lo[a]) continue;
         skip_lo[a] = lo;
         bound[a] = step[a] > 0 ? lo + kSide - 1 : lo;  // the brick's last voxel along the walk on a
-        const bool leaves = step[a] > 0 ? last[a] > bound[a] : last[a] < bound[a];
-        exit_t[a] = leaves ? (static_cast<double>(bound[a] + plus[a]) * res - o[a]) / d[a] : kInf;
+        exit_t[a] = boundaryCrossing(a, bound[a]);
+        next_t[a] = boundaryCrossing(a, bound[a] + step[a] * kSide);
       }
-      int x = exit_t[1] < exit_t[0] ? 1 : 0;
-      if (exit_t[2] < exit_t[x]) x = 2;
-      if (exit_t[x] == kInf) return total;  // the ray ends in this brick: nothing more adds
-      const double t_exit = exit_t[x];
-      std::int64_t taken = 0;
+      std::size_t b = brickOf(c);
+      int x;
+      for (;;) {
+        x = exit_t[1] < exit_t[0] ? 1 : 0;
+        if (exit_t[2] < exit_t[x]) x = 2;
+        if (exit_t[x] == kInf) return total;  // the ray ends in this brick: nothing more adds
+        t = exit_t[x];
+        // Into the neighbour along x, whose first voxel on x is known; its boundary crossing was
+        // computed a brick ahead, and the one after it is computed now, off the run's critical path.
+        c[x] = bound[x] + step[x];
+        skip_lo[x] += step[x] * kSide;
+        bound[x] += step[x] * kSide;
+        exit_t[x] = next_t[x];
+        next_t[x] = boundaryCrossing(x, bound[x] + step[x] * kSide);
+        b = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(b) + brick_stride[x]);
+        if (entries_[b] != (kUniform | std::uint32_t{kFree})) break;
+      }
+      const double t_exit = t;
       for (int a = 0; a < 3; ++a) {
-        std::int64_t n;
-        if (a == x) {
-          n = std::llabs(bound[a] - c[a]) + 1;
-        } else {
-          // Crossings before t_exit on axis a, at most up to the brick's boundary (which comes later).
-          const std::int64_t most = std::min(std::llabs(bound[a] - c[a]), std::llabs(last[a] - c[a]));
-          n = 0;
-          if (most > 0) {
-            // The voxel the point at t_exit lies in. Away from a face (by far more than the rounding
-            // of these few operations) the crossings before t_exit are those up to it, whatever
-            // their own rounding; within a millionth of a voxel of a face they are settled on the
-            // crossings themselves, as the walk compares them.
-            const double at = (o[a] + t_exit * d[a]) * inv_res;
-            double cell_d = static_cast<double>(static_cast<std::int64_t>(at));
-            if (cell_d > at) cell_d -= 1.0;  // the floor
-            const double frac = at - cell_d;
-            const auto cell = static_cast<std::int64_t>(cell_d);
-            n = std::clamp<std::int64_t>(step[a] > 0 ? cell - c[a] : c[a] - cell, 0, most);
-            if (!(frac > 1e-6 && frac < 1.0 - 1e-6)) {
-              auto before = [&](std::int64_t k) {  // whether the k-th crossing (k = 0: c's own face) precedes
-                const double tk = (static_cast<double>(c[a] + k * step[a] + plus[a]) * res - o[a]) / d[a];
-                return a < x ? tk <= t_exit : tk < t_exit;
-              };
-              while (n > 0 && !before(n - 1)) --n;
-              while (n < most && before(n)) ++n;
-            }
-          }
+        if (a == x) continue;
+        // Crossings before t_exit on axis a, at most up to the brick's boundary (which comes later).
+        const std::int64_t most = std::min(std::llabs(bound[a] - c[a]), std::llabs(last[a] - c[a]));
+        if (most <= 0) continue;
+        // The voxel the point at t_exit lies in. Away from a face (by far more than the rounding of
+        // these few operations) the crossings before t_exit are those up to it, whatever their own
+        // rounding; within a millionth of a voxel of a face they are settled on the crossings
+        // themselves, as the walk compares them.
+        const double at = (o[a] + t_exit * d[a]) * inv_res;
+        double cell_d = static_cast<double>(static_cast<std::int64_t>(at));
+        if (cell_d > at) cell_d -= 1.0;  // the floor
+        const double frac = at - cell_d;
+        const auto cell = static_cast<std::int64_t>(cell_d);
+        std::int64_t n = std::clamp<std::int64_t>(step[a] > 0 ? cell - c[a] : c[a] - cell, 0, most);
+        if (!(frac > 1e-6 && frac < 1.0 - 1e-6)) {
+          auto before = [&](std::int64_t k) {  // whether the k-th crossing (k = 0: c's own face) precedes
+            const double tk = (static_cast<double>(c[a] + k * step[a] + plus[a]) * res - o[a]) / d[a];
+            return a < x ? tk <= t_exit : tk < t_exit;
+          };
+          while (n > 0 && !before(n - 1)) --n;
+          while (n < most && before(n)) ++n;
         }
         c[a] += n * step[a];
-        taken += n;
       }
-      t = t_exit;
-      left -= taken;
+      left = std::llabs(last[0] - c[0]) + std::llabs(last[1] - c[1]) + std::llabs(last[2] - c[2]);
       cx = c[0];
       cy = c[1];
       cz = c[2];
-      stale = true;  // the next brick may be free too: its skip needs no crossings
+      stale = true;  // the crossings are restarted where the walk enters the next brick
       continue;
     }
     if (stale) {  // the crossings from the voxel the skips ended in on
