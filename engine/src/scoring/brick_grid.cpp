@@ -31,11 +31,29 @@ bool BrickGrid::fits(const kernels::VoxelIndex& lo, const kernels::VoxelIndex& h
   return true;
 }
 
+std::uint32_t BrickGrid::solidBox(const ClassId* vox) noexcept {
+  std::uint32_t lo[3] = {kSide - 1, kSide - 1, kSide - 1}, hi[3] = {0, 0, 0};
+  for (std::int64_t z = 0; z < kSide; ++z)
+    for (std::int64_t y = 0; y < kSide; ++y)
+      for (std::int64_t x = 0; x < kSide; ++x) {
+        if (vox[voxelInBrick(x, y, z)] == kFree) continue;
+        const std::uint32_t v[3] = {static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y),
+                                    static_cast<std::uint32_t>(z)};
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = std::min(lo[a], v[a]);
+          hi[a] = std::max(hi[a], v[a]);
+        }
+      }
+  // (A mixed brick has a voxel that is not free, so the box is never empty.)
+  return lo[0] | lo[1] << 3 | lo[2] << 6 | hi[0] << 9 | hi[1] << 12 | hi[2] << 15;
+}
+
 void BrickGrid::clear() {
   ids_.clear();
   last_bits_ = {~0ull, ~0ull};
   last_id_ = kFree;
   free_slots_.clear();
+  boxes_.clear();
   entries_.clear();
   entries_.shrink_to_fit();
   pool_.clear();
@@ -163,6 +181,8 @@ void BrickGrid::build(const octomap::OcTree& tree, const kernels::VoxelIndex& lo
     kept.insert(kept.end(), vox, vox + kBrickVoxels);
   }
   pool_.swap(kept);
+  boxes_.resize(mixed);
+  for (std::size_t i = 0; i < mixed; ++i) boxes_[i] = solidBox(pool_.data() + i * kBrickVoxels);
   if (prob_.size() <= 256) {
     narrow_.assign(pool_.begin(), pool_.end());
     std::vector<ClassId>().swap(pool_);
@@ -249,6 +269,8 @@ std::size_t BrickGrid::update(const octomap::OcTree& tree, const MapChanges& cha
         }
       }
     }
+    if (boxes_.size() < mixedSlots()) boxes_.resize(mixedSlots());
+    boxes_[e] = solidBox(local.data());
     const std::size_t at = static_cast<std::size_t>(e) * kBrickVoxels;
     if (wide_) {
       std::copy(local.begin(), local.end(), pool_.begin() + static_cast<std::ptrdiff_t>(at));
@@ -356,11 +378,37 @@ std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const
                                           static_cast<std::ptrdiff_t>(step[1] * dims_[0]),
                                           static_cast<std::ptrdiff_t>(step[2] * dims_[0] * dims_[1])};
   const double inv_res = 1.0 / res;  // for the skip's estimate only, which a rounding cannot change
+  // Whether the ray from t_from on provably passes clear of the voxels of a mixed brick (lowest voxel
+  // lo) that are not free, the box of them (solidBox) widened by a millionth of a voxel, far more than
+  // the rounding of this slab test or of the walk's own crossings: then the walk through the brick
+  // would add nothing, and it is passed over as a free one.
+  const double inv[3] = {d[0] != 0.0 ? 1.0 / d[0] : 0.0, d[1] != 0.0 ? 1.0 / d[1] : 0.0,
+                         d[2] != 0.0 ? 1.0 / d[2] : 0.0};
+  const double margin = 1e-6 * res;
+  auto clear_of = [&](std::uint32_t box, const std::int64_t* lo, double t_from) {
+    double lo_t = t_from, hi_t = kInf;
+    for (int a = 0; a < 3; ++a) {
+      const double s0 = static_cast<double>(lo[a] + ((box >> (3 * a)) & 7u)) * res - margin;
+      const double s1 = static_cast<double>(lo[a] + ((box >> (9 + 3 * a)) & 7u) + 1) * res + margin;
+      if (d[a] == 0.0) {
+        if (o[a] < s0 || o[a] > s1) return true;
+        continue;
+      }
+      double ta = (s0 - o[a]) * inv[a], tb = (s1 - o[a]) * inv[a];
+      if (ta > tb) std::swap(ta, tb);
+      lo_t = std::max(lo_t, ta);
+      hi_t = std::min(hi_t, tb);
+    }
+    return lo_t > hi_t;
+  };
+  auto passable = [&](std::uint32_t e, const std::int64_t* lo, double t_from) {
+    return e == (kUniform | std::uint32_t{kFree}) || (!(e & kUniform) && clear_of(boxes_[e], lo, t_from));
+  };
   for (;;) {
     const std::uint32_t e = entries_[brickOf({cx, cy, cz})];
     if (e == (kUniform | std::uint32_t{kFree})) {
-      // A run of bricks of observed free space adds nothing: go to where the walk leaves the run
-      // without visiting its voxels. The walk leaves each brick through the axis whose boundary
+      // A run of bricks of observed free space (and, after its first brick, of mixed bricks the ray
+      // passes clear of) adds nothing: go to where the walk leaves the run without visiting its voxels. The walk leaves each brick through the axis whose boundary
       // crossing comes first (ties to the lowest axis, as every step's), into the neighbour along that
       // axis, and the brick coordinate changes on no other; so the run is followed brick by brick on
       // the boundary crossings alone. Only where it ends are the voxels on the other axes needed:
@@ -390,7 +438,7 @@ std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const
         exit_t[x] = next_t[x];
         next_t[x] = boundaryCrossing(x, bound[x] + step[x] * kSide);
         b = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(b) + brick_stride[x]);
-        if (entries_[b] != (kUniform | std::uint32_t{kFree})) break;
+        if (!passable(entries_[b], skip_lo, t)) break;
       }
       const double t_exit = t;
       for (int a = 0; a < 3; ++a) {

@@ -11,7 +11,8 @@
 // recomputed after a run of free bricks only where the walk enters one that is not) and feeds the shared
 // accumulator one voxel at a time, as the reference walk does, so each ray's gain equals the
 // reference's bit for bit. What it saves is the octree: a lookup is two array reads, and a ray
-// crosses a brick of air in one step.
+// crosses a brick of air in one step, as it crosses, within a run of such bricks, a mixed brick whose
+// voxels that are not free it provably passes clear of (each mixed brick keeps their bounding box).
 //
 // Not installed: only the files of engine/src/scoring include it.
 #pragma once
@@ -74,7 +75,8 @@ class BrickGrid {
   [[nodiscard]] std::size_t leaves() const noexcept { return leaves_; }
   [[nodiscard]] std::size_t classes() const noexcept { return step_p_.size(); }
   [[nodiscard]] std::size_t bytes() const noexcept {
-    return entries_.size() * sizeof(std::uint32_t) + pool_.size() * sizeof(ClassId) + narrow_.size();
+    return entries_.size() * sizeof(std::uint32_t) + pool_.size() * sizeof(ClassId) + narrow_.size() +
+           boxes_.size() * sizeof(std::uint32_t);
   }
   void clear();
 
@@ -82,6 +84,9 @@ class BrickGrid {
   static constexpr std::uint32_t kUniform = 0x80000000u;  // entry: uniform brick of class (entry & 0xFFFF)
 
   [[nodiscard]] std::size_t mixedSlots() const noexcept { return (pool_.size() + narrow_.size()) / kBrickVoxels; }
+  // The box of a mixed brick's voxels that are not observed free, as the brick-local indices of its
+  // lowest and highest voxel, 3 bits each (x, y, z low, then x, y, z high).
+  [[nodiscard]] static std::uint32_t solidBox(const ClassId* vox) noexcept;
   ClassId classOf(double p, double w);
   template <class Id>
   std::int64_t walkOver(const Id* pool, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double res,
@@ -122,6 +127,7 @@ class BrickGrid {
   ClassId unknown_ = kFree;  // the class of never-observed space
   double unknown_low_ = 0.0;  // P_o below this is observed free (kFree)
   std::vector<std::uint32_t> free_slots_;  // pool slots of bricks an update made uniform
+  std::vector<std::uint32_t> boxes_;       // per pool slot, solidBox() of its voxels
   std::size_t leaves_ = 0;
 };
 
