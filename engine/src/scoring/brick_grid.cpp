@@ -408,12 +408,13 @@ std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const
     const std::uint32_t e = entries_[brickOf({cx, cy, cz})];
     if (e == (kUniform | std::uint32_t{kFree})) {
       // A run of bricks of observed free space (and, after its first brick, of mixed bricks the ray
-      // passes clear of) adds nothing: go to where the walk leaves the run without visiting its voxels. The walk leaves each brick through the axis whose boundary
-      // crossing comes first (ties to the lowest axis, as every step's), into the neighbour along that
-      // axis, and the brick coordinate changes on no other; so the run is followed brick by brick on
-      // the boundary crossings alone. Only where it ends are the voxels on the other axes needed:
-      // there each has taken the crossings earlier than the last exit (or as early, for an axis lower
-      // than the exit's, which a tie steps first), counted from the last voxel known on that axis.
+      // passes clear of) adds nothing: go to where the walk leaves the run without visiting its
+      // voxels. The walk leaves each brick through the axis whose boundary crossing comes first (ties
+      // to the lowest axis, as every step's), into the neighbour along that axis, and the brick
+      // coordinate changes on no other; so the run is followed brick by brick on the boundary
+      // crossings alone. Only where it ends are the voxels on the other axes needed: there each has
+      // taken the crossings earlier than the last exit (or as early, for an axis lower than the
+      // exit's, which a tie steps first), counted from the last voxel known on that axis.
       kernels::VoxelIndex c{cx, cy, cz};  // per axis, the last voxel known exactly
       for (int a = 0; a < 3; ++a) {
         const std::int64_t lo = c[a] & ~(kSide - 1);
