@@ -14,7 +14,8 @@
 // crosses a brick of air in one step, as it crosses, within a run of such bricks, a mixed brick whose
 // voxels that are not free it provably passes clear of (each mixed brick keeps their bounding box).
 //
-// Not installed: only the files of engine/src/scoring include it.
+// Not installed: only the files of engine/src/scoring include it (and tests/scoring/test_grid_ties.cpp,
+// which drives the walk with rays the candidate pattern never casts).
 #pragma once
 
 #include <Eigen/Core>
