@@ -77,7 +77,9 @@ bool walkCells(double ox, double oy, double dx, double dy, double invx, double i
     t = std::min(entry, start);
   }
   // The steps, with each axis's state in scalars (never indexed by the run-time axis, so that they
-  // stay in registers); the same operations as face() and the addition, in the same order.
+  // stay in registers); the same operations as face() and the addition, in the same order. The two
+  // axes are written out: one step shared by both through references measured 1.05-1.08x slower
+  // (BM_FacadeGroundClip/horizon:1).
   int cx = c[0], cy = c[1];
   double tnx = tn[0], tny = tn[1];
   const int sx = step[0], sy = step[1], px = plus[0], py = plus[1];

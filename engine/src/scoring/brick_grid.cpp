@@ -267,9 +267,9 @@ std::size_t BrickGrid::update(const octomap::OcTree& tree, const MapChanges& cha
         } else {
           narrow_.resize(narrow_.size() + kBrickVoxels);
         }
+        boxes_.resize(mixedSlots());
       }
     }
-    if (boxes_.size() < mixedSlots()) boxes_.resize(mixedSlots());
     boxes_[e] = solidBox(local.data());
     const std::size_t at = static_cast<std::size_t>(e) * kBrickVoxels;
     if (wide_) {
@@ -381,7 +381,8 @@ std::int64_t BrickGrid::walkOver(const Id* pool, const Eigen::Vector3d& o, const
   // Whether the ray from t_from on provably passes clear of the voxels of a mixed brick (lowest voxel
   // lo) that are not free, the box of them (solidBox) widened by a millionth of a voxel, far more than
   // the rounding of this slab test or of the walk's own crossings: then the walk through the brick
-  // would add nothing, and it is passed over as a free one.
+  // would add nothing, and it is passed over as a free one. (kernels::clipSegment's slab test, on the
+  // ray's inverses computed once here rather than three divisions a brick.)
   const double inv[3] = {d[0] != 0.0 ? 1.0 / d[0] : 0.0, d[1] != 0.0 ? 1.0 / d[1] : 0.0,
                          d[2] != 0.0 ? 1.0 / d[2] : 0.0};
   const double margin = 1e-6 * res;
