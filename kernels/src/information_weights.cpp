@@ -103,8 +103,9 @@ std::vector<VoxelIndex> unresolvedVoxels(const octomap::OcTree& tree, const RayP
       double t0 = 0.0, t1 = 0.0;
       if (!clipSegment(origin, d, range, roi, t0, t1)) continue;
       if (terrain) {
-        t1 = terrain->clip(origin, d, 0.0, t1);
-        if (!(t0 < t1)) continue;
+        const double ground = terrain->clip(origin, d, 0.0, t1);
+        if (!groundLeavesSegment(t0, t1, ground, res)) continue;
+        t1 = ground;
       }
       VoxelIndex first, last;
       segmentEndVoxels(origin, d, t0, t1, res, first, last);

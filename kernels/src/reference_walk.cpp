@@ -30,11 +30,12 @@ WalkResult referenceRayGain(const octomap::OcTree& tree, const Eigen::Vector3d& 
   WalkResult out;
   double t0 = 0.0, t1 = 0.0;
   if (!clipSegment(origin, direction, max_range, roi, t0, t1)) return out;
-  if (terrain) {
-    t1 = terrain->clip(origin, direction, 0.0, t1);
-    if (!(t0 < t1)) return out;
-  }
   const double res = tree.getResolution();
+  if (terrain) {
+    const double ground = terrain->clip(origin, direction, 0.0, t1);
+    if (!groundLeavesSegment(t0, t1, ground, res)) return out;
+    t1 = ground;
+  }
   VoxelIndex first, last;
   segmentEndVoxels(origin, direction, t0, t1, res, first, last);
   RayGainAccumulator acc(params);

@@ -600,6 +600,49 @@ TEST_CASE("score() over terrain: the horizons and the chunks of candidates chang
   CHECK(cut > 100);
 }
 
+// A ray that is already below the terrain where it enters the ROI adds nothing (SPEC §2b), also when
+// the ground cuts its segment to a sliver shorter than 2δ rather than to nothing: there the rule that
+// gives so short a segment its middle voxel would count an unknown voxel under the ground. The
+// terrain is a wall that begins 1e-9 m inside the ROI's face (the sliver) or on it (where rounding
+// decides between the two), in front of a candidate outside the ROI: every ray that reaches the ROI
+// meets the wall at once. The reference walk, the grid and the boxes all give 0; the same candidate
+// without the terrain sees the ROI's unknown voxels.
+TEST_CASE("a ray below the terrain where it enters the ROI adds nothing, not a sliver's voxel", "[unit]") {
+  const double res = 0.05;
+  const int n = 32;
+  const OccupancyMap map(res);  // every voxel never observed
+  const Aabb roi{{0.0, 0.0, 0.0}, {n * res, n * res, n * res}};
+  const CandidateView c{Eigen::Vector3d(-1.0, 0.5 * n * res, 0.4), 0.0};
+  for (double x0 : {1e-9, 0.0}) {
+    const kernels::TerrainHeightfield wall(x0, -2.0, 0.1, 40, 40, std::vector<float>(1600, 10.0f));
+    for (ScoreKernel kernel : {ScoreKernel::Grid, ScoreKernel::Boxes}) {
+      ScoreOptions o = roughTerrainOptions(4.0, roi);
+      o.kernel = kernel;
+      Scorer scorer(o);
+      scorer.setMap(map);
+      const double open = scorer.score({c})[0].gain;
+      CHECK(open > 1.0);  // without the wall the candidate sees the ROI
+      scorer.setTerrain(wall);
+      INFO("wall at x = " << x0 << ", kernel " << scoreKernelName(kernel));
+      CHECK(scorer.score({c})[0].gain == 0.0);
+      for (double g : scorer.rayGains(c)) CHECK(g == 0.0);
+      const kernels::GainParams p = gainParams(o);
+      std::size_t sliver = 0;
+      const double cy = std::cos(c.yaw), sy = std::sin(c.yaw);
+      for (std::size_t r = 0; r < scorer.pattern().size(); ++r) {
+        const Eigen::Vector3d d = kernels::worldDirection(scorer.pattern(), r, cy, sy);
+        double t0 = 0.0, t1 = 0.0;
+        if (!kernels::clipSegment(c.origin, d, o.rays.max_range, roi, t0, t1)) continue;
+        const double ground = wall.clip(c.origin, d, 0.0, t1);
+        sliver += ground > t0;  // a segment the old rule (t0 < t_ground) would have walked
+        CHECK(kernels::referenceRayGain(map.tree(), c.origin, d, o.rays.max_range, roi, p, &wall).gain ==
+              0.0);
+      }
+      if (x0 > 0.0) CHECK(sliver > 100);  // the sliver case is exercised, not only the empty one
+    }
+  }
+}
+
 TEST_CASE("production kernel matches the reference walk on random maps", "[property]") {
   const double res = 0.05;
   const int n = 32;

@@ -166,8 +166,9 @@ void Scorer::Impl::rayBlock(const CandidateView& c, const kernels::TerrainHorizo
       const Eigen::Vector3d d = kernels::worldDirection(pattern, g0 + i, cy, sy);
       double t0, t1;
       if (!kernels::clipSegment(c.origin, d, range, *roi, t0, t1)) continue;
-      t1 = groundEnd(c, horizon, d, t1);
-      if (!(t0 < t1)) continue;
+      const double ground = groundEnd(c, horizon, d, t1);
+      if (!kernels::groundLeavesSegment(t0, t1, ground, res)) continue;
+      t1 = ground;
       L.live = true;
       L.t_start = t0;
       for (int a = 0; a < 3; ++a) {
@@ -378,8 +379,9 @@ void Scorer::Impl::gridRayBlock(const CandidateView& c, const kernels::TerrainHo
     const Eigen::Vector3d d = kernels::worldDirection(pattern, r, cy, sy);
     double t0, t1;
     if (!kernels::clipSegment(c.origin, d, range, *roi, t0, t1)) continue;
-    t1 = groundEnd(c, horizon, d, t1);
-    if (!(t0 < t1)) continue;
+    const double ground = groundEnd(c, horizon, d, t1);
+    if (!kernels::groundLeavesSegment(t0, t1, ground, res)) continue;
+    t1 = ground;
     VoxelIndex first, last;
     kernels::segmentEndVoxels(c.origin, d, t0, t1, res, first, last);
     kernels::RayGainAccumulator acc(params);

@@ -80,6 +80,17 @@ inline void segmentEndVoxels(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
       last[a] = first[a];
 }
 
+/// Whether a ray's segment [t0, t1] still holds a voxel once the ground has cut it at t_ground
+/// (TerrainHeightfield::clip's result, t1 where the ground does not cut it). The ray ends where it
+/// first passes below the terrain and adds nothing from there on (SPEC §2b), so a segment the ground
+/// cuts to less than 2δ is empty: the ray is below the terrain where it enters the ROI, up to the
+/// rounding of two computations of one crossing (a field that begins at the ROI's face), and the
+/// rule that gives a segment shorter than 2δ its middle voxel (a ray through a corner of the ROI)
+/// does not apply. Every kernel and the reference walk decide with this one function.
+[[nodiscard]] inline bool groundLeavesSegment(double t0, double t1, double t_ground, double res) noexcept {
+  return t_ground < t1 ? t_ground - t0 >= 2.0 * kFaceNudge * res : t0 < t1;
+}
+
 /// Number of voxels a DDA visits from voxel a to voxel b inclusive (each step changes one axis by 1).
 [[nodiscard]] inline std::int64_t voxelsBetween(const VoxelIndex& a, const VoxelIndex& b) noexcept {
   return 1 + std::llabs(b[0] - a[0]) + std::llabs(b[1] - a[1]) + std::llabs(b[2] - a[2]);
