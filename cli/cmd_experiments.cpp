@@ -147,6 +147,7 @@ struct CompareArgs {
   std::string seeds = "1-5";
   int max_scans = 0;  // 0: the configuration's mission.max_scans
   int ceiling = 0;    // 0: no ceiling run
+  std::string budgets;  // empty: no fixed-budget circles
   int threads = -1;   // < 0: the configuration's mission.threads
   std::string out = "results/compare";
   bool quiet = false;
@@ -262,10 +263,10 @@ struct RunSpec {
   std::size_t scene = 0, column = 0;
   std::string gain;
   PlannerKind planner = PlannerKind::kNbv;
-  int ceiling = 0;  ///< > 0: the ceiling circle of this many scans
+  int fixed_scans = 0;  ///< > 0: a circle of this many scans (the ceiling or a budget)
   std::uint64_t seed = 0;
   [[nodiscard]] std::string plannerLabel() const {
-    return ceiling > 0 ? "circle" + std::to_string(ceiling) : plannerKindName(planner);
+    return fixed_scans > 0 ? "circle" + std::to_string(fixed_scans) : plannerKindName(planner);
   }
 };
 
@@ -335,7 +336,26 @@ struct ComparePlan {
   std::vector<std::string> planner_labels;  // nbv, circle, random as run, then circle<N>
   std::vector<RunSpec> runs;
   bool has_nbv = false;
+  std::vector<int> budgets;       // --budgets, in increasing order
+  std::vector<int> circle_sizes;  // the circles of N scans run: the budgets and the ceiling, each once
 };
+
+/// --budgets: scan budgets of at least 1, each once, in increasing order.
+std::vector<int> parseBudgets(const std::string& text) {
+  std::vector<int> out;
+  for (const auto& item : splitList(text, "--budgets")) {
+    int v = 0;
+    const char* end = item.data() + item.size();
+    const auto r = std::from_chars(item.data(), end, v);
+    if (r.ec != std::errc() || r.ptr != end || v < 1 || v > 100000)
+      throw InputError("--budgets: '" + item + "' is not a scan budget from 1 to 100000");
+    if (std::find(out.begin(), out.end(), v) != out.end())
+      throw InputError("--budgets: " + item + " given twice");
+    out.push_back(v);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
 
 ComparePlan planCompare(const CompareArgs& a) {
   ComparePlan p;
@@ -347,8 +367,12 @@ ComparePlan planCompare(const CompareArgs& a) {
       p.planner_labels.push_back(plannerKindName(k));
     }
   p.has_nbv = p.planners.front() == PlannerKind::kNbv;
-  const std::string ceiling_label = a.ceiling > 0 ? "circle" + std::to_string(a.ceiling) : "";
-  if (a.ceiling > 0) p.planner_labels.push_back(ceiling_label);
+  if (!a.budgets.empty()) p.budgets = parseBudgets(a.budgets);
+  p.circle_sizes = p.budgets;
+  if (a.ceiling > 0 && std::find(p.budgets.begin(), p.budgets.end(), a.ceiling) == p.budgets.end())
+    p.circle_sizes.insert(std::upper_bound(p.circle_sizes.begin(), p.circle_sizes.end(), a.ceiling),
+                          a.ceiling);
+  for (int n : p.circle_sizes) p.planner_labels.push_back("circle" + std::to_string(n));
 
   std::vector<std::string> explicit_gains;
   if (!a.gains.empty())
@@ -406,9 +430,9 @@ ComparePlan planCompare(const CompareArgs& a) {
       for (const auto& g : p.columns[c].gains)
         for (std::uint64_t seed : p.seeds)
           for (PlannerKind k : p.planners) p.runs.push_back({s, c, g, k, 0, seed});
-      if (a.ceiling > 0)
+      for (int n : p.circle_sizes)
         for (std::uint64_t seed : p.seeds)
-          p.runs.push_back({s, c, p.columns[c].gains.front(), PlannerKind::kCircle, a.ceiling, seed});
+          p.runs.push_back({s, c, p.columns[c].gains.front(), PlannerKind::kCircle, n, seed});
     }
   return p;
 }
@@ -421,9 +445,9 @@ MissionConfig runConfig(const CompareArgs& a, const Column& col, const RunSpec& 
   c.mission.ig.gain = kernels::parseGainKind(spec.gain);
   c.mission.planner = spec.planner;
   if (a.max_scans > 0) c.mission.max_scans = a.max_scans;
-  if (spec.ceiling > 0) {
-    c.mission.max_scans = spec.ceiling;
-    c.mission.circle_scans = spec.ceiling;
+  if (spec.fixed_scans > 0) {
+    c.mission.max_scans = spec.fixed_scans;
+    c.mission.circle_scans = spec.fixed_scans;
   } else if (spec.planner != PlannerKind::kNbv) {
     // Baselines at the same number of scans as the NBV run (or the scan budget without one).
     if (nbv_scans > 0) c.mission.max_scans = nbv_scans;
@@ -534,6 +558,51 @@ std::string summaryMarkdown(const ComparePlan& p, const std::vector<RunRow>& row
             md << "— |\n";
         }
   }
+  if (p.has_nbv && !p.budgets.empty()) {
+    md << "\n## Fixed budgets\n\nWith a budget of N scans the NBV covers what its first N scans cover: it "
+          "does not plan for its budget, so a mission of N scans takes those (a run that ended earlier keeps "
+          "its final coverage, and is counted under \"ended before\"). Against `circleN`, a circle of N "
+          "scans, seed by seed; mean c_p (%) over the seeds, and the seeds where the NBV covers more.\n\n"
+       << "| scene | config | gain | budget | runs | nbv c_p | circle c_p | nbv − circle | nbv wins | nbv "
+          "ended before |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|\n";
+    auto find = [&](const std::string& scene, const std::string& planner, const std::string& gain,
+                    const std::string& config, std::uint64_t seed) -> const RunRow* {
+      for (const auto& r : rows)
+        if (r.scene == scene && r.planner == planner && r.config == config && r.seed == seed &&
+            (gain.empty() || r.gain == gain))
+          return &r;
+      return nullptr;
+    };
+    for (const auto& scene : scene_names)
+      for (const auto& gain : p.gains)
+        for (const auto& column : p.columns) {
+          if (std::find(column.gains.begin(), column.gains.end(), gain) == column.gains.end()) continue;
+          for (int budget : p.budgets) {
+            const std::string circle_label = "circle" + std::to_string(budget);
+            double nbv_sum = 0.0, circle_sum = 0.0;
+            int runs = 0, wins = 0, ended = 0;
+            for (std::uint64_t seed : p.seeds) {
+              const RunRow* n = find(scene, "nbv", gain, column.label, seed);
+              const RunRow* c = find(scene, circle_label, "", column.label, seed);
+              if (!n || !c) continue;
+              const auto& per = n->coverage_per_scan_pct;
+              const double at = per.empty() ? n->coverage_pct
+                                            : per[std::min(per.size(), static_cast<std::size_t>(budget)) - 1];
+              ++runs;
+              nbv_sum += at;
+              circle_sum += c->coverage_pct;
+              if (at > c->coverage_pct) ++wins;
+              if (n->scans < budget) ++ended;
+            }
+            if (runs == 0) continue;
+            const double nbv = nbv_sum / runs, circle = circle_sum / runs;
+            md << "| " << mdCell(scene) << " | " << mdCell(column.label) << " | " << gain << " | " << budget
+               << " | " << runs << " | " << fmt("%.2f", nbv) << " | " << fmt("%.2f", circle) << " | "
+               << fmt("%+.2f", nbv - circle) << " | " << wins << " | " << ended << " |\n";
+          }
+        }
+  }
   return md.str();
 }
 
@@ -568,6 +637,8 @@ std::vector<fs::path> writeCoverageCharts(const ComparePlan& p, const std::vecto
         for (std::size_t i = 0; i < p.planner_labels.size(); ++i) {
           const std::string& planner = p.planner_labels[i];
           const bool is_ceiling = planner == ceiling_label;
+          // A budget's circle is one point of the line of budgets below, not a curve of its own.
+          if (!is_ceiling && planner.rfind("circle", 0) == 0 && planner != "circle") continue;
           std::vector<const RunRow*> sel;
           for (const auto& r : rows)
             if (r.scene == scene.name() && r.config == column.label && r.planner == planner &&
@@ -576,6 +647,21 @@ std::vector<fs::path> writeCoverageCharts(const ComparePlan& p, const std::vecto
           if (sel.empty()) continue;
           series.push_back({planner + (is_ceiling ? " (ceiling)" : ""), io::categoricalColour(i),
                             meanCurve(sel), is_ceiling ? "6 4" : ""});
+        }
+        if (!p.budgets.empty()) {
+          std::vector<std::pair<double, double>> points;  // (N, mean c_p of the circles of N)
+          for (int budget : p.budgets) {
+            std::vector<const RunRow*> sel;
+            for (const auto& r : rows)
+              if (r.scene == scene.name() && r.config == column.label &&
+                  r.planner == "circle" + std::to_string(budget))
+                sel.push_back(&r);
+            if (!sel.empty())
+              points.emplace_back(budget, stats(sel, [](const RunRow& r) { return r.coverage_pct; }).mean);
+          }
+          if (!points.empty())
+            series.push_back({"circle of N scans (N = the budget)",
+                              io::categoricalColour(p.planner_labels.size()), points, "2 3"});
         }
         std::string name = "coverage_" + fileLabel(scene.name());
         std::string title = "Coverage of " + scene.name() + " against scans";
@@ -607,7 +693,7 @@ void createDirectory(const fs::path& dir) {
 void checkMissions(const CompareArgs& a, const ComparePlan& p) {
   std::set<std::pair<std::size_t, bool>> seen;
   for (const RunSpec& spec : p.runs)
-    if (seen.insert({spec.column, spec.ceiling > 0}).second) {
+    if (seen.insert({spec.column, spec.fixed_scans > 0}).second) {
       const MissionConfig c = runConfig(a, p.columns[spec.column], spec, 0);
       const SimulatedMission probe(p.scenes[spec.scene], c.mission, c.lidar);
     }
@@ -733,7 +819,7 @@ int runCompare(const CompareArgs& a) {
     const auto t_run = std::chrono::steady_clock::now();
     const MissionResult r = runOne(scene, c, dir.string(), false);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
-    if (spec.planner == PlannerKind::kNbv && spec.ceiling == 0)
+    if (spec.planner == PlannerKind::kNbv && spec.fixed_scans == 0)
       nbv_scans[key] = static_cast<int>(r.scans.size());
 
     RunRow row{scene.name(),
@@ -823,6 +909,10 @@ void addCompareOptions(CLI::App* compare, CompareArgs& a) {
                    "Also run a circle of N scans per scene, configuration and seed (planner circleN): the "
                    "practical coverage ceiling")
       ->check(CLI::Range(1, 100000));
+  compare->add_option(
+      "--budgets", a.budgets,
+      "Comma-separated scan budgets: for each N a circle of N scans per scene, configuration and "
+      "seed (planner circleN), set in summary.md against the NBV's first N scans");
   compare->add_option("--threads", a.threads, "Worker threads (default: all); outputs do not depend on it")
       ->check(CLI::Range(0, 1024));
   compare->add_option("--out", a.out, "Output directory (default results/compare)");

@@ -1,7 +1,7 @@
 // `vantage experiments compare` end to end on tiny missions: runs.csv (one row per run, baselines at
 // the NBV run's number of scans, coverage per scan), summary.md against runs.csv, one coverage chart
-// per scene with a line per planner, repeated configurations, the same outputs for any thread count,
-// and bad input refused before any run.
+// per scene with a line per planner, fixed budgets against circles of as many scans, repeated
+// configurations, the same outputs for any thread count, and bad input refused before any run.
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -249,6 +249,73 @@ TEST_CASE("vantage experiments compare runs every combination and summarises it 
   }
 }
 
+TEST_CASE("vantage experiments compare --budgets sets circles of N scans against the NBV's first N",
+          "[integration]") {
+  const auto dir = vantage::test::scratchDir("cli-compare-budgets");
+  vantage::test::writeFile(dir / "tiny.yaml", tinyConfig());
+  const fs::path crate = writeCrateScene(dir);
+  const fs::path out = dir / "c";
+  // The budgets out of order and one of them the ceiling: each circle runs once.
+  const auto r = vantage::test::runCli("experiments compare --quiet --scenes " + quoted(crate) +
+                                           " --planners nbv,circle --seeds 1,2 --max-scans 3 --budgets 2,1 "
+                                           "--ceiling 2 --threads 2 --config " +
+                                           quoted(dir / "tiny.yaml") + " --out " + quoted(out),
+                                       "compare-budgets");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto runs = readRuns(out / "runs.csv");
+  REQUIRE(runs.size() == 8);  // 2 seeds x (nbv, circle, circle1, circle2)
+  std::map<std::string, const Run*> by;
+  for (const auto& run : runs) by[run.planner + "/" + std::to_string(run.seed)] = &run;
+  REQUIRE(by.size() == 8);
+  for (int seed : {1, 2})
+    for (int n : {1, 2}) {
+      const Run& c = *by.at("circle" + std::to_string(n) + "/" + std::to_string(seed));
+      CHECK(c.scans == n);
+      // A circle's first scan is the start's, as the NBV's is.
+      CHECK(c.per_scan.front() ==
+            Approx(by.at("nbv/" + std::to_string(seed))->per_scan.front()).margin(1e-9));
+    }
+
+  const std::string summary = vantage::test::readFile(out / "summary.md");
+  INFO(summary);
+  CHECK_THAT(summary, Catch::Contains("## Fixed budgets"));
+  const auto rows = tableRows(summary, 10);
+  REQUIRE(rows.size() == 2);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& row = rows[i];
+    const int budget = static_cast<int>(i) + 1;  // in increasing order
+    CHECK(row[0] == "crate");
+    CHECK(row[1] == "tiny");
+    CHECK(row[2] == "oa");
+    CHECK(row[3] == std::to_string(budget));
+    CHECK(row[4] == "2");
+    std::vector<double> nbv, circle;
+    int wins = 0, ended = 0;
+    for (int seed : {1, 2}) {
+      const Run& n = *by.at("nbv/" + std::to_string(seed));
+      const Run& c = *by.at("circle" + std::to_string(budget) + "/" + std::to_string(seed));
+      const double at = n.per_scan[static_cast<std::size_t>(std::min(budget, n.scans)) - 1];
+      nbv.push_back(at);
+      circle.push_back(c.coverage);
+      wins += at > c.coverage ? 1 : 0;
+      ended += n.scans < budget ? 1 : 0;
+    }
+    CHECK(std::stod(row[5]) == Approx(mean(nbv)).margin(0.006));
+    CHECK(std::stod(row[6]) == Approx(mean(circle)).margin(0.006));
+    CHECK(std::stod(row[7]) == Approx(mean(nbv) - mean(circle)).margin(0.011));
+    CHECK(row[8] == std::to_string(wins));
+    CHECK(row[9] == std::to_string(ended));
+  }
+
+  // The chart: the NBV, the circle, the ceiling's curve, and the budgets' circles as one line.
+  const std::string svg = vantage::test::readFile(out / "coverage_crate.svg");
+  CHECK(count(svg, "<polyline") == 4);
+  for (const char* label :
+       {">nbv<", ">circle<", ">circle2 (ceiling)<", ">circle of N scans (N = the budget)<"})
+    CHECK_THAT(svg, Catch::Contains(label));
+}
+
 TEST_CASE("vantage experiments compare: configuration columns, and baselines without NBV", "[integration]") {
   const auto dir = vantage::test::scratchDir("cli-compare-columns");
   // Two columns with their own gains (not forced to oa) and scan budgets: oa and 2 scans, rse and 3.
@@ -407,6 +474,9 @@ TEST_CASE("vantage experiments compare refuses bad input in one line before any 
       {ok_scenes + tiny + " --config " + quoted(dir / "other" / "tiny.yaml"), "tiny"},
       {" --scenes car --seeds 1 --config " + quoted(dir / "zero.yaml"), "max_scans"},
       {ok_scenes + " --ceiling 0" + tiny, "--ceiling"},
+      {ok_scenes + " --budgets 0" + tiny, "--budgets: '0'"},
+      {ok_scenes + " --budgets 2,x" + tiny, "--budgets: 'x'"},
+      {ok_scenes + " --budgets 3,2,3" + tiny, "given twice"},
       {" --scenes car --seeds 1 --max-scans 0" + tiny, "--max-scans"},
       {ok_scenes + " --threads -2" + tiny, "--threads"},
   };
