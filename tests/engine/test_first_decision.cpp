@@ -1,6 +1,6 @@
-// The first decision of a mission from many start poses: on every built-in scene, a robot standing
-// 3–4 m from the object's box, at bearings all round it and facing the object, away from it or
-// sideways, must get a goal and a path from its first scan (SPEC §1 steps 4–9).
+// The first decision of a mission from many start poses: on every built-in scene and on the held-out
+// scene files, a robot standing 3–4 m from the object's box, at bearings all round it and facing the
+// object, away from it or sideways, must get a goal and a path from its first scan (SPEC §1 steps 4–9).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "test_util.hpp"
 #include "vantage/engine/lidar.hpp"
 #include "vantage/engine/mission.hpp"
 #include "vantage/engine/scene.hpp"
@@ -117,11 +118,11 @@ std::vector<std::string> missionScenes() {
 }
 
 /// Runs the first scan and decision at the start poses `which` (indices into startPoses()) of each
-/// scene; checks each.
+/// scene (a built-in scene's name or a scene file); checks each.
 void checkFirstDecisions(const std::vector<std::string>& scenes, const std::vector<std::size_t>& which,
                          const Settings& options) {
   for (const auto& name : scenes) {
-    const vantage::Scene scene = vantage::builtinScene(name);
+    const vantage::Scene scene = vantage::loadScene(name);
     const vantage::LidarSimulator lidar(scene, options.lidar, options.mission.threads);
     const auto all = startPoses(scene);
     REQUIRE(all.size() == 8);
@@ -168,6 +169,15 @@ TEST_CASE("every built-in scene plans its first decision at a heading of +pi (li
   // Poses 0 and 4: east of the object facing it and west of it facing away (on the facade, pose 4 is
   // sideways along the front), so every scene has a start heading of exactly +pi among them.
   checkFirstDecisions(missionScenes(), {0, 4}, lightSettings());
+}
+
+TEST_CASE("the held-out scene files plan their first decision from eight start poses (light settings)",
+          "[integration]") {
+  // Objects no default was chosen on (scenes/held_out/): a process skid, and a pipe rack longer than
+  // the elevation window.
+  const auto dir = vantage::test::dataDir().parent_path().parent_path() / "scenes" / "held_out";
+  checkFirstDecisions({(dir / "process_skid.yaml").string(), (dir / "pipe_rack.yaml").string()},
+                      {0, 1, 2, 3, 4, 5, 6, 7}, lightSettings());
 }
 
 TEST_CASE("the yard plans its first decision east and west of the site with default settings",
