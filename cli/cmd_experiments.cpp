@@ -638,7 +638,9 @@ std::vector<fs::path> writeCoverageCharts(const ComparePlan& p, const std::vecto
           const std::string& planner = p.planner_labels[i];
           const bool is_ceiling = planner == ceiling_label;
           // A budget's circle is one point of the line of budgets below, not a curve of its own.
-          if (!is_ceiling && planner.rfind("circle", 0) == 0 && planner != "circle") continue;
+          const bool is_budget = std::any_of(p.budgets.begin(), p.budgets.end(),
+                                             [&](int n) { return planner == "circle" + std::to_string(n); });
+          if (is_budget && !is_ceiling) continue;
           std::vector<const RunRow*> sel;
           for (const auto& r : rows)
             if (r.scene == scene.name() && r.config == column.label && r.planner == planner &&
