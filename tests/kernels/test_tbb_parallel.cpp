@@ -82,6 +82,76 @@ TEST_CASE("par::parallel_for: nested loops and an exception thrown by a task", "
   CHECK(seen[54321] == 1);
 }
 
+TEST_CASE("par: the exception of the lowest throwing index, for any thread count", "[determinism]") {
+  // Every positive multiple of 997 throws, from many tasks at once: the one rethrown is always the
+  // lowest, 997, however the tasks were split and scheduled.
+  const auto throws = [](std::size_t i) { return i > 0 && i % 997 == 0; };
+  for (int threads : {1, 2, 4}) {
+    tbb::task_arena arena(threads);
+    for (int round = 0; round < 20; ++round) {
+      std::string what;
+      try {
+        par::execute(arena, [&] {
+          par::parallel_for(tbb::blocked_range<std::size_t>(0, 200000, 50), [&](const auto& r) {
+            for (std::size_t i = r.begin(); i < r.end(); ++i)
+              if (throws(i)) throw std::runtime_error(std::to_string(i));
+          });
+        });
+      } catch (const std::runtime_error& e) {
+        what = e.what();
+      }
+      CHECK(what == "997");
+
+      std::string by_index;
+      try {
+        par::execute(arena, [&] {
+          par::parallel_for(std::size_t{0}, std::size_t{50000}, [&](std::size_t i) {
+            if (throws(i)) throw std::out_of_range(std::to_string(i));
+          });
+        });
+      } catch (const std::out_of_range& e) {
+        by_index = e.what();
+      }
+      CHECK(by_index == "997");
+
+      std::string reduced;
+      try {
+        (void)par::execute(arena, [&] {
+          return par::parallel_reduce(
+              tbb::blocked_range<std::size_t>(0, 200000, 64), std::size_t{0},
+              [&](const tbb::blocked_range<std::size_t>& r, std::size_t acc) {
+                for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                  if (throws(i)) throw std::runtime_error("reduce " + std::to_string(i));
+                  acc += i;
+                }
+                return acc;
+              },
+              std::plus<>());
+        });
+      } catch (const std::runtime_error& e) {
+        reduced = e.what();
+      }
+      CHECK(reduced == "reduce 997");
+    }
+  }
+}
+
+TEST_CASE("par::execute: the functor's exception reaches the caller, also from a busy arena", "[determinism]") {
+  tbb::task_arena arena(2);
+  std::vector<std::string> seen(4);
+  std::vector<std::thread> callers;
+  for (std::size_t k = 0; k < seen.size(); ++k)
+    callers.emplace_back([&arena, &out = seen[k], k] {
+      try {
+        par::execute(arena, [&]() -> int { throw std::runtime_error("caller " + std::to_string(k)); });
+      } catch (const std::runtime_error& e) {
+        out = e.what();
+      }
+    });
+  for (auto& t : callers) t.join();
+  for (std::size_t k = 0; k < seen.size(); ++k) CHECK(seen[k] == "caller " + std::to_string(k));
+}
+
 TEST_CASE("par::parallel_reduce: the functional form reduces to the serial result", "[determinism]") {
   const auto in = randomValues(200000, 2);
   const std::uint64_t serial = std::accumulate(in.begin(), in.end(), std::uint64_t{0});
@@ -136,6 +206,12 @@ TEST_CASE("par::parallel_sort: the serial sort's order, from shuffled, sorted an
       CHECK(std::equal(a.begin(), a.end(), expected.rbegin()));
       par::parallel_sort(a.begin(), a.end(), std::less<>());
       CHECK(a == expected);
+      // Sorted at the front, not further on: the pretest meets the unsorted pair in a later chunk.
+      if (a.size() > 1000) {
+        std::swap(a[a.size() - 300], a[a.size() - 2]);
+        par::parallel_sort(a.begin(), a.end());
+        CHECK(a == expected);
+      }
     });
   }
 }
