@@ -16,7 +16,7 @@ target_include_directories(vantage_io SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 # Further sources are added per area with target_sources(vantage_io PRIVATE ...) below.
 
 # --- point clouds ---
-target_sources(vantage_io PRIVATE src/point_cloud_io.cpp)
+target_sources(vantage_io PRIVATE src/bzip2.cpp src/point_cloud_io.cpp)
 target_link_libraries(vantage_io PRIVATE BZip2::BZip2)
 
 # --- simulated world: meshes, scene files ---

@@ -17,6 +17,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "bzip2.hpp"
 #include "vantage/io/atomic_file.hpp"
 #include "vantage/kernels/error.hpp"
 
@@ -151,7 +152,7 @@ TriangleMesh importMesh(const unsigned char* data, std::size_t size, const std::
 }  // namespace
 
 const char* supportedMeshExtensions() noexcept {
-  return ".obj .ply .stl .dae";
+  return ".obj .ply .stl .dae, each optionally bzip2-compressed as .bz2";
 }
 
 TriangleMesh readMesh(const std::string& path) {
@@ -159,10 +160,15 @@ TriangleMesh readMesh(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, ec)) throw FileError("cannot open mesh file '" + path + "'");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError("cannot open mesh file '" + path + "'");
-  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
-                                         std::istreambuf_iterator<char>());
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw FileError("cannot read mesh file '" + path + "'");
-  return importMesh(bytes.data(), bytes.size(), lowerExtension(path), path);
+  std::string ext = lowerExtension(path);
+  if (ext == ".bz2") {  // name.dae.bz2: the format is the extension before .bz2
+    if (!detail::isBzip2(bytes)) throw InputError("mesh file '" + path + "' is not bzip2 data");
+    bytes = detail::bunzip(bytes, "mesh file '" + path + "'");
+    ext = lowerExtension(std::filesystem::path(path).stem().string());
+  }
+  return importMesh(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), ext, path);
 }
 
 TriangleMesh readMeshFromMemory(const void* data, std::size_t size, const std::string& extension,

@@ -17,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "bzip2.hpp"
 #include "vantage/io/atomic_file.hpp"
 #include "vantage/kernels/error.hpp"
 
@@ -33,26 +34,6 @@ std::string readAll(const std::string& path) {
   std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw FileError("cannot read point cloud file '" + path + "'");
   return data;
-}
-
-std::string bunzip(const std::string& path, const std::string& packed) {
-  bz_stream s{};
-  if (BZ2_bzDecompressInit(&s, 0, 0) != BZ_OK) throw FileError("cannot initialise bzip2 for '" + path + "'");
-  std::string out;
-  std::vector<char> buf(1 << 16);  // a chunk of output at a time; `out` grows by what the stream really holds
-  s.next_in = const_cast<char*>(packed.data());  // libbz2's API is not const-correct; it does not write here
-  s.avail_in = static_cast<unsigned>(packed.size());
-  int rc = BZ_OK;
-  while (rc == BZ_OK) {
-    s.next_out = buf.data();
-    s.avail_out = static_cast<unsigned>(buf.size());
-    rc = BZ2_bzDecompress(&s);
-    out.append(buf.data(), buf.size() - s.avail_out);
-    if (rc == BZ_OK && s.avail_in == 0 && s.avail_out != 0) break;  // input exhausted before the stream end
-  }
-  BZ2_bzDecompressEnd(&s);
-  if (rc != BZ_STREAM_END) corrupt(path, "corrupt or truncated bzip2 data");
-  return out;
 }
 
 bool startsWith(std::string_view s, std::string_view prefix) {
@@ -555,7 +536,7 @@ PointCloud readPointCloud(const std::string& path) {
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   const bool bz_magic = startsWith(data, "BZh");
   if (ext == ".bz2" && !bz_magic) corrupt(path, "is not bzip2 data");
-  if (bz_magic) data = bunzip(path, data);
+  if (bz_magic) data = detail::bunzip(data, "point cloud '" + path + "'");
   if (data.empty()) corrupt(path, "is empty");
   const std::string_view view(data);
   if (startsWith(view, "ply\n") || startsWith(view, "ply\r\n")) return readPly(path, view);
