@@ -18,7 +18,8 @@ endif()
 target_sources(vantage_cli PRIVATE cmd_map.cpp cmd_coverage.cpp)
 
 # --- world (scene, scan, survey) ---
-target_sources(vantage_cli PRIVATE cmd_scene.cpp cmd_scan.cpp cmd_survey.cpp)
+target_sources(vantage_cli PRIVATE cmd_scene.cpp cmd_scan.cpp cmd_survey.cpp ground_bound_cache.cpp
+  ground_bound_cache.hpp)
 
 # --- mission (simulate, experiments) ---
 target_sources(vantage_cli PRIVATE cmd_simulate.cpp cmd_experiments.cpp mission_run.cpp mission_run.hpp)

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "ground_bound_cache.hpp"
 #include "mission_run.hpp"
 #include "ranks.hpp"
 #include "vantage/engine/mission_config.hpp"
@@ -151,6 +153,7 @@ struct CompareArgs {
   int threads = -1;   // < 0: the configuration's mission.threads
   std::string out = "results/compare";
   bool quiet = false;
+  bool bound = true;  // the ground-visible bound per scene, for the normalised coverage
 };
 
 /// The most seeds one comparison takes (a guard against a typo such as 1-100000000).
@@ -282,11 +285,14 @@ struct RunRow {
   std::size_t collisions = 0;  // walked states whose body touches the scene
   double min_clearance_m = 0.0;
   std::vector<double> coverage_per_scan_pct;
+  double bound_pct = std::numeric_limits<double>::quiet_NaN();  // the scene's B (SPEC §4b), when computed
+  std::vector<double> walked_per_scan_m;  // distance walked before each scan (0 at the first)
 };
 
 constexpr const char* kRunsHeader =
     "scene,config,gain,planner,seed,coverage_pct,distance_m,scans,terminated_by,t_nbv_s,t_planning_s,t_all_s,"
-    "rays_per_candidate,collisions,min_clearance_m,coverage_per_scan_pct";
+    "rays_per_candidate,collisions,min_clearance_m,coverage_per_scan_pct,bound_pct,normalised_pct,"
+    "walked_per_scan_m";
 
 std::string csvRow(const RunRow& r) {
   std::ostringstream o;
@@ -297,6 +303,14 @@ std::string csvRow(const RunRow& r) {
     << fmt("%.3f", r.min_clearance_m) << ',';
   for (std::size_t k = 0; k < r.coverage_per_scan_pct.size(); ++k)
     o << (k ? ";" : "") << fmt("%.4f", r.coverage_per_scan_pct[k]);
+  o << ',';
+  if (std::isfinite(r.bound_pct) && r.bound_pct > 0.0)
+    o << fmt("%.4f", r.bound_pct) << ',' << fmt("%.4f", 100.0 * r.coverage_pct / r.bound_pct);
+  else
+    o << ',';
+  o << ',';
+  for (std::size_t k = 0; k < r.walked_per_scan_m.size(); ++k)
+    o << (k ? ";" : "") << fmt("%.3f", r.walked_per_scan_m[k]);
   return o.str();
 }
 
@@ -338,6 +352,7 @@ struct ComparePlan {
   bool has_nbv = false;
   std::vector<int> budgets;       // --budgets, in increasing order
   std::vector<int> circle_sizes;  // the circles of N scans run: the budgets and the ceiling, each once
+  std::vector<double> bound_pct;  // per scene: B in %, NaN without --bound
 };
 
 /// --budgets: scan budgets of at least 1, each once, in increasing order.
@@ -410,7 +425,15 @@ ComparePlan planCompare(const CompareArgs& a) {
     for (const auto& n : builtinSceneNames())
       if (n != "yard") names.push_back(n);
   } else {
-    names = parseEach(a.scenes, "--scenes", [](const std::string& s) { return s; });
+    // A collection's name (`corpus`, `held_out`) stands for each of its scenes.
+    const auto collections = sceneCollectionNames();
+    for (const auto& n : parseEach(a.scenes, "--scenes", [](const std::string& s) { return s; })) {
+      if (std::find(collections.begin(), collections.end(), n) == collections.end()) {
+        names.push_back(n);
+        continue;
+      }
+      for (const auto& member : sceneCollection(n)) names.push_back(member);
+    }
   }
   std::map<std::string, std::string> scene_names;  // file-name form -> name
   for (const auto& n : names) {
@@ -454,6 +477,22 @@ MissionConfig runConfig(const CompareArgs& a, const Column& col, const RunSpec& 
     c.mission.circle_scans = c.mission.max_scans;
   }
   return c;
+}
+
+/// A run's mission time without its computation (SPEC §4b): walking at the configured speed plus the
+/// scan actions, s; `scans` of them (all by default), with the walk before the last of those.
+double moveTime(const RunRow& r, const MissionOptions& o, std::size_t scans = std::numeric_limits<std::size_t>::max()) {
+  if (scans >= r.walked_per_scan_m.size() || r.walked_per_scan_m.empty())
+    return r.distance_m / o.walk_speed + static_cast<double>(r.scans) * o.scan_duration;
+  return r.walked_per_scan_m[scans - 1] / o.walk_speed + static_cast<double>(scans) * o.scan_duration;
+}
+
+/// "h:mm:ss" of a time in seconds.
+std::string hms(double s) {
+  const auto t = static_cast<long>(std::lround(s));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  return buf;
 }
 
 std::string summaryMarkdown(const ComparePlan& p, const std::vector<RunRow>& rows, int ceiling) {
@@ -558,6 +597,68 @@ std::string summaryMarkdown(const ComparePlan& p, const std::vector<RunRow>& row
             md << "— |\n";
         }
   }
+  if (p.has_nbv && has_circle) {
+    md << "\n## Normalised coverage and the cost of a mission\n\nB: the ground-visible bound (SPEC §4b, "
+          "`vantage scene bound`): the share of the surface some standing pose sees at all; c_p / B is the "
+          "normalised coverage (a mean over the seeds). d_t: metres walked; t: walking at the configured "
+          "speed plus the scan actions, without computation (h:mm:ss); NBV / circle: the ratio of the "
+          "means, the circle at the NBV's number of scans. The last column is the time a circle of N "
+          "scans takes to reach the NBV's mean final c_p, from the `--budgets` circles (linear between "
+          "the two budgets around it; \"not reached\" when no budget does; — without budgets).\n\n"
+       << "| scene | config | gain | B % | nbv c_p / B | circle c_p / B | nbv d_t | circle d_t | d_t ratio | "
+          "nbv t | circle t | t ratio | circle t to nbv c_p |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (std::size_t si = 0; si < scene_names.size(); ++si) {
+      const std::string& scene = scene_names[si];
+      const double bound = p.bound_pct.size() > si ? p.bound_pct[si] : std::numeric_limits<double>::quiet_NaN();
+      for (const auto& gain : p.gains)
+        for (const auto& column : p.columns) {
+          if (std::find(column.gains.begin(), column.gains.end(), gain) == column.gains.end()) continue;
+          const MissionOptions& o = column.config.mission;
+          const auto nbv = select(scene, "nbv", gain, column.label);
+          const auto circle = select(scene, "circle", gain, column.label);
+          if (nbv.empty() || circle.empty()) continue;
+          const double nbv_cp = stats(nbv, [](const RunRow& r) { return r.coverage_pct; }).mean;
+          const double circle_cp = stats(circle, [](const RunRow& r) { return r.coverage_pct; }).mean;
+          const double nbv_d = stats(nbv, [](const RunRow& r) { return r.distance_m; }).mean;
+          const double circle_d = stats(circle, [](const RunRow& r) { return r.distance_m; }).mean;
+          const double nbv_t = stats(nbv, [&](const RunRow& r) { return moveTime(r, o); }).mean;
+          const double circle_t = stats(circle, [&](const RunRow& r) { return moveTime(r, o); }).mean;
+          const bool has_bound = std::isfinite(bound) && bound > 0.0;
+          md << "| " << mdCell(scene) << " | " << mdCell(column.label) << " | " << gain << " | "
+             << (has_bound ? fmt("%.2f", bound) : "—") << " | "
+             << (has_bound ? fmt("%.2f", 100.0 * nbv_cp / bound) : "—") << " | "
+             << (has_bound ? fmt("%.2f", 100.0 * circle_cp / bound) : "—") << " | " << fmt("%.1f", nbv_d) << " | "
+             << fmt("%.1f", circle_d) << " | " << (circle_d > 0.0 ? fmt("%.2f", nbv_d / circle_d) : "—") << " | "
+             << hms(nbv_t) << " | " << hms(circle_t) << " | "
+             << (circle_t > 0.0 ? fmt("%.2f", nbv_t / circle_t) : "—") << " | ";
+          // The circles of the budgets: (mean c_p, mean t) in increasing budgets.
+          std::vector<std::pair<double, double>> curve;
+          for (int budget : p.budgets) {
+            const auto sel = select(scene, "circle" + std::to_string(budget), "", column.label);
+            if (sel.empty()) continue;
+            curve.emplace_back(stats(sel, [](const RunRow& r) { return r.coverage_pct; }).mean,
+                               stats(sel, [&](const RunRow& r) { return moveTime(r, o); }).mean);
+          }
+          if (curve.empty()) {
+            md << "— |\n";
+            continue;
+          }
+          std::string reached = "not reached";
+          for (std::size_t k = 0; k < curve.size(); ++k) {
+            if (curve[k].first < nbv_cp) continue;
+            double t = curve[k].second;
+            if (k > 0 && curve[k].first > curve[k - 1].first) {
+              const double f = (nbv_cp - curve[k - 1].first) / (curve[k].first - curve[k - 1].first);
+              t = curve[k - 1].second + std::clamp(f, 0.0, 1.0) * (curve[k].second - curve[k - 1].second);
+            }
+            reached = hms(t);
+            break;
+          }
+          md << reached << " |\n";
+        }
+    }
+  }
   if (p.has_nbv && !p.budgets.empty()) {
     md << "\n## Fixed budgets\n\nWith a budget of N scans the NBV covers what its first N scans cover: it "
           "does not plan for its budget, so a mission of N scans takes those (a run that ended earlier keeps "
@@ -622,7 +723,28 @@ std::vector<std::pair<double, double>> meanCurve(const std::vector<const RunRow*
   return out;
 }
 
-/// Writes coverage_<scene>[-<config>][-<gain>].svg (the suffixes when there are several); returns the
+/// Mean (mission time in minutes, coverage) at each scan index over runs; a run that ended early keeps
+/// its final time and coverage.
+std::vector<std::pair<double, double>> meanTimedCurve(const std::vector<const RunRow*>& rows,
+                                                      const MissionOptions& o) {
+  std::size_t n = 0;
+  for (const RunRow* r : rows) n = std::max(n, r->coverage_per_scan_pct.size());
+  std::vector<std::pair<double, double>> out;
+  for (std::size_t k = 0; k < n; ++k) {
+    double t = 0.0, c = 0.0;
+    for (const RunRow* r : rows) {
+      const auto& per = r->coverage_per_scan_pct;
+      if (per.empty()) continue;
+      const std::size_t at = std::min(k, per.size() - 1);
+      c += per[at];
+      t += moveTime(*r, o, at + 1) / 60.0;
+    }
+    out.emplace_back(t / static_cast<double>(rows.size()), c / static_cast<double>(rows.size()));
+  }
+  return out;
+}
+
+/// Writes coverage_<scene>[-<config>][-<gain>].svg and coverage_time_<...>.svg (the suffixes when there are several); returns the
 /// files.
 std::vector<fs::path> writeCoverageCharts(const ComparePlan& p, const std::vector<RunRow>& rows, int ceiling,
                                           const fs::path& out) {
@@ -633,23 +755,28 @@ std::vector<fs::path> writeCoverageCharts(const ComparePlan& p, const std::vecto
   for (const auto& scene : p.scenes)
     for (const auto& column : p.columns)
       for (const auto& gain : column.gains) {
-        std::vector<io::ChartSeries> series;
-        for (std::size_t i = 0; i < p.planner_labels.size(); ++i) {
-          const std::string& planner = p.planner_labels[i];
-          const bool is_ceiling = planner == ceiling_label;
-          // A budget's circle is one point of the line of budgets below, not a curve of its own.
-          const bool is_budget = std::any_of(p.budgets.begin(), p.budgets.end(),
-                                             [&](int n) { return planner == "circle" + std::to_string(n); });
-          if (is_budget && !is_ceiling) continue;
-          std::vector<const RunRow*> sel;
-          for (const auto& r : rows)
-            if (r.scene == scene.name() && r.config == column.label && r.planner == planner &&
-                (is_ceiling || r.gain == gain))
-              sel.push_back(&r);
-          if (sel.empty()) continue;
-          series.push_back({planner + (is_ceiling ? " (ceiling)" : ""), io::categoricalColour(i),
-                            meanCurve(sel), is_ceiling ? "6 4" : ""});
-        }
+        // One line per planner (the ceiling dashed), each the mean curve of its runs.
+        const auto planSeries = [&](const auto& curve) {
+          std::vector<io::ChartSeries> out;
+          for (std::size_t i = 0; i < p.planner_labels.size(); ++i) {
+            const std::string& planner = p.planner_labels[i];
+            const bool is_ceiling = planner == ceiling_label;
+            // A budget's circle is one point of the line of budgets below, not a curve of its own.
+            const bool is_budget = std::any_of(p.budgets.begin(), p.budgets.end(),
+                                               [&](int n) { return planner == "circle" + std::to_string(n); });
+            if (is_budget && !is_ceiling) continue;
+            std::vector<const RunRow*> sel;
+            for (const auto& r : rows)
+              if (r.scene == scene.name() && r.config == column.label && r.planner == planner &&
+                  (is_ceiling || r.gain == gain))
+                sel.push_back(&r);
+            if (sel.empty()) continue;
+            out.push_back({planner + (is_ceiling ? " (ceiling)" : ""), io::categoricalColour(i), curve(sel),
+                           is_ceiling ? "6 4" : ""});
+          }
+          return out;
+        };
+        std::vector<io::ChartSeries> series = planSeries([](const auto& sel) { return meanCurve(sel); });
         if (!p.budgets.empty()) {
           std::vector<std::pair<double, double>> points;  // (N, mean c_p of the circles of N)
           for (int budget : p.budgets) {
@@ -677,6 +804,21 @@ std::vector<fs::path> writeCoverageCharts(const ComparePlan& p, const std::vecto
                 title, "scan", "coverage c_p (%)", series, 0.0, 100.0,
                 "Mean over seeds " + seeds + "; a run that ended early keeps its final coverage at later scans."));
         files.push_back(file);
+
+        // The same runs against mission time (walking + scan actions, minutes): the cost of each point.
+        const MissionOptions& o = column.config.mission;
+        const std::vector<io::ChartSeries> timed =
+            planSeries([&](const auto& sel) { return meanTimedCurve(sel, o); });
+        const fs::path timed_file = out / ("coverage_time" + name.substr(std::string("coverage").size()) + ".svg");
+        io::writeFileAtomically(
+            timed_file.string(),
+            io::lineChartSvg("Coverage of " + scene.name() + " against mission time (" + column.label + ", " +
+                                 gain + ")",
+                             "mission time, min (walking + scans)", "coverage c_p (%)", timed, 0.0, 100.0,
+                             "Mean over seeds " + seeds + " of the time and the coverage at each scan; walking at " +
+                                 fmt("%.2f", o.walk_speed) + " m/s, " + fmt("%.0f", o.scan_duration) +
+                                 " s a scan; computation not counted."));
+        files.push_back(timed_file);
       }
   return files;
 }
@@ -736,6 +878,8 @@ void encodeRun(std::string& b, std::uint64_t index, const RunRow& r) {
   b += r.terminated_by;
   put(b, static_cast<std::uint64_t>(r.coverage_per_scan_pct.size()));
   for (const double c : r.coverage_per_scan_pct) put(b, c);
+  put(b, static_cast<std::uint64_t>(r.walked_per_scan_m.size()));
+  for (const double d : r.walked_per_scan_m) put(b, d);
 }
 
 /// Reads one record into rows[index] (whose labels are already set); returns the index.
@@ -758,13 +902,23 @@ std::size_t decodeRun(const std::string& b, std::size_t& at, std::vector<RunRow>
   at += n_term;
   r.coverage_per_scan_pct.resize(static_cast<std::size_t>(take<std::uint64_t>(b, at)));
   for (double& c : r.coverage_per_scan_pct) c = take<double>(b, at);
+  r.walked_per_scan_m.resize(static_cast<std::size_t>(take<std::uint64_t>(b, at)));
+  for (double& d : r.walked_per_scan_m) d = take<double>(b, at);
   return index;
 }
 
 int runCompare(const CompareArgs& a) {
   // Everything is checked before the first run.
-  const ComparePlan p = planCompare(a);
+  ComparePlan p = planCompare(a);
   checkMissions(a, p);
+  // B per scene (SPEC §4b), computed once and cached (`vantage scene bound`).
+  p.bound_pct.assign(p.scenes.size(), std::numeric_limits<double>::quiet_NaN());
+  if (a.bound)
+    for (std::size_t s = 0; s < p.scenes.size(); ++s) {
+      GroundBoundOptions o;
+      o.threads = a.threads >= 0 ? a.threads : p.columns.front().config.mission.threads;
+      p.bound_pct[s] = 100.0 * groundBoundJson(p.scenes[s], o).at("bound").get<double>();
+    }
   const fs::path out(a.out);
   createDirectory(out / "runs");
   const fs::path csv_path = out / "runs.csv";
@@ -819,7 +973,7 @@ int runCompare(const CompareArgs& a) {
                          (fileLabel(scene.name()) + "-" + fileLabel(col.label) + "-" + spec.gain + "-" +
                           label + "-s" + std::to_string(spec.seed));
     const auto t_run = std::chrono::steady_clock::now();
-    const MissionResult r = runOne(scene, c, dir.string(), false);
+    const MissionResult r = runOne(scene, c, dir.string(), false, nullptr, p.bound_pct[spec.scene] / 100.0);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
     if (spec.planner == PlannerKind::kNbv && spec.fixed_scans == 0)
       nbv_scans[key] = static_cast<int>(r.scans.size());
@@ -839,8 +993,15 @@ int runCompare(const CompareArgs& a) {
                r.rays_per_candidate,
                r.collisions,
                r.min_clearance_m,
+               {},
+               p.bound_pct[spec.scene],
                {}};
     for (const auto& s : r.scans) row.coverage_per_scan_pct.push_back(100.0 * s.coverage);
+    double walked = 0.0;
+    for (const auto& s : r.scans) {
+      row.walked_per_scan_m.push_back(walked);
+      walked += s.path_length;
+    }
     if (ranks.size() == 1) {
       csv += csvRow(row) + "\n";
       io::writeFileAtomically(csv_path.string(), csv);
@@ -873,6 +1034,7 @@ int runCompare(const CompareArgs& a) {
       rows[i].gain = spec.gain;
       rows[i].planner = spec.plannerLabel();
       rows[i].seed = spec.seed;
+      rows[i].bound_pct = p.bound_pct[spec.scene];
     }
     for (const std::string& b : all)
       for (std::size_t at = 0; at < b.size();) (void)decodeRun(b, at, rows);
@@ -891,8 +1053,9 @@ int runCompare(const CompareArgs& a) {
 
 void addCompareOptions(CLI::App* compare, CompareArgs& a) {
   compare->add_option("--scenes", a.scenes,
-                      "Comma-separated built-in scene names or scene files, or 'all' (default: every "
-                      "built-in scene but the yard)");
+                      "Comma-separated built-in scene names, scene collections (corpus, held_out) or "
+                      "their scenes (corpus/bus), scene files, or 'all' (default: every built-in scene "
+                      "but the yard)");
   compare->add_option("--planners", a.planners,
                       "Comma-separated planners of nbv, circle, random (default all three)");
   compare->add_option("--gains", a.gains,
@@ -919,6 +1082,9 @@ void addCompareOptions(CLI::App* compare, CompareArgs& a) {
       ->check(CLI::Range(0, 1024));
   compare->add_option("--out", a.out, "Output directory (default results/compare)");
   compare->add_flag("--quiet", a.quiet, "No line per finished run");
+  compare->add_flag("!--no-bound", a.bound,
+                    "Skip each scene's ground-visible bound (`vantage scene bound`, cached): no normalised "
+                    "coverage");
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "ground_bound_cache.hpp"
 #include "vantage/engine/scene.hpp"
 
 namespace vantage::cli {
@@ -20,7 +21,8 @@ nlohmann::json box(const Aabb& b) {
 std::string sceneArgumentHelp() {
   std::string builtin;
   for (const auto& n : builtinSceneNames()) builtin += (builtin.empty() ? "" : ", ") + n;
-  return "A built-in scene (" + builtin + ") or a scene file (.yaml)";
+  return "A built-in scene (" + builtin + "), a collection's scene (corpus/bus; `vantage scene list`) or a "
+         "scene file (.yaml)";
 }
 
 Command addSceneCommand(CLI::App& root) {
@@ -39,11 +41,40 @@ Command addSceneCommand(CLI::App& root) {
   exp->add_option("scene", *exp_scene, help)->required();
   exp->add_option("--out", *exp_out, "Scene file to write (.yaml); meshes go beside it")->required();
 
-  auto* list = app->add_subcommand("list", "List the built-in scenes");
+  auto* bound = app->add_subcommand(
+      "bound", "Print the ground-visible bound (SPEC §4b) as JSON: the share of the object's coverage samples that "
+               "some standing pose can see; cached per scene and parameters");
+  auto bound_scene = std::make_shared<std::string>();
+  auto bound_opts = std::make_shared<GroundBoundOptions>();
+  auto bound_no_cache = std::make_shared<bool>(false);
+  bound->add_option("scene", *bound_scene, help)->required();
+  bound->add_option("--grid", bound_opts->grid, "Pose grid spacing, m")->capture_default_str();
+  bound->add_option("--reach", bound_opts->reach,
+                    "Reach beyond the ROI's footprint, m (0: max(8 m, 1.5 x the object's height))")
+      ->capture_default_str();
+  bound->add_option("--noise-margin", bound_opts->noise_margin,
+                    "Range noise allowed beyond the 4.3 cm, m (3 sigma of the LiDAR's; 0: SPEC 4b's strict figure)")
+      ->capture_default_str();
+  bound->add_option("--max-samples", bound_opts->max_samples,
+                    "Samples tried at most: every k-th of the coverage sampling (0: all)")
+      ->capture_default_str();
+  bound->add_option("--threads", bound_opts->threads, "Threads (0: all); the result does not depend on it")
+      ->capture_default_str();
+  bound->add_flag("--no-cache", *bound_no_cache, "Compute even when a cached result exists, and do not write one");
+
+  auto* list = app->add_subcommand(
+      "list", "List the built-in scenes, then each collection's scenes as collection/name (corpus, held_out)");
 
   return {app, [=] {
             if (list->parsed()) {
               for (const auto& n : builtinSceneNames()) std::cout << n << '\n';
+              for (const auto& c : sceneCollectionNames())
+                for (const auto& n : sceneCollection(c)) std::cout << n << '\n';
+              return 0;
+            }
+            if (bound->parsed()) {
+              const Scene scene = loadScene(*bound_scene);
+              std::cout << groundBoundJson(scene, *bound_opts, !*bound_no_cache).dump(2) << '\n';
               return 0;
             }
             if (exp->parsed()) {

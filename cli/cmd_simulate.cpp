@@ -1,9 +1,12 @@
 // `vantage simulate`: the active-mapping mission on a simulated scene, with its report.
+#include <cmath>
+#include <limits>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
 
 #include "commands.hpp"
+#include "ground_bound_cache.hpp"
 #include "mission_run.hpp"
 #include "vantage/engine/mission_config.hpp"
 #include "vantage/io/atomic_file.hpp"
@@ -30,6 +33,7 @@ struct SimulateArgs {
   int max_scans = -1;
   bool print_config = false;
   bool quiet = false;
+  bool bound = false;
 };
 
 // Defaults, then --config, then the explicit flags (a flag beats the file).
@@ -47,18 +51,29 @@ MissionConfig resolveConfig(const SimulateArgs& a) {
 // Runs the mission with SIGINT ending it after the scan in progress (outputs written, status 130; a
 // second SIGINT is the default: immediate) and a checkpoint after every scan.
 int runSimulation(const Scene& scene, const std::string& source, const MissionConfig& c, const std::string& out,
-                  bool verbose, const SimulationCheckpoint* resume) {
+                  bool verbose, const SimulationCheckpoint* resume, bool bound) {
+  double ground_bound = std::numeric_limits<double>::quiet_NaN();
+  if (bound) {
+    GroundBoundOptions o;
+    o.threads = c.mission.threads;
+    ground_bound = groundBoundJson(scene, o).at("bound").get<double>();
+  }
   g_interrupted = 0;
   const auto previous = std::signal(SIGINT, [](int) {
     g_interrupted = 1;
     std::signal(SIGINT, SIG_DFL);
   });
-  const MissionResult r = runCheckpointed(scene, source, c, out, verbose, &g_interrupted, resume);
+  const MissionResult r = runCheckpointed(scene, source, c, out, verbose, &g_interrupted, resume, ground_bound);
   std::signal(SIGINT, previous == SIG_ERR ? SIG_DFL : previous);
   std::cout << "done: coverage " << fmt("%.2f", 100.0 * r.coverage) << " %, " << r.scans.size() << " scans, "
             << fmt("%.2f", r.distance_m) << " m walked, t_all " << formatMinutesSeconds(r.t_all_s) << ", t_nbv "
             << fmt("%.3f", r.t_nbv_s) << " s (" << r.rays_per_candidate << " rays/candidate), ended by "
-            << r.terminated_by << "\nreport: " << (fs::path(out) / "report.html").string() << std::endl;
+            << r.terminated_by
+            << (std::isfinite(ground_bound)
+                    ? ", normalised coverage " + fmt("%.2f", 100.0 * r.coverage / ground_bound) + " % (B " +
+                          fmt("%.2f", 100.0 * ground_bound) + " %)"
+                    : std::string())
+            << "\nreport: " << (fs::path(out) / "report.html").string() << std::endl;
   return r.terminated_by == "interrupted" ? 130 : 0;
 }
 
@@ -82,7 +97,7 @@ int resumeMission(const SimulateArgs& a) {
   std::cout << "vantage simulate: resuming " << a.resume << " after scan " << cp.scans.size() << " (scene "
             << scene.name() << ", gain " << kernels::gainKindName(c.mission.ig.gain) << ", planner "
             << plannerKindName(c.mission.planner) << ", seed " << c.mission.seed << ")" << std::endl;
-  return runSimulation(scene, cp.scene, c, a.resume, !a.quiet, &cp);
+  return runSimulation(scene, cp.scene, c, a.resume, !a.quiet, &cp, a.bound);
 }
 
 }  // namespace
@@ -110,6 +125,9 @@ Command addSimulateCommand(CLI::App& root) {
   app->add_flag("--print-config", a->print_config,
                 "Print the documented configuration with its values and exit");
   app->add_flag("--quiet", a->quiet, "Only the summary, no line per scan");
+  app->add_flag("--bound", a->bound,
+                "Also compute the scene's ground-visible bound B (`vantage scene bound`, cached) and report the "
+                "normalised coverage c_p / B");
   for (const char* other : {"--scene", "--gain", "--planner", "--seed", "--max-scans", "--config", "--out"})
     resume->excludes(app->get_option(other));
   return {app, [a] {
@@ -130,7 +148,7 @@ Command addSimulateCommand(CLI::App& root) {
                       << c.mission.planning.candidates << " candidates, output " << out << std::endl;
             std::error_code ec;
             const std::string source = fs::is_regular_file(a->scene, ec) ? fs::absolute(a->scene).string() : a->scene;
-            return runSimulation(scene, source, c, out, !a->quiet, nullptr);
+            return runSimulation(scene, source, c, out, !a->quiet, nullptr, a->bound);
           }};
 }
 

@@ -54,7 +54,7 @@ namespace {
 
 MissionResult runAndWrite(const Scene& scene, const MissionConfig& c, const std::string& dir, bool verbose,
                           const volatile std::sig_atomic_t* interrupted, const std::string* scene_source,
-                          const SimulationCheckpoint* resume) {
+                          const SimulationCheckpoint* resume, double ground_bound) {
   SimulatedMission sim(scene, c.mission, c.lidar);
   const std::size_t rays = sim.mission().raysPerCandidate();
   const fs::path d(dir);
@@ -72,12 +72,13 @@ MissionResult runAndWrite(const Scene& scene, const MissionConfig& c, const std:
       io::writeFileAtomically((d / kCheckpointFile).string(), checkpointJson(named));
     };
   }
-  const MissionResult& r = sim.run(
+  MissionResult r = sim.run(
       [&](const ScanRecord& s, const MissionStep& step) {
         if (verbose) printScan(s, step, rays);
         if (interrupted && *interrupted) sim.requestStop();
       },
       on_checkpoint, resume);
+  r.ground_bound = ground_bound;
   writeMissionReport(r, dir);
   sim.mission().map().save((d / "map.ot").string());
   sim.mission().map().save((d / "map.bt").string());
@@ -89,14 +90,14 @@ MissionResult runAndWrite(const Scene& scene, const MissionConfig& c, const std:
 }  // namespace
 
 MissionResult runOne(const Scene& scene, const MissionConfig& c, const std::string& dir, bool verbose,
-                     const volatile std::sig_atomic_t* interrupted) {
-  return runAndWrite(scene, c, dir, verbose, interrupted, nullptr, nullptr);
+                     const volatile std::sig_atomic_t* interrupted, double ground_bound) {
+  return runAndWrite(scene, c, dir, verbose, interrupted, nullptr, nullptr, ground_bound);
 }
 
 MissionResult runCheckpointed(const Scene& scene, const std::string& scene_source, const MissionConfig& config,
                               const std::string& dir, bool verbose, const volatile std::sig_atomic_t* interrupted,
-                              const SimulationCheckpoint* resume) {
-  return runAndWrite(scene, config, dir, verbose, interrupted, &scene_source, resume);
+                              const SimulationCheckpoint* resume, double ground_bound) {
+  return runAndWrite(scene, config, dir, verbose, interrupted, &scene_source, resume, ground_bound);
 }
 
 }  // namespace vantage::cli

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <csignal>
+#include <limits>
 #include <string>
 
 #include "vantage/engine/mission_config.hpp"
@@ -23,9 +24,11 @@ extern const CLI::Validator kNonNegative;
 /// configuration (config.yaml) into dir (created). With `verbose`, prints one line per scan. When
 /// `interrupted` is given and becomes non-zero (a signal handler's flag), the mission ends after the
 /// scan in progress (`terminated_by` "interrupted") and its outputs are still written.
+/// `ground_bound` (the scene's B, SPEC §4b; NaN: unknown) goes into the report and metrics.json.
 /// Returns the result.
 MissionResult runOne(const Scene& scene, const MissionConfig& config, const std::string& dir, bool verbose,
-                     const volatile std::sig_atomic_t* interrupted = nullptr);
+                     const volatile std::sig_atomic_t* interrupted = nullptr,
+                     double ground_bound = std::numeric_limits<double>::quiet_NaN());
 
 /// Where `vantage simulate` keeps a mission's checkpoint: dir/checkpoint.json.
 inline constexpr const char* kCheckpointFile = "checkpoint.json";
@@ -35,6 +38,7 @@ inline constexpr const char* kCheckpointFile = "checkpoint.json";
 /// path), and continues from `resume` when given (SimulatedMission::run).
 MissionResult runCheckpointed(const Scene& scene, const std::string& scene_source, const MissionConfig& config,
                               const std::string& dir, bool verbose, const volatile std::sig_atomic_t* interrupted,
-                              const SimulationCheckpoint* resume);
+                              const SimulationCheckpoint* resume,
+                              double ground_bound = std::numeric_limits<double>::quiet_NaN());
 
 }  // namespace vantage::cli

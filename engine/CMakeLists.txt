@@ -55,9 +55,17 @@ add_custom_command(OUTPUT ${_embedded}
   DEPENDS ${_files} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
   COMMENT "Embedding the built-in scenes' meshes"
   VERBATIM)
+# The scene collections (scenes/corpus, scenes/held_out) are files read at run time: the source
+# tree's when it is there, else the installed copy.
+include(GNUInstallDirs)
+set_source_files_properties(src/world/scene.cpp PROPERTIES COMPILE_DEFINITIONS
+  "VANTAGE_SOURCE_SCENES_DIR=\"${PROJECT_SOURCE_DIR}/scenes\";VANTAGE_INSTALLED_SCENES_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/vantage/scenes\"")
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vantage/scenes
+  PATTERN "*.py" EXCLUDE)
 target_sources(vantage_engine PRIVATE
   src/world/scene.cpp
   src/world/builtin_scenes.cpp
+  src/world/ground_bound.cpp
   src/world/builtin_yard.cpp
   src/world/lidar.cpp
   src/world/path_safety.cpp

@@ -35,6 +35,8 @@ target_sources(vantage_tests PRIVATE
 target_sources(vantage_tests PRIVATE
   io/test_mesh_io.cpp
   engine/test_scene.cpp
+  engine/test_ground_bound.cpp
+  engine/test_corpus.cpp
   engine/test_lidar.cpp
   cli/test_scan_coverage.cpp)
 
@@ -85,12 +87,15 @@ if(TARGET vantage_cli)
 endif()
 vantage_set_warnings(vantage_tests)
 
+# The programs the tests run keep their caches (the ground-visible bounds) in the build tree, not
+# in the user's home.
+set(_test_env "VANTAGE_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/cache")
 foreach(_category unit property determinism integration)
   catch_discover_tests(vantage_tests
     TEST_SPEC "[${_category}]~[slow]"
-    PROPERTIES LABELS ${_category})
+    PROPERTIES LABELS ${_category} ENVIRONMENT "${_test_env}")
 endforeach()
-catch_discover_tests(vantage_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow)
+catch_discover_tests(vantage_tests TEST_SPEC "[slow]" PROPERTIES LABELS slow ENVIRONMENT "${_test_env}")
 
 # Embedding check: install Vantage into a prefix inside the build tree, then configure, build and
 # run the consumer project in tests/consumer against the installed package only: the smoke test, the

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -67,13 +68,14 @@ std::vector<std::string> lines(const std::string& text) {
 struct Run {
   std::string scene, config, gain, planner, terminated_by;
   int seed = 0, scans = 0;
-  double coverage = 0, distance = 0, t_nbv = 0;
+  double coverage = 0, distance = 0, t_nbv = 0, bound = 0;
   std::vector<double> per_scan;
 };
 
 const char* kHeader =
     "scene,config,gain,planner,seed,coverage_pct,distance_m,scans,terminated_by,t_nbv_s,t_planning_s,t_all_s,"
-    "rays_per_candidate,collisions,min_clearance_m,coverage_per_scan_pct";
+    "rays_per_candidate,collisions,min_clearance_m,coverage_per_scan_pct,bound_pct,normalised_pct,"
+    "walked_per_scan_m";
 
 std::vector<Run> readRuns(const fs::path& csv) {
   const auto ls = lines(vantage::test::readFile(csv));
@@ -82,7 +84,7 @@ std::vector<Run> readRuns(const fs::path& csv) {
   std::vector<Run> runs;
   for (std::size_t i = 1; i < ls.size(); ++i) {
     const auto f = split(ls[i], ',');
-    REQUIRE(f.size() == 16);
+    REQUIRE(f.size() == 19);
     Run r;
     r.scene = f[0], r.config = f[1], r.gain = f[2], r.planner = f[3];
     r.seed = std::stoi(f[4]);
@@ -95,6 +97,17 @@ std::vector<Run> readRuns(const fs::path& csv) {
     CHECK(f[13] == "0");  // no walked state touches the scene
     CHECK(std::stod(f[14]) >= 0.0);
     for (const auto& c : split(f[15], ';')) r.per_scan.push_back(std::stod(c));
+    // The scene's ground-visible bound, the normalised coverage, the distance walked before each scan.
+    const double bound = r.bound = std::stod(f[16]);
+    CHECK(bound > 0.0);
+    CHECK(bound <= 100.0);
+    CHECK(std::stod(f[17]) == Approx(100.0 * r.coverage / bound).margin(1e-3));
+    std::vector<double> walked;
+    for (const auto& d : split(f[18], ';')) walked.push_back(std::stod(d));
+    CHECK(walked.size() == r.per_scan.size());
+    CHECK(walked.front() == 0.0);
+    CHECK(std::is_sorted(walked.begin(), walked.end()));
+    CHECK(walked.back() <= r.distance + 1e-3);
     runs.push_back(r);
   }
   return runs;
@@ -175,6 +188,8 @@ TEST_CASE("vantage experiments compare runs every combination and summarises it 
     CHECK(100.0 * m["coverage"].get<double>() == Approx(run.coverage).margin(1e-4));
     CHECK(m["scans"].get<int>() == run.scans);
     CHECK(m["planner"] == (run.planner == "circle3" ? "circle" : run.planner));
+    CHECK(100.0 * m["ground_bound"].get<double>() == Approx(run.bound).margin(1e-3));
+    CHECK(m["normalised_coverage"].get<double>() == Approx(run.coverage / run.bound).margin(1e-5));
   }
 
   // summary.md: one row per (scene, planner) in the documented order, with mean / min / max that
@@ -236,6 +251,43 @@ TEST_CASE("vantage experiments compare runs every combination and summarises it 
   }
   CHECK(verdict[0][0] == "car");
   CHECK(verdict[1][0] == "crate");
+
+  // The normalised coverage and the cost: B from runs.csv's bound, distances and mission times
+  // (0.5 m/s, 20 s a scan) from its runs; no budgets, so no time to reach.
+  const auto cost = tableRows(summary, 13);
+  REQUIRE(cost.size() == 2);
+  for (const auto& row : cost) {
+    const std::string& s = row[0];
+    INFO(s);
+    std::vector<double> d_nbv, d_circle, t_nbv, t_circle;
+    double bound = 0.0;
+    for (const auto& run : runs) {
+      if (run.scene != s) continue;
+      bound = run.bound;
+      const double t = run.distance / 0.5 + 20.0 * run.scans;
+      if (run.planner == "nbv") d_nbv.push_back(run.distance), t_nbv.push_back(t);
+      if (run.planner == "circle") d_circle.push_back(run.distance), t_circle.push_back(t);
+    }
+    CHECK(std::stod(row[3]) == Approx(bound).margin(0.006));
+    CHECK(std::stod(row[4]) == Approx(100.0 * mean_cp[s + "nbv"] / bound).margin(0.01));
+    CHECK(std::stod(row[5]) == Approx(100.0 * mean_cp[s + "circle"] / bound).margin(0.01));
+    CHECK(std::stod(row[6]) == Approx(mean(d_nbv)).margin(0.06));
+    CHECK(std::stod(row[7]) == Approx(mean(d_circle)).margin(0.06));
+    if (mean(d_circle) > 0.5) CHECK(std::stod(row[8]) == Approx(mean(d_nbv) / mean(d_circle)).margin(0.01));
+    const auto seconds = [](const std::string& hms) {
+      return 3600.0 * std::stod(hms.substr(0, hms.find(':'))) + 60.0 * std::stod(hms.substr(hms.find(':') + 1, 2)) +
+             std::stod(hms.substr(hms.rfind(':') + 1));
+    };
+    CHECK(seconds(row[9]) == Approx(mean(t_nbv)).margin(1.0));
+    CHECK(seconds(row[10]) == Approx(mean(t_circle)).margin(1.0));
+    CHECK(row[12] == "—");
+  }
+  // Each scene's chart against mission time, beside the one against scans.
+  for (const char* scene : {"car", "crate"}) {
+    const std::string svg = vantage::test::readFile(out / ("coverage_time_" + std::string(scene) + ".svg"));
+    CHECK(count(svg, "<polyline") == 4);
+    CHECK_THAT(svg, Catch::Contains("mission time"));
+  }
 
   // One chart per scene, one line per planner, the averaging said in the note.
   for (const char* scene : {"car", "crate"}) {
@@ -306,6 +358,43 @@ TEST_CASE("vantage experiments compare --budgets sets circles of N scans against
     CHECK(std::stod(row[7]) == Approx(mean(nbv) - mean(circle)).margin(0.011));
     CHECK(row[8] == std::to_string(wins));
     CHECK(row[9] == std::to_string(ended));
+  }
+
+  // The circles' time to the NBV's final coverage, linear between the budgets around it.
+  const auto cost = tableRows(summary, 13);
+  REQUIRE(cost.size() == 1);
+  {
+    auto meanOf = [&](const std::string& planner, bool time) {
+      double sum = 0.0;
+      for (int seed : {1, 2}) {
+        const Run& run = *by.at(planner + "/" + std::to_string(seed));
+        sum += time ? run.distance / 0.5 + 20.0 * run.scans : run.coverage;
+      }
+      return sum / 2.0;
+    };
+    const double target = meanOf("nbv", false);
+    const double c1 = meanOf("circle1", false), c2 = meanOf("circle2", false);
+    const double t1 = meanOf("circle1", true), t2 = meanOf("circle2", true);
+    std::string expected = "not reached";
+    const auto hms = [](double t) {
+      const long v = std::lround(t);
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", v / 3600, (v / 60) % 60, v % 60);
+      return std::string(buf);
+    };
+    if (c1 >= target) expected = hms(t1);
+    else if (c2 >= target) expected = hms(t1 + (target - c1) / (c2 - c1) * (t2 - t1));
+    INFO("target " << target << " circles " << c1 << " " << c2);
+    // Within a second: the cells are the means of the printed runs.
+    if (expected == "not reached" || cost[0][12] == "not reached") {
+      CHECK(cost[0][12] == expected);
+    } else {
+      const auto seconds = [](const std::string& h) {
+        return 3600.0 * std::stod(h.substr(0, h.find(':'))) + 60.0 * std::stod(h.substr(h.find(':') + 1, 2)) +
+               std::stod(h.substr(h.rfind(':') + 1));
+      };
+      CHECK(seconds(cost[0][12]) == Approx(seconds(expected)).margin(1.0));
+    }
   }
 
   // The chart: the NBV, the circle, the ceiling's curve, and the budgets' circles as one line.
@@ -398,7 +487,7 @@ TEST_CASE("vantage experiments compare gives the same outputs for any thread cou
     std::string s;
     for (const auto& line : lines(vantage::test::readFile(dir / t / "runs.csv"))) {
       auto f = split(line, ',');
-      REQUIRE(f.size() == 16);
+      REQUIRE(f.size() == 19);
       f.erase(f.begin() + 9, f.begin() + 12);
       for (const auto& x : f) s += x + ",";
       s += "\n";

@@ -184,3 +184,11 @@ TEST_CASE("the yard plans its first decision east and west of the site with defa
           "[integration][slow]") {
   checkFirstDecisions({"yard"}, {0, 4}, defaultSettings());
 }
+
+TEST_CASE("every corpus scene plans its first decision east and west of the object (light settings)",
+          "[integration]") {
+  // The twelve real objects of scenes/corpus/, loaded by name from the scene library.
+  const auto corpus = vantage::sceneCollection("corpus");
+  REQUIRE(corpus.size() == 12);
+  checkFirstDecisions(corpus, {0, 4}, lightSettings());
+}

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "test_meshes.hpp"
 #include "vantage/engine/mission_config.hpp"
 #include "vantage/engine/path_safety.hpp"
 #include "vantage/engine/scene.hpp"
@@ -19,18 +20,7 @@ using vantage::TriangleMesh;
 
 namespace {
 
-/// A closed axis-aligned box of 12 triangles.
-TriangleMesh box(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
-  TriangleMesh m;
-  for (int i = 0; i < 8; ++i)
-    m.vertices.emplace_back((i & 1) ? hi.x() : lo.x(), (i & 2) ? hi.y() : lo.y(), (i & 4) ? hi.z() : lo.z());
-  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& f : faces) {
-    m.triangles.emplace_back(f[0], f[1], f[2]);
-    m.triangles.emplace_back(f[0], f[2], f[3]);
-  }
-  return m;
-}
+using vantage::test::boxMesh;
 
 }  // namespace
 
@@ -38,10 +28,10 @@ TEST_CASE("path safety: exact clearance to a box, only inside the body's height 
   // Object: a 1 m cube at x in [2, 3]. Surroundings: a kerb (0.1 m, below the band) at y in [2, 2.2],
   // a beam above the band (0.8–1.0 m) at y in [-2.2, -2], a table top in the band (0.5–0.55 m) at x in
   // [-8, -7].
-  std::vector<ScenePart> parts{{"kerb", box({-5.f, 2.f, 0.f}, {5.f, 2.2f, 0.1f}), true},
-                               {"beam", box({-5.f, -2.2f, 0.8f}, {5.f, -2.f, 1.0f}), false},
-                               {"table", box({-8.f, -1.f, 0.5f}, {-7.f, 1.f, 0.55f}), false}};
-  const Scene scene("probe", box({2.f, -0.5f, 0.f}, {3.f, 0.5f, 1.f}), parts, 0.0, std::nullopt, 1.0,
+  std::vector<ScenePart> parts{{"kerb", boxMesh({-5.f, 2.f, 0.f}, {5.f, 2.2f, 0.1f}), true},
+                               {"beam", boxMesh({-5.f, -2.2f, 0.8f}, {5.f, -2.f, 1.0f}), false},
+                               {"table", boxMesh({-8.f, -1.f, 0.5f}, {-7.f, 1.f, 0.55f}), false}};
+  const Scene scene("probe", boxMesh({2.f, -0.5f, 0.f}, {3.f, 0.5f, 1.f}), parts, 0.0, std::nullopt, 1.0,
                     {0.0, 0.0, 0.0});
   const BodyShape body{0.45, 0.15, 0.70};
   const PathSafetyChecker c(scene, body, 2.0);

@@ -131,6 +131,11 @@ TEST_CASE("mesh loaders reject empty, truncated, corrupt and wrong-format files 
       {write("obj.ply", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), "not a PLY"},
       {write("json.dae", "{\"mesh\": [1, 2, 3]}"), "not a Collada"},
       {write("mesh.xyz", "1 2 3\n"), "unsupported extension"},
+      {write("plain.obj.bz2", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), "not bzip2 data"},
+      {truncated(data.parent_path().parent_path() / "scenes/models/bus/bus.obj.bz2", "trunc.obj.bz2", 0.5),
+       "corrupt or truncated bzip2"},
+      {write("garbled.dae.bz2", std::string("BZh91AY&SY") + std::string(200, 'x')), "corrupt or truncated bzip2"},
+      {write("noformat.bz2", "BZh9"), "corrupt or truncated bzip2"},
   };
   for (const auto& [path, needle] : cases) {
     const std::string what = oneLineError(path);

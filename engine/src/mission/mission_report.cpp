@@ -247,6 +247,11 @@ std::string reportHtml(const MissionResult& r) {
             : "<p>No collision: the smallest clearance of the body along the walked path is " +
                   fixed(r.min_clearance_m, 3) + " m (" + std::to_string(r.path_states) +
                   " states checked).</p>\n")
+    << (std::isfinite(r.ground_bound)
+            ? "<p>Ground-visible bound B (the share of the surface some standing pose sees at all): " +
+                  fixed(100.0 * r.ground_bound, 2) + " %; normalised coverage c<sub>p</sub> / B: <b>" +
+                  fixed(r.ground_bound > 0.0 ? 100.0 * r.coverage / r.ground_bound : 0.0, 2) + " %</b>.</p>\n"
+            : std::string())
     << "<table><tr><th>c<sub>p</sub> %</th><th>d<sub>t</sub> m</th><th>n<sub>s</sub></th>"
        "<th>t<sub>all</sub></th><th>t<sub>nbv</sub> "
        "s</th><th>rays/candidate</th><th>candidates</th></tr>\n<tr><td>"
@@ -299,6 +304,13 @@ std::string missionMetricsJson(const MissionResult& r) {
   j["planner"] = r.planner;
   j["seed"] = r.seed;
   j["coverage"] = r.coverage;
+  if (std::isfinite(r.ground_bound)) {
+    j["ground_bound"] = r.ground_bound;
+    j["normalised_coverage"] = r.ground_bound > 0.0 ? r.coverage / r.ground_bound : 0.0;
+  } else {
+    j["ground_bound"] = nullptr;
+    j["normalised_coverage"] = nullptr;
+  }
   j["distance_m"] = r.distance_m;
   j["scans"] = r.scans.size();
   j["terminated_by"] = r.terminated_by;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 
@@ -200,16 +201,63 @@ std::vector<std::string> exportScene(const Scene& scene, const std::string& yaml
   return files;
 }
 
+std::string sceneLibraryDirectory() {
+  if (const char* env = std::getenv("VANTAGE_SCENES"); env != nullptr && *env != '\0') return env;
+  std::error_code ec;
+  for (const char* dir : {VANTAGE_SOURCE_SCENES_DIR, VANTAGE_INSTALLED_SCENES_DIR})
+    if (fs::is_directory(dir, ec)) return dir;
+  return VANTAGE_INSTALLED_SCENES_DIR;
+}
+
+std::vector<std::string> sceneCollectionNames() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  const fs::path root = sceneLibraryDirectory();
+  for (fs::directory_iterator it(root, ec), end; !ec && it != end; it.increment(ec)) {
+    if (!it->is_directory(ec)) continue;
+    bool has_scene = false;
+    for (const auto& f : fs::directory_iterator(it->path(), ec)) has_scene |= f.path().extension() == ".yaml";
+    if (has_scene) names.push_back(it->path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::vector<std::string> sceneCollection(const std::string& collection) {
+  const auto known = sceneCollectionNames();
+  if (std::find(known.begin(), known.end(), collection) == known.end()) {
+    std::string list;
+    for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
+    throw InputError("unknown scene collection '" + collection + "' in " + sceneLibraryDirectory() +
+                     " (collections: " + (list.empty() ? "none" : list) + ")");
+  }
+  std::vector<std::string> scenes;
+  std::error_code ec;
+  for (const auto& f : fs::directory_iterator(fs::path(sceneLibraryDirectory()) / collection, ec))
+    if (f.path().extension() == ".yaml") scenes.push_back(collection + "/" + f.path().stem().string());
+  std::sort(scenes.begin(), scenes.end());
+  return scenes;
+}
+
 Scene loadScene(const std::string& name_or_file) {
   const auto names = builtinSceneNames();
   if (std::find(names.begin(), names.end(), name_or_file) != names.end()) return builtinScene(name_or_file);
   const std::string ext = fs::path(name_or_file).extension().string();
   std::error_code ec;
   if (ext == ".yaml" || ext == ".yml" || fs::exists(name_or_file, ec)) return Scene::fromFile(name_or_file);
+  // "<collection>/<stem>": a scene of the library.
+  if (const auto slash = name_or_file.find('/'); slash != std::string::npos && ext.empty()) {
+    const fs::path file = fs::path(sceneLibraryDirectory()) / (name_or_file + ".yaml");
+    if (fs::is_regular_file(file, ec)) return Scene::fromFile(file.string());
+    const auto scenes = sceneCollection(name_or_file.substr(0, slash));  // throws for an unknown collection
+    std::string list;
+    for (const auto& n : scenes) list += (list.empty() ? "" : ", ") + n;
+    throw InputError("unknown scene '" + name_or_file + "' (" + list + ")");
+  }
   std::string known;
   for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
   throw InputError("unknown scene '" + name_or_file + "' (built-in scenes: " + known +
-                   "; or a .yaml scene file)");
+                   "; a collection's scene as collection/name, `vantage scene list`; or a .yaml scene file)");
 }
 
 }  // namespace vantage

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -85,6 +86,9 @@ struct MissionResult {
   std::size_t collisions = 0;
   double min_clearance_m = 0.0;
   double coverage = 0.0;      ///< final c_p (0–1)
+  /// The scene's ground-visible bound B (SPEC §4b, 0–1) when the caller computed it, else NaN; the
+  /// report and metrics.json then give the normalised coverage c_p / B beside c_p.
+  double ground_bound = std::numeric_limits<double>::quiet_NaN();
   std::string terminated_by;  ///< "utility_threshold", "scan_budget", "no_candidates", "no_path", "interrupted"
   double t_all_s = 0.0;       ///< walking + scan actions + measured computation (SPEC §4)
   double t_compute_s = 0.0;   ///< measured computation only

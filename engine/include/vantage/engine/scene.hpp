@@ -104,8 +104,23 @@ class Scene {
 /// vantage::InputError for an unknown name (the message lists the known ones).
 [[nodiscard]] Scene builtinScene(const std::string& name);
 
-/// A built-in scene by name, or else a scene file by path (anything ending in .yaml/.yml or naming
-/// an existing file). Throws vantage::InputError naming the known scenes when it is neither.
+/// The directory of the scene collections: $VANTAGE_SCENES when set, else the source tree's
+/// scenes/ (a build tree's program), else the installed share/vantage/scenes. Each collection is a
+/// subdirectory of scene files: "corpus" (twelve real Gazebo models, each alone on flat ground) and
+/// "held_out" (procedural objects no default was chosen on).
+[[nodiscard]] std::string sceneLibraryDirectory();
+
+/// The names of the scene collections in sceneLibraryDirectory() ("corpus", "held_out"), sorted;
+/// none when the directory is missing.
+[[nodiscard]] std::vector<std::string> sceneCollectionNames();
+
+/// The scenes of a collection as "<collection>/<stem>" (loadScene() takes them), sorted by name.
+/// Throws vantage::InputError for a collection that does not exist (the message lists those that do).
+[[nodiscard]] std::vector<std::string> sceneCollection(const std::string& collection);
+
+/// A built-in scene by name, a collection's scene by "<collection>/<stem>" (sceneCollection()), or
+/// else a scene file by path (anything ending in .yaml/.yml or naming an existing file). Throws
+/// vantage::InputError naming the known scenes when it is none of these.
 [[nodiscard]] Scene loadScene(const std::string& name_or_file);
 
 /// Writes `scene` as a scene file at yaml_path with its meshes as binary PLY files beside it
