@@ -713,6 +713,20 @@ TEST_CASE(
   CHECK(m1["scans"] == 2);
   CHECK(m1["terminated_by"] == "scan_budget");
   CHECK(m1 == metrics("2"));
+  CHECK(m1["ground_bound"].is_null());  // without --bound
+
+  // --bound: the scene's ground-visible bound and the normalised coverage beside c_p.
+  const auto bounded = vantage::test::runCli("simulate --scene car --seed 5 --threads 2 --bound --quiet" + config +
+                                                 " --out \"" + (dir / "bound").string() + "\"",
+                                             "simulate-bound");
+  INFO(bounded.err);
+  REQUIRE(bounded.status == 0);
+  CHECK_THAT(bounded.out, Catch::Contains("normalised coverage"));
+  const auto mb = nlohmann::json::parse(vantage::test::readFile(dir / "bound" / "metrics.json"));
+  CHECK(mb["ground_bound"].get<double>() == Approx(0.6184).margin(5e-4));  // the car's B (docs/RESULTS.md)
+  CHECK(mb["normalised_coverage"].get<double>() ==
+        Approx(mb["coverage"].get<double>() / mb["ground_bound"].get<double>()).epsilon(1e-12));
+  CHECK(mb["coverage"] == m1["coverage"]);
   // scans.csv without its t_* columns (the last two).
   auto untimed = [&](const char* t) {
     std::istringstream in(vantage::test::readFile(dir / t / "scans.csv"));
