@@ -265,14 +265,15 @@ class ReduceBody {
   ReduceBody(const Value& identity, const RealBody& body, const Reduction& reduction,
              FirstError<Key>* errors, const Tokens* t)
       : identity_(&identity), body_(&body), reduction_(&reduction), errors_(errors), tokens_(t),
-        value_(identity) {}
+        after_fork_(*t), value_(identity) {}
   ReduceBody(ReduceBody& left, tbb::split)
       : identity_(left.identity_),
         body_(left.body_),
         reduction_(left.reduction_),
         errors_(left.errors_),
         tokens_(left.tokens_),
-        value_(identityAfterFork(*tokens_, *identity_, copy_error_)) {}
+        after_fork_(*tokens_),
+        value_(copyIdentity(*identity_, copy_error_)) {}
   ReduceBody(const ReduceBody&) = delete;
   ReduceBody& operator=(const ReduceBody&) = delete;
 
@@ -316,9 +317,7 @@ class ReduceBody {
   }
 
  private:
-  static std::optional<Value> identityAfterFork(const Tokens& t, const Value& identity,
-                                                std::exception_ptr& error) noexcept {
-    acquireFork(t);
+  static std::optional<Value> copyIdentity(const Value& identity, std::exception_ptr& error) noexcept {
     try {
       return std::optional<Value>(identity);
     } catch (...) {
@@ -332,9 +331,15 @@ class ReduceBody {
   TaskPtr<const Reduction> reduction_;
   TaskPtr<FirstError<Key>> errors_;
   TaskPtr<const Tokens> tokens_;
+  // The members below are the first plain writes of a body the thief constructs, in memory of TBB's
+  // node pool that another thread used last (a body of an earlier call, destroyed by its caller):
+  // they come after the fork token is acquired, which orders them after that caller.
+  struct AfterFork {
+    explicit AfterFork(const Tokens& t) noexcept { acquireFork(t); }
+  } after_fork_;
   std::exception_ptr copy_error_;  // before value_: set while value_ is initialised
   std::optional<Key> first_key_;   // the first range this body ran
-  std::optional<Value> value_;     // last: initialised after the fork token is acquired
+  std::optional<Value> value_;
 };
 
 /// parallel_sort's comparator: every comparison between the acquire and the release of one token.
