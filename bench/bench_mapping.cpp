@@ -2,9 +2,22 @@
 // binary and run, on a single VLP-16 revolution (16 x 1800 = 28 800 rays) in a synthetic yard and on
 // the two real scans of tests/data. Before timing, each case checks that both trees are identical
 // (node count and the .ot bytes).
+//
+// Map files: OccupancyMap::load (the file checked, then read on 1 or 2 threads) against OctoMap's
+// readBinary / AbstractOcTree::read, on tests/data's geb079.bt and the same map written as .ot, and
+// on every file named in VANTAGE_BENCH_MAPS (colon-separated; bench/map_load.sh makes the site maps).
+// Before timing, each file is read both ways and the trees' .ot bytes compared.
 #include <benchmark/benchmark.h>
 
+#include <octomap/AbstractOcTree.h>
 #include <octomap/OcTree.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <vector>
 
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +27,7 @@
 
 #include "support/synthetic_sweep.hpp"
 #include "vantage/engine/map_builder.hpp"
+#include "vantage/engine/occupancy_map.hpp"
 #include "vantage/io/point_cloud_io.hpp"
 
 namespace {
@@ -141,6 +155,102 @@ BENCHMARK(BM_Vantage_InsertSweep)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+/// OctoMap's own reader of a .bt or .ot file (the format by the first line, as OccupancyMap::load).
+std::unique_ptr<octomap::OcTree> octomapRead(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string first;
+  std::getline(in, first);
+  in.close();
+  std::stringstream quiet;  // OctoMap reports progress on std::cout and std::cerr
+  auto* out = std::cout.rdbuf(quiet.rdbuf());
+  auto* err = std::cerr.rdbuf(quiet.rdbuf());
+  std::unique_ptr<octomap::OcTree> tree;
+  if (first.rfind("# Octomap OcTree binary file", 0) == 0) {
+    tree = std::make_unique<octomap::OcTree>(0.1);
+    if (!tree->readBinary(path)) tree.reset();
+  } else {
+    std::unique_ptr<octomap::AbstractOcTree> a(octomap::AbstractOcTree::read(path));
+    if (auto* t = dynamic_cast<octomap::OcTree*>(a.get())) {
+      a.release();
+      tree.reset(t);
+    }
+  }
+  std::cout.rdbuf(out);
+  std::cerr.rdbuf(err);
+  if (!tree) throw std::runtime_error("OctoMap cannot read '" + path + "'");
+  return tree;
+}
+
+std::string otBytes(const octomap::OcTree& tree) {
+  std::ostringstream s;
+  tree.write(s);
+  return s.str();
+}
+
+void BM_OctoMap_ReadMap(benchmark::State& state, const std::string& path) {
+  std::size_t nodes = 0;
+  for (auto _ : state) {
+    const auto tree = octomapRead(path);
+    nodes = tree->size();
+    benchmark::DoNotOptimize(nodes);
+  }
+  state.counters["nodes"] = static_cast<double>(nodes);
+  state.counters["MB"] = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
+}
+
+void BM_Vantage_LoadMap(benchmark::State& state, const std::string& path) {
+  const int threads = static_cast<int>(state.range(0));
+  std::size_t nodes = 0;
+  for (auto _ : state) {
+    const auto map = vantage::OccupancyMap::load(path, threads);
+    nodes = map.tree().size();
+    benchmark::DoNotOptimize(nodes);
+  }
+  state.counters["nodes"] = static_cast<double>(nodes);
+  state.counters["MB"] = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
+}
+
+/// The map files to read: geb079.bt, its .ot (written next to the system's temporary files), and
+/// VANTAGE_BENCH_MAPS. Each is checked: both readers give the same .ot bytes.
+std::vector<std::string> mapFiles() {
+  const std::string geb = std::string(VANTAGE_BENCH_DATA_DIR) + "/octree_bt/geb079.bt";
+  const std::string geb_ot = (std::filesystem::temp_directory_path() / "vantage_bench_geb079.ot").string();
+  vantage::OccupancyMap::load(geb).save(geb_ot);
+  std::vector<std::string> files = {geb, geb_ot};
+  if (const char* extra = std::getenv("VANTAGE_BENCH_MAPS"); extra != nullptr) {
+    std::stringstream list(extra);
+    for (std::string f; std::getline(list, f, ':');)
+      if (!f.empty()) files.push_back(f);
+  }
+  for (const auto& f : files)
+    if (otBytes(vantage::OccupancyMap::load(f).tree()) != otBytes(*octomapRead(f)))
+      throw std::runtime_error("the two readers give different trees of '" + f + "'");
+  return files;
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  try {
+    for (const auto& f : mapFiles()) {
+      const std::string name = std::filesystem::path(f).filename().string();
+      benchmark::RegisterBenchmark(("BM_OctoMap_ReadMap/" + name).c_str(), BM_OctoMap_ReadMap, f)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+      benchmark::RegisterBenchmark(("BM_Vantage_LoadMap/" + name).c_str(), BM_Vantage_LoadMap, f)
+          ->ArgName("threads")
+          ->Arg(1)
+          ->Arg(2)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "bench_mapping: " << e.what() << "\n";
+    return 1;
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

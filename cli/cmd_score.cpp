@@ -154,7 +154,7 @@ Command addScoreCommand(CLI::App& root) {
         };
         const auto rows = io::readCandidatesCsv(args->candidates);
         auto t0 = std::chrono::steady_clock::now();
-        const OccupancyMap map = OccupancyMap::load(args->map);
+        const OccupancyMap map = OccupancyMap::load(args->map, options.threads);
         const double load_s = since(t0);
         Scorer scorer(options);
         scorer.setMap(map);

@@ -7,6 +7,8 @@ vantage_add_layer(engine
   SOURCES
     src/build_info.cpp
     src/map/occupancy_map.cpp
+    src/map/octree_file.cpp
+    src/map/octree_file.hpp
     src/parallel.cpp
   PUBLIC_DEPS
     vantage::kernels

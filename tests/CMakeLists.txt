@@ -16,6 +16,7 @@ add_executable(vantage_tests
   io/test_svg.cpp
   planners/test_costs.cpp
   engine/test_occupancy_map.cpp
+  engine/test_octree_reader.cpp
   engine/test_parallel.cpp
   cli/test_cli.cpp
   cli/test_cli_bad_input.cpp)

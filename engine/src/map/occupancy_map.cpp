@@ -1,20 +1,16 @@
 // OccupancyMap over octomap::OcTree: construction, file formats, ROI, queries.
 #include "vantage/engine/occupancy_map.hpp"
 
-#include <octomap/AbstractOcTree.h>
 #include <octomap/OcTree.h>
 
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
-#include <limits>
-#include <sstream>
+#include <stdexcept>
 #include <string_view>
 
+#include "octree_file.hpp"
+#include "vantage/engine/parallel.hpp"
 #include "vantage/io/atomic_file.hpp"
 #include "vantage/kernels/error.hpp"
 
@@ -33,161 +29,6 @@ std::string extensionOf(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return ext;
-}
-
-// ---- checking an OctoMap file before OctoMap reads it ------------------------------------------
-// Both formats (octomap/AbstractOccupancyOcTree.cpp, AbstractOcTree.cpp, OcTreeBaseImpl.hxx) are a
-// text header of "id", "size" (the number of nodes, inner and leaves), "res" and "data" lines, then
-// the nodes depth first. `.bt`: per inner node two bytes holding two bits per child (10 free leaf,
-// 01 occupied leaf, 11 inner node, 00 no child). `.ot`: per node its float log-odds and a byte with
-// one bit per existing child.
-
-constexpr const char* kBinaryFirstLine = "# Octomap OcTree binary file";
-constexpr const char* kFullFirstLine = "# Octomap OcTree file";
-constexpr int kTreeDepth = 16;           // OcTree's fixed depth (OcTreeBaseImpl tree_depth)
-constexpr double kMinResolution = 1e-4;  // 0.1 mm: finer keys than any sensor resolves
-constexpr double kMaxResolution = 1e3;   // 1 km voxels: 65.5 km across at depth 16
-
-[[noreturn]] void badOctree(const std::string& kind, const std::string& path, const std::string& why) {
-  throw InputError("OctoMap " + kind + " file '" + path + "': " + why);
-}
-
-struct OctreeFile {
-  double resolution = 0.0;
-  std::size_t nodes = 0;        ///< the header's size, checked against the data
-  std::size_t data_offset = 0;  ///< first byte after the "data" line
-  std::string canonical_header;
-};
-
-class OctreeChecker {
- public:
-  OctreeChecker(const std::string& path, std::string_view data, std::size_t pos, bool binary)
-      : path_(path), data_(data), pos_(pos), kind_(binary ? ".bt" : ".ot") {}
-
-  [[noreturn]] void fail(const std::string& why) const { badOctree(kind_, path_, why); }
-
-  /// Walks one .bt inner node at `depth` (its children lie at depth + 1).
-  void binaryNode(int depth) {
-    if (data_.size() - pos_ < 2) fail("truncated node data");
-    const auto low = static_cast<unsigned char>(data_[pos_]),
-               high = static_cast<unsigned char>(data_[pos_ + 1]);
-    pos_ += 2;
-    int n_inner = 0;
-    for (int i = 0; i < 8; ++i) {
-      const unsigned bits = ((i < 4 ? low : high) >> (2 * (i % 4))) & 3u;
-      if (bits == 0) continue;
-      ++nodes_;
-      if (bits == 3) ++n_inner;  // an inner node: its own two bytes follow, in child order
-    }
-    if (n_inner > 0 && depth + 1 >= kTreeDepth)
-      fail("nodes nest deeper than the tree's " + std::to_string(kTreeDepth) + " levels");
-    for (int k = 0; k < n_inner; ++k) {
-      const std::size_t before = nodes_;
-      binaryNode(depth + 1);
-      if (nodes_ == before)
-        fail("an inner node has no children");  // OctoMap would make it a leaf of log-odds -FLT_MAX
-    }
-  }
-
-  /// Walks one .ot node at `depth`.
-  void fullNode(int depth) {
-    float log_odds = 0.0f;
-    if (data_.size() - pos_ < sizeof log_odds + 1) fail("truncated node data");
-    std::memcpy(&log_odds, data_.data() + pos_, sizeof log_odds);
-    const auto children = static_cast<unsigned char>(data_[pos_ + sizeof log_odds]);
-    pos_ += sizeof log_odds + 1;
-    ++nodes_;
-    if (!std::isfinite(log_odds)) fail("node " + std::to_string(nodes_ - 1) + " has a non-finite log-odds");
-    if (children != 0 && depth >= kTreeDepth)
-      fail("nodes nest deeper than the tree's " + std::to_string(kTreeDepth) + " levels");
-    for (int i = 0; i < 8; ++i)
-      if (children & (1u << i)) fullNode(depth + 1);
-  }
-
-  [[nodiscard]] std::size_t nodes() const noexcept { return nodes_; }
-
- private:
-  std::string path_;
-  std::string_view data_;
-  std::size_t pos_;
-  std::string kind_;
-  std::size_t nodes_ = 0;
-};
-
-OctreeFile checkOctreeFile(const std::string& path, const std::string& data, bool binary) {
-  const std::string kind = binary ? ".bt" : ".ot";
-  auto fail = [&](const std::string& why) { badOctree(kind, path, why); };
-  // The header, token by token as OctoMap's readBinaryFileHeader/readHeader read it.
-  std::istringstream s(data);
-  std::string first, token, id;
-  std::getline(s, first);
-  unsigned long long size = 0;
-  double res = 0.0;
-  bool have_size = false, have_res = false, have_data = false;
-  auto skipLine = [&] {
-    std::string rest;
-    std::getline(s, rest);
-  };
-  while (!have_data && s >> token) {
-    if (token == "data") {
-      skipLine();
-      have_data = true;
-    } else if (token[0] == '#') {
-      skipLine();
-    } else if (token == "id") {
-      if (!(s >> id)) fail("header line 'id' has no value");
-    } else if (token == "size") {
-      std::string value;
-      s >> value;
-      if (value.empty() || value.find_first_not_of("0123456789") != std::string::npos)
-        fail("header 'size' must be a number of nodes, got '" + value + "'");
-      errno = 0;
-      size = std::strtoull(value.c_str(), nullptr, 10);
-      if (errno == ERANGE || size > std::numeric_limits<unsigned>::max())
-        fail("header 'size' " + value + " is too large");
-      have_size = true;
-    } else if (token == "res") {
-      std::string value;
-      s >> value;
-      char* end = nullptr;
-      res = std::strtod(value.c_str(), &end);
-      if (value.empty() || *end != '\0' || !std::isfinite(res))
-        fail("header 'res' must be a finite number of metres, got '" + value + "'");
-      have_res = true;
-    } else {
-      skipLine();  // OctoMap skips unknown keywords too
-    }
-  }
-  if (!have_data) fail("header has no 'data' line (truncated?)");
-  if (id != "OcTree") fail("holds an octree of type '" + id + "', expected OcTree");
-  if (!have_size) fail("header has no 'size'");
-  if (!have_res) fail("header has no 'res'");
-  if (!(res >= kMinResolution && res <= kMaxResolution))
-    fail("resolution " + std::to_string(res) + " m is outside [0.0001, 1000]");
-  OctreeFile file;
-  file.resolution = res;
-  file.nodes = static_cast<std::size_t>(size);
-  file.data_offset = s.eof() ? data.size() : static_cast<std::size_t>(s.tellg());
-  if (size > 0) {
-    OctreeChecker walk(path, data, file.data_offset, binary);
-    if (binary) {
-      walk.binaryNode(0);
-      if (walk.nodes() + 1 != size)  // + 1: the root, which has no bits of its own
-        fail("header says " + std::to_string(size) + " nodes, the data holds " +
-             std::to_string(walk.nodes() + 1));
-    } else {
-      walk.fullNode(0);
-      if (walk.nodes() != size)
-        fail("header says " + std::to_string(size) + " nodes, the data holds " +
-             std::to_string(walk.nodes()));
-    }
-  }
-  std::ostringstream header;
-  header.precision(17);  // round-trips the resolution
-  header << (binary ? kBinaryFirstLine : kFullFirstLine) << "\nid OcTree\nsize " << size << "\nres " << res
-         << "\ndata\n";
-  file.canonical_header = header.str();
-  return file;
 }
 
 }  // namespace
@@ -213,38 +54,26 @@ OccupancyMap& OccupancyMap::operator=(const OccupancyMap& other) {
   return *this;
 }
 
-OccupancyMap OccupancyMap::load(const std::string& path) {
+OccupancyMap OccupancyMap::load(const std::string& path, int threads) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError("cannot open map file '" + path + "'");
   const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw FileError("cannot read map file '" + path + "'");
-  const std::string first = data.substr(0, data.find('\n'));
-  const bool binary = first.rfind(kBinaryFirstLine, 0) == 0;
-  if (!binary && first.rfind(kFullFirstLine, 0) != 0)
+  const std::string_view first = std::string_view(data).substr(0, data.find('\n'));
+  const bool binary = first.rfind(mapfile::kBinaryFirstLine, 0) == 0;
+  if (!binary && first.rfind(mapfile::kFullFirstLine, 0) != 0)
     throw InputError("'" + path + "' is not an OctoMap file (.bt or .ot)");
   // OctoMap's readers trust the file: they recurse once per level with no limit and read on past the
-  // end of the data (the child bits are then whatever is on the stack), so a file that nests deeper
-  // than the tree's 16 levels or ends early overflows the stack or builds a tree its keys cannot
-  // address. The file is checked here first, and OctoMap is handed a header written from what was
-  // checked, so that both read the same numbers.
-  const OctreeFile file = checkOctreeFile(path, data, binary);
-  std::istringstream checked(file.canonical_header + data.substr(file.data_offset));
-  std::stringstream quiet;  // OctoMap reports problems on std::cerr; we report them ourselves
-  auto* old = std::cerr.rdbuf(quiet.rdbuf());
+  // end of the data, so a file that nests deeper than the tree's 16 levels or ends early overflows the
+  // stack or builds a tree its keys cannot address. The file is checked first, and the checked file
+  // read in parallel into the tree OctoMap's reader would make (octree_file.hpp).
+  const mapfile::OctreeLayout layout = mapfile::checkOctreeFile(path, data, binary);
   std::unique_ptr<octomap::OcTree> tree;
-  if (binary) {
-    tree = std::make_unique<octomap::OcTree>(file.resolution);
-    if (!tree->readBinary(checked)) tree.reset();
-  } else {
-    std::unique_ptr<octomap::AbstractOcTree> abstract(octomap::AbstractOcTree::read(checked));
-    if (auto* as_octree = dynamic_cast<octomap::OcTree*>(abstract.get())) {
-      abstract.release();
-      tree.reset(as_octree);
-    }
-  }
-  std::cerr.rdbuf(old);
-  if (!tree || tree->getResolution() != file.resolution || tree->size() != file.nodes)
-    throw InputError("'" + path + "' is a corrupt OctoMap " + (binary ? ".bt" : ".ot") + " file");
+  ThreadArena arena(threads);
+  arena.execute([&] { tree = mapfile::assembleOctree(data, layout); });
+  if (tree->size() != layout.nodes)  // the checker counted them: a reader error, not the file's
+    throw std::logic_error("'" + path + "': read " + std::to_string(tree->size()) + " nodes of " +
+                           std::to_string(layout.nodes));
   return OccupancyMap(std::move(tree));
 }
 

@@ -56,8 +56,10 @@ class OccupancyMap {
   /// the file cannot be opened and vantage::InputError when it is not a valid OcTree file: another
   /// tree type, a header without id/size/res/data, a resolution outside [0.1 mm, 1 km], nodes deeper
   /// than the tree's 16 levels, fewer or more nodes than the header says, or a non-finite log-odds.
-  /// The file is checked before OctoMap reads it, so memory stays within a constant times its size.
-  [[nodiscard]] static OccupancyMap load(const std::string& path);
+  /// The file is checked before any node is made, so memory stays within a constant times its size;
+  /// the tree is then read on `threads` threads (<= 0: all), node for node and value for value the one
+  /// OctoMap's readBinary() or AbstractOcTree::read() makes of the file.
+  [[nodiscard]] static OccupancyMap load(const std::string& path, int threads = 0);
   /// Writes `.bt` (compact: free/occupied only) or `.ot` (full: log-odds kept), by the path's
   /// extension. Throws vantage::InputError for another extension, vantage::FileError on failure.
   void save(const std::string& path) const;

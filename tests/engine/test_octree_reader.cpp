@@ -1,0 +1,171 @@
+// The parallel reader of OctoMap files (engine/src/map/octree_file.hpp) against OctoMap's own
+// readers: the same tree node for node, every log-odds bit for bit, for 1, 2 and 4 threads.
+#include <catch2/catch.hpp>
+
+#include <octomap/AbstractOcTree.h>
+#include <octomap/OcTree.h>
+
+#include <cstring>
+#include <iostream>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "test_util.hpp"
+#include "vantage/engine/occupancy_map.hpp"
+
+namespace {
+
+/// OctoMap reports its reads and writes on std::cout and std::cerr: kept out of the test's output.
+struct QuietOctoMap {
+  std::stringstream sink;
+  std::streambuf* out = std::cout.rdbuf(sink.rdbuf());
+  std::streambuf* err = std::cerr.rdbuf(sink.rdbuf());
+  ~QuietOctoMap() {
+    std::cout.rdbuf(out);
+    std::cerr.rdbuf(err);
+  }
+};
+
+/// The first difference between two trees (structure, then log-odds bits), or "" when there is none.
+std::string treeDifference(const octomap::OcTree& a, const octomap::OcTree& b) {
+  if (a.getResolution() != b.getResolution()) return "resolution";
+  if (a.size() != b.size()) return "size " + std::to_string(a.size()) + " against " + std::to_string(b.size());
+  if ((a.getRoot() == nullptr) != (b.getRoot() == nullptr)) return "one root is missing";
+  if (a.getRoot() == nullptr) return "";
+  std::size_t visited = 0;
+  std::string where;
+  const auto same = [&](const auto& self, const octomap::OcTreeNode* x, const octomap::OcTreeNode* y,
+                        const std::string& path) -> bool {
+    ++visited;
+    const float lx = x->getLogOdds(), ly = y->getLogOdds();
+    if (std::memcmp(&lx, &ly, sizeof lx) != 0) {
+      where = "log-odds at " + path + ": " + std::to_string(lx) + " against " + std::to_string(ly);
+      return false;
+    }
+    for (unsigned i = 0; i < 8; ++i) {
+      const bool hx = a.nodeChildExists(x, i), hy = b.nodeChildExists(y, i);
+      if (hx != hy) {
+        where = "child " + std::to_string(i) + " of " + path;
+        return false;
+      }
+      if (hx && !self(self, a.getNodeChild(x, i), b.getNodeChild(y, i), path + std::to_string(i)))
+        return false;
+    }
+    return true;
+  };
+  if (!same(same, a.getRoot(), b.getRoot(), "/")) return where;
+  if (visited != a.size()) return "visited " + std::to_string(visited) + " nodes of " + std::to_string(a.size());
+  return "";
+}
+
+std::unique_ptr<octomap::OcTree> octomapRead(const std::string& path, bool binary) {
+  const QuietOctoMap quiet;
+  if (binary) {
+    auto t = std::make_unique<octomap::OcTree>(0.1);
+    if (!t->readBinary(path)) return nullptr;
+    return t;
+  }
+  std::unique_ptr<octomap::AbstractOcTree> a(octomap::AbstractOcTree::read(path));
+  auto* t = dynamic_cast<octomap::OcTree*>(a.get());
+  if (t == nullptr) return nullptr;
+  a.release();
+  return std::unique_ptr<octomap::OcTree>(t);
+}
+
+void checkFileAllThreads(const std::string& path, bool binary) {
+  const auto reference = octomapRead(path, binary);
+  REQUIRE(reference);
+  for (const int threads : {1, 2, 4}) {
+    INFO(path << " on " << threads << " threads");
+    const auto map = vantage::OccupancyMap::load(path, threads);
+    CHECK(treeDifference(map.tree(), *reference) == "");
+  }
+}
+
+/// A random tree: voxels set with random log-odds, whole aligned cubes set to one value (pruned to
+/// leaves above the voxel level), far from the origin and across it (where the 8 top octants split).
+octomap::OcTree randomTree(std::uint64_t seed, std::size_t voxels) {
+  std::mt19937_64 rng(seed);
+  const double res = std::uniform_int_distribution<int>(0, 2)(rng) == 0 ? 0.05 : 0.2;
+  octomap::OcTree tree(res);
+  std::uniform_real_distribution<float> log_odds(-2.0f, 3.5f);
+  const bool across = seed % 2 == 0;
+  const double half = 0.5 * res * std::cbrt(static_cast<double>(voxels)) * 4.0;
+  const double cx = across ? 0.0 : 40.0 * res, cy = across ? 0.0 : -25.0 * res;
+  std::uniform_real_distribution<double> ux(cx - half, cx + half), uy(cy - half, cy + half), uz(-half, half);
+  for (std::size_t k = 0; k < voxels; ++k) {
+    const octomap::point3d p(static_cast<float>(ux(rng)), static_cast<float>(uy(rng)), static_cast<float>(uz(rng)));
+    tree.setNodeValue(p, log_odds(rng), true);
+  }
+  std::uniform_int_distribution<int> level(1, 4);
+  for (int c = 0; c < 40; ++c) {  // uniform cubes of 2^level voxels a side
+    const int side = 1 << level(rng);
+    octomap::OcTreeKey k0 = tree.coordToKey(ux(rng), uy(rng), uz(rng));
+    for (auto& v : k0.k) v = static_cast<octomap::key_type>(v & ~(side - 1));
+    const float value = std::uniform_int_distribution<int>(0, 1)(rng) ? tree.getClampingThresMaxLog()
+                                                                      : tree.getClampingThresMinLog();
+    for (int i = 0; i < side; ++i)
+      for (int j = 0; j < side; ++j)
+        for (int l = 0; l < side; ++l)
+          tree.setNodeValue(octomap::OcTreeKey(static_cast<octomap::key_type>(k0[0] + i),
+                                               static_cast<octomap::key_type>(k0[1] + j),
+                                               static_cast<octomap::key_type>(k0[2] + l)),
+                            value, true);
+  }
+  tree.updateInnerOccupancy();
+  tree.prune();
+  return tree;
+}
+
+}  // namespace
+
+TEST_CASE("the parallel reader gives OctoMap's tree of every fixture map", "[determinism]") {
+  checkFileAllThreads((vantage::test::dataDir() / "octree_bt" / "geb079.bt").string(), true);
+  // The same map through .ot: log-odds kept as they were read.
+  const auto dir = vantage::test::scratchDir("octree-reader-fixtures");
+  const auto bt = vantage::OccupancyMap::load((vantage::test::dataDir() / "octree_bt" / "geb079.bt").string());
+  bt.save((dir / "geb079.ot").string());
+  checkFileAllThreads((dir / "geb079.ot").string(), false);
+}
+
+TEST_CASE("the parallel reader gives OctoMap's tree of random trees, .bt and .ot", "[property]") {
+  const auto dir = vantage::test::scratchDir("octree-reader-random");
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    // Small trees read in one task, larger ones (about 1 MB of .ot) split near the root.
+    const std::size_t voxels = seed % 3 == 0 ? 200 : 60000;
+    octomap::OcTree tree = randomTree(seed, voxels);
+    INFO("seed " << seed << ", " << tree.size() << " nodes");
+    const std::string ot = (dir / ("r" + std::to_string(seed) + ".ot")).string();
+    const std::string bt = (dir / ("r" + std::to_string(seed) + ".bt")).string();
+    bool written = false;
+    {
+      const QuietOctoMap quiet;
+      written = tree.write(ot) && tree.writeBinary(bt);  // writeBinary makes the tree maximum-likelihood
+    }
+    REQUIRE(written);  // writeBinary makes the tree maximum-likelihood first
+    checkFileAllThreads(ot, false);
+    checkFileAllThreads(bt, true);
+  }
+}
+
+TEST_CASE("the parallel reader reads trees of no node and of one voxel", "[unit]") {
+  const auto dir = vantage::test::scratchDir("octree-reader-tiny");
+  octomap::OcTree empty(0.05), one(0.05);
+  one.updateNode(octomap::point3d(0.01f, 0.01f, 0.01f), true);
+  bool written = false;
+  {
+    const QuietOctoMap quiet;
+    written = empty.write((dir / "empty.ot").string()) && empty.writeBinary((dir / "empty.bt").string()) &&
+              one.write((dir / "one.ot").string()) && one.writeBinary((dir / "one.bt").string());
+  }
+  REQUIRE(written);
+  for (const char* name : {"empty.ot", "empty.bt"}) {
+    const auto map = vantage::OccupancyMap::load((dir / name).string(), 2);
+    CHECK(map.tree().size() == 0);
+    CHECK(map.empty());
+  }
+  checkFileAllThreads((dir / "one.ot").string(), false);
+  checkFileAllThreads((dir / "one.bt").string(), true);
+}
