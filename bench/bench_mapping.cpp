@@ -6,7 +6,9 @@
 // Map files: OccupancyMap::load (the file checked, then read on 1 or 2 threads) against OctoMap's
 // readBinary / AbstractOcTree::read, on tests/data's geb079.bt and the same map written as .ot, and
 // on every file named in VANTAGE_BENCH_MAPS (colon-separated; bench/map_load.sh makes the site maps).
-// Before timing, each file is read both ways and the trees' .ot bytes compared.
+// Before timing, each file is read both ways and the trees' .ot bytes compared. Then what `vantage
+// score` waits for before it casts a ray: OctoMap's reader and the grid kernel's bricks poured from
+// the tree, against MapFile::open and the bricks poured from the file's bytes.
 #include <benchmark/benchmark.h>
 
 #include <octomap/AbstractOcTree.h>
@@ -27,7 +29,9 @@
 
 #include "support/synthetic_sweep.hpp"
 #include "vantage/engine/map_builder.hpp"
+#include "vantage/engine/map_file.hpp"
 #include "vantage/engine/occupancy_map.hpp"
+#include "vantage/engine/scorer.hpp"
 #include "vantage/io/point_cloud_io.hpp"
 
 namespace {
@@ -198,6 +202,39 @@ void BM_OctoMap_ReadMap(benchmark::State& state, const std::string& path) {
   state.counters["MB"] = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
 }
 
+/// What `vantage score` waited for before the parallel reader: OctoMap's reader, then the grid
+/// kernel's bricks poured from the tree (Scorer::setMap, the ROI the map's known bounds).
+void BM_OctoMapRead_GridBuild(benchmark::State& state, const std::string& path) {
+  vantage::ScoreOptions o;
+  o.threads = static_cast<int>(state.range(0));
+  std::size_t bricks = 0;
+  for (auto _ : state) {
+    auto tree = octomapRead(path);
+    vantage::OccupancyMap map(tree->getResolution());
+    map.tree().swapContent(*tree);  // the tree OctoMap read, in a map
+    vantage::Scorer scorer(o);
+    scorer.setMap(map);
+    bricks = scorer.sceneStats().bricks;
+    benchmark::DoNotOptimize(bricks);
+  }
+  state.counters["bricks"] = static_cast<double>(bricks);
+}
+
+/// What it waits for now: the file indexed (MapFile::open) and the bricks poured from its bytes.
+void BM_MapFile_GridBuild(benchmark::State& state, const std::string& path) {
+  vantage::ScoreOptions o;
+  o.threads = static_cast<int>(state.range(0));
+  std::size_t bricks = 0;
+  for (auto _ : state) {
+    const auto file = vantage::MapFile::open(path, o.threads);
+    vantage::Scorer scorer(o);
+    scorer.setMap(file);
+    bricks = scorer.sceneStats().bricks;
+    benchmark::DoNotOptimize(bricks);
+  }
+  state.counters["bricks"] = static_cast<double>(bricks);
+}
+
 void BM_Vantage_LoadMap(benchmark::State& state, const std::string& path) {
   const int threads = static_cast<int>(state.range(0));
   std::size_t nodes = 0;
@@ -245,6 +282,11 @@ int main(int argc, char** argv) {
           ->Arg(2)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
+      for (auto* run : {benchmark::RegisterBenchmark(("BM_OctoMapRead_GridBuild/" + name).c_str(),
+                                                     BM_OctoMapRead_GridBuild, f),
+                        benchmark::RegisterBenchmark(("BM_MapFile_GridBuild/" + name).c_str(),
+                                                     BM_MapFile_GridBuild, f)})
+        run->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
     }
   } catch (const std::exception& e) {
     std::cerr << "bench_mapping: " << e.what() << "\n";

@@ -15,6 +15,7 @@
 
 #include "commands.hpp"
 #include "ranks.hpp"
+#include "vantage/engine/map_file.hpp"
 #include "vantage/engine/score_settings.hpp"
 #include "vantage/io/atomic_file.hpp"
 #include "vantage/io/candidates_csv.hpp"
@@ -154,7 +155,9 @@ Command addScoreCommand(CLI::App& root) {
         };
         const auto rows = io::readCandidatesCsv(args->candidates);
         auto t0 = std::chrono::steady_clock::now();
-        const OccupancyMap map = OccupancyMap::load(args->map, options.threads);
+        // The file's bytes and an index of its nodes: the grid kernel pours its bricks straight from
+        // them; the tree is read only where the box kernel needs it.
+        const MapFile map = MapFile::open(args->map, options.threads);
         const double load_s = since(t0);
         Scorer scorer(options);
         scorer.setMap(map);

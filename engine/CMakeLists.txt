@@ -7,6 +7,7 @@ vantage_add_layer(engine
   SOURCES
     src/build_info.cpp
     src/map/occupancy_map.cpp
+    src/map/map_file.cpp
     src/map/octree_file.cpp
     src/map/octree_file.hpp
     src/parallel.cpp

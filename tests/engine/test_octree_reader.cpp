@@ -1,11 +1,14 @@
 // The parallel reader of OctoMap files (engine/src/map/octree_file.hpp) against OctoMap's own
-// readers: the same tree node for node, every log-odds bit for bit, for 1, 2 and 4 threads.
+// readers: the same tree node for node, every log-odds bit for bit, for 1, 2 and 4 threads; and
+// scoring straight from a file's bytes (MapFile) against scoring its tree.
 #include <catch2/catch.hpp>
 
 #include <octomap/AbstractOcTree.h>
 #include <octomap/OcTree.h>
 
+#include <cmath>
 #include <cstring>
+#include <vector>
 #include <iostream>
 #include <memory>
 #include <random>
@@ -13,7 +16,10 @@
 #include <string>
 
 #include "test_util.hpp"
+#include "vantage/engine/map_file.hpp"
 #include "vantage/engine/occupancy_map.hpp"
+#include "vantage/engine/scorer.hpp"
+#include "vantage/kernels/error.hpp"
 
 namespace {
 
@@ -168,4 +174,89 @@ TEST_CASE("the parallel reader reads trees of no node and of one voxel", "[unit]
   }
   checkFileAllThreads((dir / "one.ot").string(), false);
   checkFileAllThreads((dir / "one.bt").string(), true);
+}
+
+namespace {
+
+/// Scores and scene statistics of a few views round the middle of `bounds`, from the tree and from
+/// the file, for the grid kernel and the box kernel.
+void checkScoresFromFile(const std::string& path, int threads) {
+  const vantage::OccupancyMap map = vantage::OccupancyMap::load(path, threads);
+  const vantage::MapFile file = vantage::MapFile::open(path, threads);
+  const auto bounds = map.knownBounds();
+  REQUIRE(bounds);
+  REQUIRE(file.knownBounds());
+  CHECK(file.knownBounds()->min == bounds->min);  // exactly: OctoMap's calcMinMax arithmetic
+  CHECK(file.knownBounds()->max == bounds->max);
+  CHECK(file.leafCount() == map.leafCount());
+  CHECK(file.resolution() == map.resolution());
+  const Eigen::Vector3d c = bounds->center();
+  std::vector<vantage::CandidateView> views;
+  for (int i = 0; i < 6; ++i) {
+    const double a = 1.1 * i;
+    views.push_back({c + Eigen::Vector3d(1.5 * std::cos(a), 1.2 * std::sin(a), 0.1 * (i % 3)), 0.9 * a});
+  }
+  for (const auto kernel : {vantage::ScoreKernel::Grid, vantage::ScoreKernel::Boxes}) {
+    // The whole map and an ROI whose faces cut the octree's cubes.
+    for (const bool cut : {false, true}) {
+      vantage::ScoreOptions o;
+      o.kernel = kernel;
+      o.threads = threads;
+      o.rays.angular_step_deg = 6.0;
+      if (cut)
+        o.roi = vantage::Aabb{bounds->min + Eigen::Vector3d(0.33, 0.71, 0.18),
+                              bounds->max - Eigen::Vector3d(1.07, 0.26, 0.41)};
+      INFO(path << ", " << threads << " threads, kernel " << vantage::scoreKernelName(kernel)
+                << (cut ? ", cut ROI" : ", whole map"));
+      vantage::Scorer from_tree(o), from_file(o);
+      from_tree.setMap(map);
+      from_file.setMap(file);
+      const auto a = from_tree.sceneStats(), b = from_file.sceneStats();
+      CHECK(a.grid == b.grid);
+      CHECK(a.leaves == b.leaves);
+      CHECK(a.boxes == b.boxes);
+      CHECK(a.bricks == b.bricks);
+      CHECK(a.mixed_bricks == b.mixed_bricks);
+      CHECK(a.classes == b.classes);
+      CHECK(a.scene_bytes == b.scene_bytes);
+      const auto sa = from_tree.score(views), sb = from_file.score(views);
+      REQUIRE(sa.size() == sb.size());
+      for (std::size_t i = 0; i < sa.size(); ++i) {
+        CHECK(std::memcmp(&sa[i].gain, &sb[i].gain, sizeof(double)) == 0);
+        CHECK(sa[i].voxels == sb[i].voxels);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("scoring from a map file gives the scores and scene of its tree, for any thread count",
+          "[determinism]") {
+  const std::string geb = (vantage::test::dataDir() / "octree_bt" / "geb079.bt").string();
+  const auto dir = vantage::test::scratchDir("octree-reader-scoring");
+  vantage::OccupancyMap::load(geb).save((dir / "geb079.ot").string());
+  octomap::OcTree random = randomTree(5, 60000);
+  bool written = false;
+  {
+    const QuietOctoMap quiet;
+    written = random.write((dir / "r5.ot").string()) && random.writeBinary((dir / "r5.bt").string());
+  }
+  REQUIRE(written);
+  for (const int threads : {1, 2}) {
+    checkScoresFromFile(geb, threads);
+    checkScoresFromFile((dir / "geb079.ot").string(), threads);
+    checkScoresFromFile((dir / "r5.ot").string(), threads);
+    checkScoresFromFile((dir / "r5.bt").string(), threads);
+  }
+}
+
+TEST_CASE("a map file that is not an OctoMap file is refused as OccupancyMap::load refuses it", "[unit]") {
+  const auto dir = vantage::test::scratchDir("octree-reader-bad");
+  CHECK_THROWS_AS(vantage::MapFile::open((dir / "missing.bt").string()), vantage::FileError);
+  vantage::test::writeFile(dir / "text.bt", "hello world\n");
+  CHECK_THROWS_AS(vantage::MapFile::open((dir / "text.bt").string()), vantage::InputError);
+  const std::string real = vantage::test::readFile(vantage::test::dataDir() / "octree_bt" / "geb079.bt");
+  vantage::test::writeFile(dir / "truncated.bt", real.substr(0, real.size() / 3));
+  CHECK_THROWS_AS(vantage::MapFile::open((dir / "truncated.bt").string()), vantage::InputError);
 }

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <stdexcept>
 #include <string_view>
 
 #include "octree_file.hpp"
@@ -55,25 +54,15 @@ OccupancyMap& OccupancyMap::operator=(const OccupancyMap& other) {
 }
 
 OccupancyMap OccupancyMap::load(const std::string& path, int threads) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileError("cannot open map file '" + path + "'");
-  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw FileError("cannot read map file '" + path + "'");
-  const std::string_view first = std::string_view(data).substr(0, data.find('\n'));
-  const bool binary = first.rfind(mapfile::kBinaryFirstLine, 0) == 0;
-  if (!binary && first.rfind(mapfile::kFullFirstLine, 0) != 0)
-    throw InputError("'" + path + "' is not an OctoMap file (.bt or .ot)");
+  const std::string data = mapfile::readWholeFile(path);
   // OctoMap's readers trust the file: they recurse once per level with no limit and read on past the
   // end of the data, so a file that nests deeper than the tree's 16 levels or ends early overflows the
   // stack or builds a tree its keys cannot address. The file is checked first, and the checked file
   // read in parallel into the tree OctoMap's reader would make (octree_file.hpp).
-  const mapfile::OctreeLayout layout = mapfile::checkOctreeFile(path, data, binary);
+  const mapfile::OctreeLayout layout = mapfile::checkOctreeFile(path, data, mapfile::isBinaryOctree(path, data));
   std::unique_ptr<octomap::OcTree> tree;
   ThreadArena arena(threads);
   arena.execute([&] { tree = mapfile::assembleOctree(data, layout); });
-  if (tree->size() != layout.nodes)  // the checker counted them: a reader error, not the file's
-    throw std::logic_error("'" + path + "': read " + std::to_string(tree->size()) + " nodes of " +
-                           std::to_string(layout.nodes));
   return OccupancyMap(std::move(tree));
 }
 

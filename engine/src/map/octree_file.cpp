@@ -18,6 +18,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <functional>
 #include <cctype>
 #include <limits>
@@ -394,6 +396,165 @@ std::unique_ptr<octomap::OcTree> assembleOctree(std::string_view data, const Oct
       }
   }
   return tree;
+}
+
+namespace {
+
+/// The lowest and highest metric corner over leaves, as OcTreeBaseImpl::calcMinMax computes them.
+struct Extent {
+  double min[3] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+                   std::numeric_limits<double>::max()};
+  double max[3] = {-std::numeric_limits<double>::max(), -std::numeric_limits<double>::max(),
+                   -std::numeric_limits<double>::max()};
+  std::size_t leaves = 0;
+
+  /// A leaf at `depth` whose cube begins at voxel c0: its key is the leaf iterator's (the cube's
+  /// lowest key plus half its side), its centre and side OcTree's keyToCoord and getNodeSize.
+  void add(const octomap::OcTree& geometry, const Index::Cube& c0, int depth) {
+    ++leaves;
+    const std::int64_t half_keys = (std::int64_t{1} << (kTreeDepth - depth)) / 2;
+    const double size = geometry.getNodeSize(static_cast<unsigned>(depth));
+    const double half = size / 2.0;
+    for (int a = 0; a < 3; ++a) {
+      const auto key = static_cast<octomap::key_type>(c0[static_cast<std::size_t>(a)] + (std::int64_t{1} << 15) + half_keys);
+      double v = geometry.keyToCoord(key, static_cast<unsigned>(depth)) - half;
+      if (v < min[a]) min[a] = v;
+      v += size;
+      if (v > max[a]) max[a] = v;
+    }
+  }
+  void merge(const Extent& o) {
+    for (int a = 0; a < 3; ++a) {
+      if (o.min[a] < min[a]) min[a] = o.min[a];
+      if (o.max[a] > max[a]) max[a] = o.max[a];
+    }
+    leaves += o.leaves;
+  }
+};
+
+Index::Cube childCube(const Index::Cube& c0, std::int64_t h, unsigned i) noexcept {
+  return {c0[0] + ((i & 1) ? h : 0), c0[1] + ((i & 2) ? h : 0), c0[2] + ((i & 4) ? h : 0)};
+}
+
+std::int64_t cubeSide(int depth) noexcept { return std::int64_t{1} << (kTreeDepth - depth); }
+
+}  // namespace
+
+std::string readWholeFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FileError("cannot open map file '" + path + "'");
+  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw FileError("cannot read map file '" + path + "'");
+  return data;
+}
+
+bool isBinaryOctree(const std::string& path, std::string_view data) {
+  const std::string_view first = data.substr(0, data.find('\n'));
+  if (first.rfind(kBinaryFirstLine, 0) == 0) return true;
+  if (first.rfind(kFullFirstLine, 0) == 0) return false;
+  throw InputError("'" + path + "' is not an OctoMap file (.bt or .ot)");
+}
+
+Index::Index(std::string path, std::string data) : path_(std::move(path)), data_(std::move(data)) {
+  layout_ = checkOctreeFile(path_, data_, isBinaryOctree(path_, data_));
+  const octomap::OcTree geometry(layout_.resolution);
+  p_free_ = octomap::probability(geometry.getClampingThresMinLog());
+  p_occupied_ = octomap::probability(geometry.getClampingThresMaxLog());
+  if (layout_.nodes == 0) return;
+  const std::size_t rs = recordSize(), off = layout_.data_offset;
+  const Cube root{-kHalfRange, -kHalfRange, -kHalfRange};
+  Extent extent;
+  if (layout_.inner.empty() ||
+      (layout_.binary && data_[off] == 0 && data_[off + 1] == 0)) {  // the root is the only node, a leaf
+    records_ = {1};
+    extent.add(geometry, root, 0);
+  } else {
+    records_.assign(layout_.inner[0].span / rs, 0);
+    // The entries too large for one task, walked here (their records and leaf children), and the
+    // subtrees the tasks walk, with their cubes.
+    struct Part {
+      std::size_t offset;
+      Cube c0;
+      int depth;
+    };
+    std::vector<Part> tasks;
+    const std::size_t grain = std::max(kMinTaskBytes, (data_.size() - off) / kTasksPerFile);
+    const auto collect = [&](const auto& self, std::uint32_t k, const Cube& c0) -> void {
+      const OctreeLayout::Entry& e = layout_.inner[k];
+      if (e.span <= grain || e.depth >= OctreeLayout::kPlanDepth) {
+        tasks.push_back({e.offset, c0, e.depth});
+        return;
+      }
+      records_[(e.offset - off) / rs] = static_cast<std::uint32_t>(e.span / rs);
+      const std::int64_t h = cubeSide(e.depth + 1);
+      std::uint32_t next = k + 1;
+      if (layout_.binary) {
+        const auto low = static_cast<unsigned char>(data_[e.offset]),
+                   high = static_cast<unsigned char>(data_[e.offset + 1]);
+        for (unsigned i = 0; i < 8; ++i) {
+          const unsigned bits = childBits(low, high, static_cast<int>(i));
+          if (bits == 1 || bits == 2) extent.add(geometry, childCube(c0, h, i), e.depth + 1);
+          if (bits != 3) continue;
+          self(self, next, childCube(c0, h, i));
+          next = layout_.inner[next].end;
+        }
+        return;
+      }
+      const auto children = static_cast<unsigned char>(data_[e.offset + sizeof(float)]);
+      std::size_t at = e.offset + rs;
+      for (unsigned i = 0; i < 8; ++i) {
+        if (!(children & (1u << i))) continue;
+        if (data_[at + sizeof(float)] == 0) {
+          records_[(at - off) / rs] = 1;
+          extent.add(geometry, childCube(c0, h, i), e.depth + 1);
+          at += rs;
+        } else {
+          self(self, next, childCube(c0, h, i));
+          at += layout_.inner[next].span;
+          next = layout_.inner[next].end;
+        }
+      }
+    };
+    collect(collect, 0, root);
+    // Each task's subtree: the records of every node, its leaves and their extent.
+    std::vector<Extent> parts(tasks.size());
+    const auto walk = [&](const auto& self, std::size_t pos, const Cube& c0, int depth, Extent& x) -> std::size_t {
+      const std::int64_t h = cubeSide(depth + 1);
+      std::size_t n = 1, at = pos + rs;
+      if (layout_.binary) {
+        const auto low = static_cast<unsigned char>(data_[pos]), high = static_cast<unsigned char>(data_[pos + 1]);
+        for (unsigned i = 0; i < 8; ++i) {
+          const unsigned bits = childBits(low, high, static_cast<int>(i));
+          if (bits == 1 || bits == 2) x.add(geometry, childCube(c0, h, i), depth + 1);
+          if (bits != 3) continue;
+          const std::size_t m = self(self, at, childCube(c0, h, i), depth + 1, x);
+          n += m;
+          at += m * rs;
+        }
+      } else {
+        const auto children = static_cast<unsigned char>(data_[pos + sizeof(float)]);
+        if (children == 0) x.add(geometry, c0, depth);
+        for (unsigned i = 0; i < 8; ++i) {
+          if (!(children & (1u << i))) continue;
+          const std::size_t m = self(self, at, childCube(c0, h, i), depth + 1, x);
+          n += m;
+          at += m * rs;
+        }
+      }
+      records_[(pos - off) / rs] = static_cast<std::uint32_t>(n);
+      return n;
+    };
+    par::parallel_for(
+        tbb::blocked_range<std::size_t>(0, tasks.size(), 1),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+          for (std::size_t t = r.begin(); t != r.end(); ++t)
+            walk(walk, tasks[t].offset, tasks[t].c0, tasks[t].depth, parts[t]);
+        },
+        tbb::simple_partitioner());
+    for (const Extent& x : parts) extent.merge(x);
+  }
+  leaves_ = extent.leaves;
+  bounds_ = Aabb{{extent.min[0], extent.min[1], extent.min[2]}, {extent.max[0], extent.max[1], extent.max[2]}};
 }
 
 }  // namespace vantage::mapfile

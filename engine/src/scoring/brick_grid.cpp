@@ -119,6 +119,23 @@ BrickGrid::ClassId BrickGrid::classOf(double p, double w) {
 
 void BrickGrid::build(const octomap::OcTree& tree, const kernels::VoxelIndex& lo, const kernels::VoxelIndex& hi,
                       const kernels::GainParams& params, const kernels::InformationWeights* weights) {
+  pour(
+      [&](const kernels::VoxelIndex& slo, const kernels::VoxelIndex& shi, auto& emit, std::size_t* leaves,
+          std::int64_t count_from_x) { visitTreeLeaves(tree, slo, shi, weights, emit, leaves, count_from_x); },
+      lo, hi, params);
+}
+
+void BrickGrid::build(const mapfile::Index& file, const kernels::VoxelIndex& lo, const kernels::VoxelIndex& hi,
+                      const kernels::GainParams& params) {
+  pour(
+      [&](const kernels::VoxelIndex& slo, const kernels::VoxelIndex& shi, auto& emit, std::size_t* leaves,
+          std::int64_t count_from_x) { file.visitLeaves(slo, shi, emit, leaves, count_from_x); },
+      lo, hi, params);
+}
+
+template <class Visit>
+void BrickGrid::pour(const Visit& visit, const kernels::VoxelIndex& lo, const kernels::VoxelIndex& hi,
+                     const kernels::GainParams& params) {
   clear();
   lo_ = lo;
   hi_ = hi;
@@ -208,8 +225,7 @@ void BrickGrid::build(const octomap::OcTree& tree, const kernels::VoxelIndex& lo
     };
     // (The entries no cube reached still hold the grid's unknown_, 1, or 0 where the band makes
     // never-observed space free: the local ids that map to it.)
-    visitTreeLeaves(tree, slo, shi, weights, emit, &slab.leaves,
-                    k == 0 ? std::numeric_limits<std::int64_t>::min() : slo[0]);
+    visit(slo, shi, emit, &slab.leaves, k == 0 ? std::numeric_limits<std::int64_t>::min() : slo[0]);
   };
   par::parallel_for(
       tbb::blocked_range<std::size_t>(0, slabs, 1),

@@ -28,6 +28,7 @@
 #include <utility>
 #include <vector>
 
+#include "../map/octree_file.hpp"
 #include "leaf_walk.hpp"
 #include "vantage/engine/occupancy_map.hpp"
 #include "vantage/kernels/gain.hpp"
@@ -57,6 +58,10 @@ class BrickGrid {
   /// distinct (P_o, w) pairs than a class id holds, 65 535 (the caller falls back to the box scene).
   void build(const octomap::OcTree& tree, const kernels::VoxelIndex& lo, const kernels::VoxelIndex& hi,
              const kernels::GainParams& params, const kernels::InformationWeights* weights);
+  /// build() from a map file's bytes (no information weights): the grid build() makes of the file's
+  /// tree (OccupancyMap::load), the same entries, voxels and classes, without the tree.
+  void build(const mapfile::Index& file, const kernels::VoxelIndex& lo, const kernels::VoxelIndex& hi,
+             const kernels::GainParams& params);
   /// Pours again the bricks `changes` names (those that can have changed: a brick of observed free
   /// space that only missed stays free), from the tree they were updated in. The grid is then the one
   /// build() would make of the tree, up to where its bricks are stored. Returns the bricks poured.
@@ -88,6 +93,11 @@ class BrickGrid {
  private:
   static constexpr std::uint32_t kUniform = 0x80000000u;  // entry: uniform brick of class (entry & 0xFFFF)
 
+  /// The build from `visit(lo, hi, emit, leaves, count_from_x)`, which calls emit(c0, size, p, w) for
+  /// the cubes of a voxel range as visitTreeLeaves() does.
+  template <class Visit>
+  void pour(const Visit& visit, const kernels::VoxelIndex& lo, const kernels::VoxelIndex& hi,
+            const kernels::GainParams& params);
   [[nodiscard]] std::size_t mixedSlots() const noexcept { return (pool_.size() + narrow_.size()) / kBrickVoxels; }
   // The box of a mixed brick's voxels that are not observed free, as the brick-local indices of its
   // lowest and highest voxel, 3 bits each (x, y, z low, then x, y, z high).

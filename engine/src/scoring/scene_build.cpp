@@ -9,6 +9,7 @@
 // precision; a second scene holds only the "solid" boxes (occupied, or known outside the unknown
 // band) that end a run of unknown voxels.
 #include "scorer_impl.hpp"
+#include "vantage/engine/map_file.hpp"
 
 namespace vantage {
 namespace {
@@ -99,10 +100,19 @@ void mergeAlong(int a, std::vector<ClassedBox>& boxes) {
 }  // namespace
 
 void Scorer::Impl::build(const OccupancyMap& map, const kernels::InformationWeights* weights) {
+  buildFrom(&map, nullptr, weights);
+}
+
+void Scorer::Impl::build(const MapFile& file) {
+  buildFrom(nullptr, &file, nullptr);
+}
+
+void Scorer::Impl::buildFrom(const OccupancyMap* map, const MapFile* file, const kernels::InformationWeights* weights) {
   if (weights && weights->empty()) weights = nullptr;
   const auto start = std::chrono::steady_clock::now();
-  res = map.resolution();
-  roi = options.roi ? options.roi : (map.roi() ? map.roi() : map.knownBounds());
+  res = map ? map->resolution() : file->resolution();
+  // A file's tree has no ROI of its own (OccupancyMap::load sets none).
+  roi = options.roi ? options.roi : map ? (map->roi() ? map->roi() : map->knownBounds()) : file->knownBounds();
   use_grid = false;
   grid_unavailable = false;
   weighted = weights != nullptr;
@@ -111,7 +121,13 @@ void Scorer::Impl::build(const OccupancyMap& map, const kernels::InformationWeig
     if (scoring::BrickGrid::fits(rlo, rhi)) {
       try {
         ThreadArena arena(options.threads);  // the slabs are poured in parallel
-        arena.execute([&] { grid.build(map.tree(), rlo, rhi, params, weights); });
+        arena.execute([&] {
+          if (map) {
+            grid.build(map->tree(), rlo, rhi, params, weights);
+          } else {
+            grid.build(file->index(), rlo, rhi, params);  // the bricks straight from the file's bytes
+          }
+        });
         use_grid = true;
       } catch (const std::length_error&) {
         grid_unavailable = true;
@@ -131,8 +147,10 @@ void Scorer::Impl::build(const OccupancyMap& map, const kernels::InformationWeig
   weight.clear();
   step_p.clear();
   std::size_t leaves = 0;
+  std::optional<OccupancyMap> read;  // the box kernel needs the file's tree
+  if (roi && !use_grid && !map) map = &read.emplace(file->tree(options.threads));
   if (roi && !use_grid) {
-    const octomap::OcTree& tree = map.tree();
+    const octomap::OcTree& tree = map->tree();
     const VoxelIndex rlo = kernels::voxelOf(roi->min, res), rhi = kernels::voxelOf(roi->max, res);
     // Under the transparent model a ray passes observed free space as if it were not there, and the
     // scene holds only the other boxes; for OA and UV no query needs the free ones either (the rear-

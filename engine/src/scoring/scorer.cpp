@@ -482,6 +482,10 @@ void Scorer::setMap(const OccupancyMap& map, const kernels::InformationWeights* 
   impl_->build(map, weights);
 }
 
+void Scorer::setMap(const MapFile& file) {
+  impl_->build(file);
+}
+
 void Scorer::updateMap(const OccupancyMap& map, const MapChanges& changes,
                        const kernels::InformationWeights* weights) {
   impl_->update(map, changes, weights);

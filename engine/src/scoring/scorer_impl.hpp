@@ -242,6 +242,8 @@ struct Scorer::Impl {
   }
 
   void build(const OccupancyMap& map, const kernels::InformationWeights* weights);
+  void build(const MapFile& file);
+  void buildFrom(const OccupancyMap* map, const MapFile* file, const kernels::InformationWeights* weights);
   void update(const OccupancyMap& map, const MapChanges& changes, const kernels::InformationWeights* weights);
   void scoreRange(const CandidateView* cands, std::size_t n, CandidateScore* out) const;
   // The gain of rays r0..r1 of candidate c. `horizon` (may be null) is the terrain's horizon from the

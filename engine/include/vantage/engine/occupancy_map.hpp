@@ -89,6 +89,7 @@ class OccupancyMap {
   [[nodiscard]] const octomap::OcTree& tree() const noexcept { return *tree_; }
 
  private:
+  friend class MapFile;
   explicit OccupancyMap(std::unique_ptr<octomap::OcTree> tree);
   std::unique_ptr<octomap::OcTree> tree_;
   std::optional<Aabb> roi_;

@@ -20,6 +20,8 @@
 
 namespace vantage {
 
+class MapFile;
+
 using kernels::GainKind;
 using kernels::GainModel;
 
@@ -135,6 +137,10 @@ class Scorer {
   /// w < 1 still in the unknown band ends the ray; the weights are copied into the scene and kept until
   /// the next setMap().
   void setMap(const OccupancyMap& map, const kernels::InformationWeights* weights = nullptr);
+  /// setMap() of the tree the file holds (OccupancyMap::load), with the same scene and scores, bit for
+  /// bit: the grid kernel pours its bricks straight from the file's bytes, without the tree; the box
+  /// kernel (or a map the grid cannot hold) reads the tree first.
+  void setMap(const MapFile& file);
   /// As setMap(), for a map that has changed since the last setMap() or updateMap() only where `changes`
   /// says (the bricks insertSweep() and insertFreeCylinder() report): the grid kernel pours again only
   /// those bricks, and the scores are then those setMap() would give, bit for bit. Falls back to
