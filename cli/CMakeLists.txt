@@ -22,7 +22,8 @@ target_sources(vantage_cli PRIVATE cmd_scene.cpp cmd_scan.cpp cmd_survey.cpp gro
   ground_bound_cache.hpp)
 
 # --- mission (simulate, experiments) ---
-target_sources(vantage_cli PRIVATE cmd_simulate.cpp cmd_experiments.cpp mission_run.cpp mission_run.hpp)
+target_sources(vantage_cli PRIVATE cmd_simulate.cpp cmd_experiments.cpp mission_run.cpp mission_run.hpp
+  run_record.cpp run_record.hpp)
 
 # --- information-gain scoring ---
 target_sources(vantage_cli PRIVATE cmd_score.cpp)

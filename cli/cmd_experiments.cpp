@@ -24,6 +24,7 @@
 #include "commands.hpp"
 #include "ground_bound_cache.hpp"
 #include "mission_run.hpp"
+#include "run_record.hpp"
 #include "ranks.hpp"
 #include "vantage/engine/mission_config.hpp"
 #include "vantage/engine/simulation.hpp"
@@ -154,6 +155,7 @@ struct CompareArgs {
   std::string out = "results/compare";
   bool quiet = false;
   bool bound = true;  // the ground-visible bound per scene, for the normalised coverage
+  bool resume = false;  // reuse the runs of `out` finished under the same fingerprint
 };
 
 /// The most seeds one comparison takes (a guard against a typo such as 1-100000000).
@@ -907,6 +909,36 @@ std::size_t decodeRun(const std::string& b, std::size_t& at, std::vector<RunRow>
   return index;
 }
 
+/// What runs.csv keeps of a finished run.
+RunRow runRow(const MissionResult& r, const Scene& scene, const Column& col, const RunSpec& spec,
+              const std::string& label, double bound_pct) {
+  RunRow row{scene.name(),
+             col.label,
+             spec.gain,
+             label,
+             spec.seed,
+             100.0 * r.coverage,
+             r.distance_m,
+             static_cast<int>(r.scans.size()),
+             r.terminated_by,
+             r.t_nbv_s,
+             r.t_planning_s,
+             r.t_all_s,
+             r.rays_per_candidate,
+             r.collisions,
+             r.min_clearance_m,
+             {},
+             bound_pct,
+             {}};
+  for (const auto& s : r.scans) row.coverage_per_scan_pct.push_back(100.0 * s.coverage);
+  double walked = 0.0;
+  for (const auto& s : r.scans) {
+    row.walked_per_scan_m.push_back(walked);
+    walked += s.path_length;
+  }
+  return row;
+}
+
 int runCompare(const CompareArgs& a) {
   // Everything is checked before the first run.
   ComparePlan p = planCompare(a);
@@ -973,35 +1005,39 @@ int runCompare(const CompareArgs& a) {
                          (fileLabel(scene.name()) + "-" + fileLabel(col.label) + "-" + spec.gain + "-" +
                           label + "-s" + std::to_string(spec.seed));
     const auto t_run = std::chrono::steady_clock::now();
-    const MissionResult r = runOne(scene, c, dir.string(), false, nullptr, p.bound_pct[spec.scene] / 100.0);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
-    if (spec.planner == PlannerKind::kNbv && spec.fixed_scans == 0)
-      nbv_scans[key] = static_cast<int>(r.scans.size());
-
-    RunRow row{scene.name(),
-               col.label,
-               spec.gain,
-               label,
-               spec.seed,
-               100.0 * r.coverage,
-               r.distance_m,
-               static_cast<int>(r.scans.size()),
-               r.terminated_by,
-               r.t_nbv_s,
-               r.t_planning_s,
-               r.t_all_s,
-               r.rays_per_candidate,
-               r.collisions,
-               r.min_clearance_m,
-               {},
-               p.bound_pct[spec.scene],
-               {}};
-    for (const auto& s : r.scans) row.coverage_per_scan_pct.push_back(100.0 * s.coverage);
-    double walked = 0.0;
-    for (const auto& s : r.scans) {
-      row.walked_per_scan_m.push_back(walked);
-      walked += s.path_length;
+    const std::uint64_t fingerprint = runFingerprint(scene, c);
+    RunRow row;
+    bool reused = false;
+    if (a.resume)
+      if (const auto record = readRunRecord(dir.string(), fingerprint)) {
+        std::vector<RunRow> one(1);
+        std::size_t at = 0;
+        try {
+          (void)decodeRun(*record, at, one);
+          reused = at == record->size();
+        } catch (const std::runtime_error&) {
+          reused = false;  // a damaged record: run again
+        }
+        if (reused) {
+          row = std::move(one[0]);
+          row.scene = scene.name();
+          row.config = col.label;
+          row.gain = spec.gain;
+          row.planner = label;
+          row.seed = spec.seed;
+          row.bound_pct = p.bound_pct[spec.scene];
+        }
+      }
+    if (!reused) {
+      const MissionResult r = runOne(scene, c, dir.string(), false, nullptr, p.bound_pct[spec.scene] / 100.0);
+      row = runRow(r, scene, col, spec, label, p.bound_pct[spec.scene]);
+      std::string record;
+      encodeRun(record, 0, row);
+      writeRunRecord(dir.string(), fingerprint, record);
     }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
+    if (spec.planner == PlannerKind::kNbv && spec.fixed_scans == 0) nbv_scans[key] = row.scans;
+
     if (ranks.size() == 1) {
       csv += csvRow(row) + "\n";
       io::writeFileAtomically(csv_path.string(), csv);
@@ -1017,8 +1053,8 @@ int runCompare(const CompareArgs& a) {
       if (ranks.size() > 1) std::cout << "rank " << ranks.rank() << ": ";
       std::cout << '[' << done + 1 << '/' << mine.size() << "] " << scene.name() << ' ' << col.label << ' '
                 << spec.gain << ' ' << label << " seed " << spec.seed << ": c_p "
-                << fmt("%.2f", 100.0 * r.coverage) << " %, " << r.scans.size() << " scans, "
-                << fmt("%.1f", wall) << " s";
+                << fmt("%.2f", row.coverage_pct) << " %, " << row.scans << " scans, "
+                << (reused ? std::string("reused") : fmt("%.1f", wall) + " s");
       if (done + 1 < mine.size()) std::cout << ", about " << formatMinutesSeconds(left) << " left";
       std::cout << std::endl;
     }
@@ -1082,6 +1118,9 @@ void addCompareOptions(CLI::App* compare, CompareArgs& a) {
       ->check(CLI::Range(0, 1024));
   compare->add_option("--out", a.out, "Output directory (default results/compare)");
   compare->add_flag("--quiet", a.quiet, "No line per finished run");
+  compare->add_flag("--resume", a.resume,
+                    "Reuse the runs a previous call finished in --out where the program, the scene and the run's "
+                    "configuration are the same (a fingerprint in each run's directory); run the others");
   compare->add_flag("!--no-bound", a.bound,
                     "Skip each scene's ground-visible bound (`vantage scene bound`, cached): no normalised "
                     "coverage");

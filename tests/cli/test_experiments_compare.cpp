@@ -581,3 +581,39 @@ TEST_CASE("vantage experiments compare refuses bad input in one line before any 
     CHECK(!fs::exists(out));  // nothing written, nothing run
   }
 }
+
+TEST_CASE("vantage experiments compare --resume reuses the runs it finished and runs the rest", "[integration]") {
+  const auto dir = vantage::test::scratchDir("cli-compare-resume");
+  vantage::test::writeFile(dir / "tiny.yaml", tinyConfig());
+  const fs::path crate = writeCrateScene(dir);
+  const auto flagsWith = [&](int max_scans) {
+    return "experiments compare --scenes " + quoted(crate) + " --planners nbv,circle --seeds 3 --max-scans " +
+           std::to_string(max_scans) + " --config " + quoted(dir / "tiny.yaml") + " --threads 1 --out " +
+           quoted(dir / "c");
+  };
+  const std::string flags = flagsWith(2);
+  const auto first = vantage::test::runCli(flags, "compare-resume-1");
+  INFO(first.err);
+  REQUIRE(first.status == 0);
+  const std::string runs = vantage::test::readFile(dir / "c" / "runs.csv");
+  // Every run reused: the same rows, measured times included.
+  const auto again = vantage::test::runCli(flags + " --resume", "compare-resume-2");
+  INFO(again.err);
+  REQUIRE(again.status == 0);
+  CHECK(count(again.out, "reused") == 2);
+  CHECK(vantage::test::readFile(dir / "c" / "runs.csv") == runs);
+  // A run without its record, or with a damaged one, runs again; another configuration reuses none.
+  const auto circle = dir / "c" / "runs" / "crate-tiny-oa-circle-s3";
+  REQUIRE(fs::exists(circle / "compare_run.bin"));
+  vantage::test::writeFile(circle / "compare_run.bin", "vantage compare run 0000000000000001\n");
+  const auto partly = vantage::test::runCli(flags + " --resume", "compare-resume-3");
+  REQUIRE(partly.status == 0);
+  CHECK(count(partly.out, "reused") == 1);
+  const auto rows = readRuns(dir / "c" / "runs.csv");
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[1].planner == "circle");
+  CHECK(rows[1].scans == 2);
+  const auto other = vantage::test::runCli(flagsWith(1) + " --resume", "compare-resume-4");
+  REQUIRE(other.status == 0);
+  CHECK(count(other.out, "reused") == 0);
+}
