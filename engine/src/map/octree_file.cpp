@@ -519,8 +519,14 @@ Index::Index(std::string path, std::string data) : path_(std::move(path)), data_
     // Each task's subtree: the records of every node, its leaves and their extent.
     std::vector<Extent> parts(tasks.size());
     const auto walk = [&](const auto& self, std::size_t pos, const Cube& c0, int depth, Extent& x) -> std::size_t {
-      const std::int64_t h = cubeSide(depth + 1);
       std::size_t n = 1, at = pos + rs;
+      const auto children = static_cast<unsigned char>(layout_.binary ? 1 : data_[pos + sizeof(float)]);
+      if (children == 0) {  // a .ot leaf (a .bt leaf has no record of its own)
+        x.add(geometry, c0, depth);
+        records_[(pos - off) / rs] = 1;
+        return n;
+      }
+      const std::int64_t h = cubeSide(depth + 1);  // the node is inner: depth < 16
       if (layout_.binary) {
         const auto low = static_cast<unsigned char>(data_[pos]), high = static_cast<unsigned char>(data_[pos + 1]);
         for (unsigned i = 0; i < 8; ++i) {
@@ -532,8 +538,6 @@ Index::Index(std::string path, std::string data) : path_(std::move(path)), data_
           at += m * rs;
         }
       } else {
-        const auto children = static_cast<unsigned char>(data_[pos + sizeof(float)]);
-        if (children == 0) x.add(geometry, c0, depth);
         for (unsigned i = 0; i < 8; ++i) {
           if (!(children & (1u << i))) continue;
           const std::size_t m = self(self, at, childCube(c0, h, i), depth + 1, x);
