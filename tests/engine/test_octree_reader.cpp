@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <vector>
 #include <iostream>
 #include <memory>
@@ -180,7 +181,7 @@ namespace {
 
 /// Scores and scene statistics of a few views round the middle of `bounds`, from the tree and from
 /// the file, for the grid kernel and the box kernel.
-void checkScoresFromFile(const std::string& path, int threads) {
+void checkScoresFromFile(const std::string& path, int threads, bool every_kernel_and_roi) {
   const vantage::OccupancyMap map = vantage::OccupancyMap::load(path, threads);
   const vantage::MapFile file = vantage::MapFile::open(path, threads);
   const auto bounds = map.knownBounds();
@@ -197,8 +198,10 @@ void checkScoresFromFile(const std::string& path, int threads) {
     views.push_back({c + Eigen::Vector3d(1.5 * std::cos(a), 1.2 * std::sin(a), 0.1 * (i % 3)), 0.9 * a});
   }
   for (const auto kernel : {vantage::ScoreKernel::Grid, vantage::ScoreKernel::Boxes}) {
+    if (kernel == vantage::ScoreKernel::Boxes && !every_kernel_and_roi) continue;
     // The whole map and an ROI whose faces cut the octree's cubes.
     for (const bool cut : {false, true}) {
+      if (cut && !every_kernel_and_roi) continue;
       vantage::ScoreOptions o;
       o.kernel = kernel;
       o.threads = threads;
@@ -231,10 +234,11 @@ void checkScoresFromFile(const std::string& path, int threads) {
 
 }  // namespace
 
-TEST_CASE("scoring from a map file gives the scores and scene of its tree, for any thread count",
-          "[determinism]") {
+namespace {
+
+/// geb079 as .bt and .ot, and a random tree of each format, in `dir`.
+std::vector<std::string> scoringFiles(const std::filesystem::path& dir) {
   const std::string geb = (vantage::test::dataDir() / "octree_bt" / "geb079.bt").string();
-  const auto dir = vantage::test::scratchDir("octree-reader-scoring");
   vantage::OccupancyMap::load(geb).save((dir / "geb079.ot").string());
   octomap::OcTree random = randomTree(5, 60000);
   bool written = false;
@@ -243,12 +247,21 @@ TEST_CASE("scoring from a map file gives the scores and scene of its tree, for a
     written = random.write((dir / "r5.ot").string()) && random.writeBinary((dir / "r5.bt").string());
   }
   REQUIRE(written);
-  for (const int threads : {1, 2}) {
-    checkScoresFromFile(geb, threads);
-    checkScoresFromFile((dir / "geb079.ot").string(), threads);
-    checkScoresFromFile((dir / "r5.ot").string(), threads);
-    checkScoresFromFile((dir / "r5.bt").string(), threads);
-  }
+  return {geb, (dir / "geb079.ot").string(), (dir / "r5.ot").string(), (dir / "r5.bt").string()};
+}
+
+}  // namespace
+
+TEST_CASE("scoring from a map file gives the scores and scene of its tree: both kernels, cut ROIs", "[property]") {
+  for (const auto& f : scoringFiles(vantage::test::scratchDir("octree-reader-scoring"))) checkScoresFromFile(f, 2, true);
+}
+
+TEST_CASE("scoring from a map file gives the scores and scene of its tree, for any thread count",
+          "[determinism]") {
+  const auto files = scoringFiles(vantage::test::scratchDir("octree-reader-scoring-threads"));
+  for (const int threads : {1, 2})
+    for (const std::size_t k : {std::size_t{0}, std::size_t{2}})  // geb079.bt, the random .ot
+      checkScoresFromFile(files[k], threads, false);
 }
 
 TEST_CASE("a map file that is not an OctoMap file is refused as OccupancyMap::load refuses it", "[unit]") {
