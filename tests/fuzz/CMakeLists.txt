@@ -29,11 +29,14 @@ vantage_add_fuzzer(fuzz_bz2 fuzz_point_cloud.cpp
   DEFINITIONS VANTAGE_FUZZ_EXTENSION=".bz2" VANTAGE_FUZZ_COMPRESS
   LIBRARIES BZip2::BZip2)
 
-# The map loader is the one part of the engine these need: compiling it here keeps Embree, OMPL and
-# the rest of the engine out of the fuzzing build (and its build time).
+# The map loader is the one part of the engine these need (the map, its file reader and the thread
+# arena it reads in): compiling it here keeps Embree, OMPL and the rest of the engine out of the
+# fuzzing build (and its build time).
 foreach(_format bt ot)
   vantage_add_fuzzer(fuzz_octree_${_format} fuzz_octree.cpp
     SOURCES ${PROJECT_SOURCE_DIR}/engine/src/map/occupancy_map.cpp
+            ${PROJECT_SOURCE_DIR}/engine/src/map/octree_file.cpp
+            ${PROJECT_SOURCE_DIR}/engine/src/parallel.cpp
     DEFINITIONS VANTAGE_FUZZ_EXTENSION=".${_format}")
   target_include_directories(fuzz_octree_${_format} PRIVATE ${PROJECT_SOURCE_DIR}/engine/include)
 endforeach()
